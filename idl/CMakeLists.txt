@@ -1,0 +1,1 @@
+# IDL contracts, compiled by fastddsgen into the build tree.

@@ -1,0 +1,2 @@
+# One folder per component under test.
+agdds_add_all_subdirectories()

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages that ActiveGrasp-DDS builds and tests with.
+# Idempotent: when everything is already there it prints one line and touches nothing.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake pkg-config
+  # DDS: runtime, type generator (a Java program), CLI tools (shm clean, discovery server)
+  libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless fastdds-tools
+  # maths, geometry, images, physics, robot models
+  libeigen3-dev libpcl-dev libopencv-dev libsimbody-dev liburdfdom-dev
+  # small helpers
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libzstd-dev liblz4-dev
+  # tests
+  libgtest-dev libgmock-dev tcpdump iproute2
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"
