@@ -20,9 +20,11 @@ TEST(PinholeCamera, UnprojectInvertsProject) {
   const Eigen::Vector3d p(0.03, -0.07, 0.41);
   const Eigen::Vector2d uv = c.project(p);
   EXPECT_LT((c.unproject(uv.x(), uv.y(), p.z()) - p).norm(), 1e-12);
-  // Pixel centres: pixel (cx - 0.5, cy - 0.5) looks straight down the optical axis.
-  const Eigen::Vector3d ray = c.pixel_ray(79, 79);
-  EXPECT_LT((ray - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  // Pixel centres are at +0.5: the corner pixels of an even-sized image are mirror images.
+  const Eigen::Vector3d a = c.pixel_ray(0, 0), b = c.pixel_ray(159, 159);
+  EXPECT_NEAR(a.x(), -b.x(), 1e-12);
+  EXPECT_NEAR(a.y(), -b.y(), 1e-12);
+  EXPECT_LT((c.unproject(c.cx, c.cy, 1.0) - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
 }
 
 TEST(PinholeCamera, ValidateNamesTheProblem) {
