@@ -1,12 +1,17 @@
 # Small helpers shared by every CMakeLists.txt of the project.
 
+set(AGDDS_SKIP_COMPONENTS "" CACHE STRING
+    "Component folders to leave out of the build, e.g. 'splat;arm_sim' (partial builds while developing)")
+
 # Adds every direct sub-folder of the current source dir that has a CMakeLists.txt, in name
 # order, so a new component is picked up without editing its parent.
 function(agdds_add_all_subdirectories)
   file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
   list(SORT children)
   foreach(child IN LISTS children)
-    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+    if(child IN_LIST AGDDS_SKIP_COMPONENTS)
+      message(STATUS "Skipping ${CMAKE_CURRENT_SOURCE_DIR}/${child} (AGDDS_SKIP_COMPONENTS)")
+    elseif(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
       add_subdirectory(${child})
     endif()
   endforeach()

@@ -1,0 +1,63 @@
+#pragma once
+// A Node is the one DomainParticipant of a process, created from our XML profile, with one
+// publisher and one subscriber and the topics its readers and writers use.
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "agdds/dds/profile.hpp"
+#include "agdds/dds/topics.hpp"
+
+namespace agdds::dds {
+
+class Node {
+ public:
+  /// Creates the participant `name` (the service or tool name) on the domain and profile the
+  /// options select (see profile.hpp). Throws std::runtime_error with the reason on failure.
+  Node(const std::string& name, const DdsOptions& options = {});
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  const std::string& name() const { return name_; }
+  int domain_id() const { return domain_id_; }
+  /// Unique per process and node: "<name>@<hostname>:<pid>#<n>". Used as client_id in requests.
+  const std::string& client_id() const { return client_id_; }
+  /// Where the profile came from (for the start-up log line).
+  const std::string& profile_source() const { return profile_source_; }
+
+  eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
+
+  /// The topic of a catalogue entry, created (and its type registered) on first use.
+  template <class T>
+  eprosima::fastdds::dds::Topic* topic(const TopicSpec<T>& spec) {
+    return topic_by_type(spec.name, [] { return eprosima::fastdds::dds::TypeSupport(new typename PubSubTypeOf<T>::type()); });
+  }
+
+  /// A topic for a type support built elsewhere (type-agnostic tools).
+  eprosima::fastdds::dds::Topic* topic_by_type(const std::string& name,
+                                              const std::function<eprosima::fastdds::dds::TypeSupport()>& make_type);
+
+ private:
+  std::string name_;
+  int domain_id_ = 0;
+  std::string client_id_;
+  std::string profile_source_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace agdds::dds

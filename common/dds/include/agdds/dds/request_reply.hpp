@@ -1,0 +1,193 @@
+#pragma once
+// Request/reply over a pair of topics (Fast DDS 2.9 has no RPC). Requests carry a RequestHeader
+// (client_id, request_id) as member `request`, replies a ReplyHeader as member `reply` that echoes
+// both; clients keep only replies addressed to them. The correlation lives in the data, so it
+// survives recording and replay.
+
+#include <atomic>
+#include <future>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "agdds/dds/io.hpp"
+#include "agdds/dds/serial_executor.hpp"
+#include "agdds/dds/time.hpp"
+
+namespace agdds::dds {
+
+class StatusPublisher;
+
+/// Short text for a reply status ("OK", "INVALID_ARGUMENT", ...).
+const char* to_string(msg::ReplyStatus status);
+
+/// The result of a call: a reply (whose header says whether the request was served), or none
+/// with the reason (timeout, no server, write failure).
+template <class Rep>
+struct CallResult {
+  std::optional<Rep> reply;
+  std::string error;
+  explicit operator bool() const { return reply.has_value(); }
+  /// True when a reply came and its status is STATUS_OK.
+  bool ok() const { return reply && reply->reply().status() == msg::STATUS_OK; }
+};
+
+template <class Req, class Rep>
+class Client {
+ public:
+  Client(Node& node, const TopicSpec<Req>& request_topic, const TopicSpec<Rep>& reply_topic)
+      : node_(node),
+        writer_(node, request_topic),
+        reader_(node, reply_topic, [this](const Rep& r) { on_reply(r); }) {}
+
+  /// Waits until a server's request reader and reply writer are both matched.
+  bool wait_for_server(Millis timeout) {
+    return poll_until([&] { return writer_.matched_readers() > 0 && reader_.matched_writers() > 0; }, timeout);
+  }
+
+  /// Fills the request header (client_id, a fresh request_id, stamp), sends, and waits for the
+  /// reply with the same ids. Safe to call from several threads.
+  CallResult<Rep> call(Req request, Millis timeout) {
+    const uint64_t id = next_id_++;
+    request.request().client_id(node_.client_id());
+    request.request().request_id(id);
+    request.request().stamp(now_stamp());
+    auto promise = std::make_shared<std::promise<Rep>>();
+    auto future = promise->get_future();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_[id] = promise;
+    }
+    CallResult<Rep> result;
+    if (!writer_.write(request)) {
+      result.error = "could not write the request on " + writer_.topic_name();
+    } else if (future.wait_for(timeout) == std::future_status::ready) {
+      result.reply = future.get();
+    } else {
+      result.error = "no reply on " + reader_.topic_name() + " within " + std::to_string(timeout.count()) + " ms" +
+                     (writer_.matched_readers() == 0 ? " (no server matched)" : "");
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_.erase(id);
+    return result;
+  }
+
+  /// Request ids are per client; the next one this client will use.
+  uint64_t next_request_id() const { return next_id_; }
+
+ private:
+  void on_reply(const Rep& r) {
+    if (r.reply().client_id() != node_.client_id()) return;  // someone else's reply
+    std::shared_ptr<std::promise<Rep>> p;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = pending_.find(r.reply().request_id());
+      if (it == pending_.end()) {
+        spdlog::warn("dds: late or unknown reply {} on {}", r.reply().request_id(), reader_.topic_name());
+        return;
+      }
+      p = it->second;
+      pending_.erase(it);
+    }
+    p->set_value(r);
+  }
+
+  Node& node_;
+  Writer<Req> writer_;
+  Reader<Rep> reader_;
+  std::atomic<uint64_t> next_id_{1};
+  std::mutex mutex_;
+  std::map<uint64_t, std::shared_ptr<std::promise<Rep>>> pending_;
+};
+
+/// Hooks a server reports to (the status publisher implements them).
+struct ServerObserver {
+  virtual ~ServerObserver() = default;
+  virtual void on_request_started() = 0;
+  virtual void on_request_finished(msg::ReplyStatus status, const std::string& reason) = 0;
+  /// A request refused at once because the executor was full (no started/finished pair).
+  virtual void on_request_refused_busy() = 0;
+};
+
+template <class Req, class Rep>
+class Server {
+ public:
+  /// Handles one request and returns the reply payload. Set reply().status()/reason() for a
+  /// refusal; the server fills client_id, request_id and stamp. Exceptions become STATUS_INTERNAL.
+  /// std::nullopt means "not addressed to me": no reply is sent (e.g. a command for another service).
+  using Handler = std::function<std::optional<Rep>(const Req&)>;
+
+  /// With an executor, requests run on its worker and are refused with STATUS_BUSY when it is
+  /// full; without (nullptr), the handler runs on the DDS thread and must be quick.
+  Server(Node& node, const TopicSpec<Req>& request_topic, const TopicSpec<Rep>& reply_topic, Handler handler,
+         SerialExecutor* executor = nullptr, ServerObserver* observer = nullptr)
+      : handler_(std::move(handler)),
+        executor_(executor),
+        observer_(observer),
+        writer_(node, reply_topic),
+        reader_(node, request_topic, [this](const Req& r) { on_request(r); }) {}
+
+  Writer<Rep>& reply_writer() { return writer_; }
+  uint64_t served() const { return served_; }
+
+ private:
+  void on_request(const Req& req) {
+    if (req.request().client_id().size() == 0) {
+      spdlog::warn("dds: request on {} without client_id dropped (nobody to reply to)", reader_topic());
+      return;
+    }
+    if (!executor_) {
+      run(req);
+      return;
+    }
+    if (!executor_->try_submit([this, req] { run(req); })) {
+      Rep rep;
+      rep.reply().status(msg::STATUS_BUSY);
+      rep.reply().reason("service is busy with another request; retry when its status is READY");
+      finish(req, rep);
+      if (observer_) observer_->on_request_refused_busy();
+    }
+  }
+
+  void run(const Req& req) {
+    if (observer_) observer_->on_request_started();
+    Rep rep;
+    try {
+      std::optional<Rep> r = handler_(req);
+      if (!r) {
+        if (observer_) observer_->on_request_finished(msg::STATUS_OK, "");
+        return;
+      }
+      rep = std::move(*r);
+    } catch (const std::exception& e) {
+      rep = Rep();
+      rep.reply().status(msg::STATUS_INTERNAL);
+      rep.reply().reason(std::string("internal error: ") + e.what());
+    }
+    finish(req, rep);
+    if (observer_) observer_->on_request_finished(rep.reply().status(), rep.reply().reason().to_string());
+  }
+
+  void finish(const Req& req, Rep& rep) {
+    rep.reply().client_id(req.request().client_id());
+    rep.reply().request_id(req.request().request_id());
+    rep.reply().stamp(now_stamp());
+    if (rep.reply().status() != msg::STATUS_OK)
+      spdlog::warn("request {}#{} on {} refused: {} ({})", req.request().client_id().to_string(),
+                   req.request().request_id(), reader_topic(), to_string(rep.reply().status()),
+                   rep.reply().reason().to_string());
+    writer_.write(rep);
+    ++served_;
+  }
+
+  const std::string& reader_topic() const { return reader_.topic_name(); }
+
+  Handler handler_;
+  SerialExecutor* executor_;
+  ServerObserver* observer_;
+  Writer<Rep> writer_;
+  Reader<Req> reader_;
+  std::atomic<uint64_t> served_{0};
+};
+
+}  // namespace agdds::dds

@@ -1,0 +1,58 @@
+#pragma once
+// The heartbeat of a service: a ServiceStatus sample every period and on every state change, with
+// request counters and the last error. Every service has exactly one (ServiceRuntime owns it).
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "agdds/dds/io.hpp"
+#include "agdds/dds/request_reply.hpp"
+
+namespace agdds::dds {
+
+const char* to_string(msg::ServiceState state);
+
+class StatusPublisher : public ServerObserver {
+ public:
+  StatusPublisher(Node& node, const std::string& service_name, Millis period = Millis(1000));
+  ~StatusPublisher() override;  ///< publishes a final STOPPING status
+
+  void set_state(msg::ServiceState state);
+  msg::ServiceState state() const;
+  /// Records an error reason (shown as last_error) without changing the state.
+  void record_error(const std::string& reason);
+  const std::string& instance_id() const { return instance_id_; }
+  const std::string& service_name() const { return service_name_; }
+  /// The sample that would be published now.
+  msg::ServiceStatus snapshot() const;
+
+  // ServerObserver: BUSY while a request runs, READY after; counts served and rejected.
+  void on_request_started() override;
+  void on_request_finished(msg::ReplyStatus status, const std::string& reason) override;
+  void on_request_refused_busy() override;
+
+ private:
+  void publish_now();
+  void loop();
+
+  Writer<msg::ServiceStatus> writer_;
+  const std::string service_name_;
+  const std::string instance_id_;
+  const Millis period_;
+  const int64_t start_ns_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  msg::ServiceState state_ = msg::SERVICE_STARTING;
+  std::string last_error_;
+  uint64_t heartbeat_seq_ = 0;
+  uint64_t served_ = 0;
+  uint64_t rejected_ = 0;
+  int running_requests_ = 0;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
+}  // namespace agdds::dds
