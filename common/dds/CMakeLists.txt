@@ -1,11 +1,13 @@
 # The DDS layer every binary uses: participants from our XML profiles, typed readers/writers,
 # request/reply, service status and lifecycle.
 
-# The default profile is compiled into every binary (from the one file in deploy/), so a binary
-# copied elsewhere still stays on loopback.
-set(profile_xml ${AGDDS_DEPLOY_DIR}/profiles/loopback.xml)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${profile_xml})
-file(READ ${profile_xml} AGDDS_LOOPBACK_PROFILE_XML)
+# The default participant profile and the QoS classes are compiled into every binary (from the one
+# copy of each in deploy/profiles), so a binary copied elsewhere still stays on loopback.
+set(loopback_xml ${AGDDS_DEPLOY_DIR}/profiles/loopback.xml)
+set(qos_xml ${AGDDS_DEPLOY_DIR}/profiles/qos.xml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${loopback_xml} ${qos_xml})
+file(READ ${loopback_xml} AGDDS_LOOPBACK_PROFILE_XML)
+file(READ ${qos_xml} AGDDS_QOS_PROFILE_XML)
 configure_file(src/embedded_profile.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_profile.cpp @ONLY)
 
 add_library(agdds_dds

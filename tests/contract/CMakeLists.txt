@@ -1,1 +1,39 @@
-# Contract tests: each service as a real process, driven over DDS (see harness/).
+# Contract tests: each service started as a real process (same-process endpoints would bypass the
+# transports) on a domain of its own, driven over DDS by the test.
+add_library(agdds_contract_harness STATIC harness/src/contract_harness.cpp)
+target_include_directories(agdds_contract_harness PUBLIC harness/include)
+target_link_libraries(agdds_contract_harness PUBLIC agdds_dds agdds_process)
+
+# Zombie segments of crashed runs would confuse the shared-memory checks: clean before and after.
+find_program(FASTDDS_CLI fastdds REQUIRED)
+add_test(NAME dds_shm_clean_before COMMAND ${FASTDDS_CLI} shm clean)
+add_test(NAME dds_shm_clean_after COMMAND ${FASTDDS_CLI} shm clean)
+set_tests_properties(dds_shm_clean_before PROPERTIES FIXTURES_SETUP dds_shm LABELS contract)
+set_tests_properties(dds_shm_clean_after PROPERTIES FIXTURES_CLEANUP dds_shm LABELS contract)
+
+# agdds_contract_test(NAME n SOURCES ... LIBS ... [SERVICES target ...] [SERIAL] [TIMEOUT s])
+# SERVICES: binaries the test starts; their paths reach the test as AGDDS_BIN_<TARGET> definitions.
+function(agdds_contract_test)
+  cmake_parse_arguments(T "SERIAL" "NAME;TIMEOUT" "SOURCES;LIBS;SERVICES" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE agdds_contract_harness ${T_LIBS} GTest::gtest GTest::gtest_main)
+  foreach(svc IN LISTS T_SERVICES)
+    string(TOUPPER ${svc} SVC)
+    target_compile_definitions(${T_NAME} PRIVATE AGDDS_BIN_${SVC}="$<TARGET_FILE:${svc}>")
+    add_dependencies(${T_NAME} ${svc})
+  endforeach()
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} --gtest_color=no)
+  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS contract FIXTURES_REQUIRED dds_shm)
+  if(T_SERIAL)
+    set_tests_properties(${T_NAME} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endfunction()
+
+# The service skeleton every service is built on (ServiceRuntime), exercised through the
+# benchmark responder, the smallest real service of the project.
+agdds_contract_test(NAME contract_service_runtime SOURCES test_service_runtime.cpp SERVICES dds_bench SERIAL)
+agdds_contract_test(NAME contract_network_isolation SOURCES test_network_isolation.cpp SERVICES dds_bench SERIAL
+                    TIMEOUT 180)

@@ -12,11 +12,13 @@
 namespace agdds::dds {
 namespace detail {
 extern const char* const kLoopbackProfileXml;
+extern const char* const kQosProfileXml;
 }
 
 namespace fdds = eprosima::fastdds::dds;
 
 const char* builtin_loopback_profile_xml() { return detail::kLoopbackProfileXml; }
+const char* builtin_qos_profile_xml() { return detail::kQosProfileXml; }
 
 int resolve_domain_id(const DdsOptions& options) {
   int id = 0;
@@ -42,6 +44,12 @@ std::string load_profiles(const DdsOptions& options) {
 
   std::lock_guard<std::mutex> lock(mutex);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (!loaded.count("<qos>")) {
+    const char* xml = builtin_qos_profile_xml();
+    if (factory->load_XML_profiles_string(xml, std::strlen(xml)) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot load the built-in QoS profiles (deploy/profiles/qos.xml)");
+    loaded.insert("<qos>");
+  }
   const std::string key = file.empty() ? std::string("<builtin>") : file;
   if (!loaded.count(key)) {
     eprosima::fastrtps::types::ReturnCode_t rc;

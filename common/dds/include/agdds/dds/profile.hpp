@@ -29,12 +29,15 @@ struct DdsOptions {
 /// reason when the value is not an integer in [0, kMaxDomainId].
 int resolve_domain_id(const DdsOptions& options);
 
-/// Loads the profile the options select (once per process and file) and returns a description
-/// of its source for logs ("built-in loopback profile" or the file path). Throws
-/// std::runtime_error when the file cannot be loaded or lacks the participant profile.
+/// Loads the QoS classes (always, compiled in from deploy/profiles/qos.xml) and the participant
+/// profile the options select (once per process and source). Returns a description of the
+/// participant profile's source for logs. Throws std::runtime_error when the file cannot be
+/// loaded or lacks the participant profile.
 std::string load_profiles(const DdsOptions& options);
 
-/// The XML text of the built-in loopback profile.
+/// The XML text of the built-in participant profile (deploy/profiles/loopback.xml).
 const char* builtin_loopback_profile_xml();
+/// The XML text of the QoS classes (deploy/profiles/qos.xml).
+const char* builtin_qos_profile_xml();
 
 }  // namespace agdds::dds

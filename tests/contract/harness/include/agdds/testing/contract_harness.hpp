@@ -1,0 +1,64 @@
+#pragma once
+// Contract-test harness: run a service binary as a child process on a domain of its own, drive it
+// over DDS from the test process, and always reap it and check its shared memory is released.
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "agdds/dds/io.hpp"
+#include "agdds/dds/node.hpp"
+#include "agdds/process/child_process.hpp"
+
+namespace agdds::testing {
+
+/// A DDS domain id no other running test holds (an flock'd file per id in /tmp/agdds-domains),
+/// released when the object dies. Ids are taken from 1..232; 0 is left to interactive use.
+class DomainLease {
+ public:
+  DomainLease();
+  ~DomainLease();
+  DomainLease(const DomainLease&) = delete;
+  DomainLease& operator=(const DomainLease&) = delete;
+  int id() const { return id_; }
+
+ private:
+  int id_ = -1;
+  int fd_ = -1;
+};
+
+/// Names of the entries in /dev/shm (Fast DDS segments, port queues, data-sharing pools).
+std::set<std::string> shm_entries();
+
+/// Entries of `after` that are not in `before`.
+std::vector<std::string> new_entries(const std::set<std::string>& before, const std::set<std::string>& after);
+
+/// A service binary running as its own process on `domain`, with its log in the test's temp dir.
+class ServiceProcess {
+ public:
+  ServiceProcess(const std::string& executable, const std::string& service_name, int domain,
+                 std::vector<std::string> extra_args = {}, std::map<std::string, std::string> env = {});
+  ~ServiceProcess();
+
+  /// Waits until the service publishes READY (from this process's pid) on the status topic.
+  /// Returns the READY status, or nullopt with the log tail in `why`.
+  std::optional<msg::ServiceStatus> wait_ready(dds::Reader<msg::ServiceStatus>& status, dds::Millis timeout,
+                                               std::string* why = nullptr);
+  /// SIGTERM and wait; returns the exit code (128 + signal when it had to be killed).
+  int stop(dds::Millis grace = dds::Millis(10000));
+  process::ChildProcess& child() { return *child_; }
+  const std::string& service_name() const { return service_name_; }
+  std::string log_tail() const { return child_->log_tail(); }
+
+ private:
+  std::string service_name_;
+  std::unique_ptr<process::ChildProcess> child_;
+};
+
+/// A fresh temporary directory for a test's files (kept for inspection under /tmp).
+std::string make_temp_dir(const std::string& prefix);
+
+}  // namespace agdds::testing

@@ -1,0 +1,97 @@
+#include "agdds/testing/contract_harness.hpp"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <stdexcept>
+
+namespace agdds::testing {
+
+DomainLease::DomainLease() {
+  ::mkdir("/tmp/agdds-domains", 0777);
+  const int start = static_cast<int>(getpid() % dds::kMaxDomainId);
+  for (int k = 0; k < dds::kMaxDomainId; ++k) {
+    const int id = 1 + (start + k) % dds::kMaxDomainId;
+    const std::string path = "/tmp/agdds-domains/" + std::to_string(id) + ".lock";
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      id_ = id;
+      fd_ = fd;
+      return;
+    }
+    ::close(fd);
+  }
+  throw std::runtime_error("no free DDS domain id for the test");
+}
+
+DomainLease::~DomainLease() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
+}
+
+std::set<std::string> shm_entries() {
+  std::set<std::string> out;
+  if (DIR* d = opendir("/dev/shm")) {
+    while (dirent* e = readdir(d)) {
+      const std::string n = e->d_name;
+      if (n != "." && n != "..") out.insert(n);
+    }
+    closedir(d);
+  }
+  return out;
+}
+
+std::vector<std::string> new_entries(const std::set<std::string>& before, const std::set<std::string>& after) {
+  std::vector<std::string> out;
+  for (const auto& n : after)
+    if (!before.count(n)) out.push_back(n);
+  return out;
+}
+
+std::string make_temp_dir(const std::string& prefix) {
+  std::string tmpl = "/tmp/agdds-" + prefix + "-XXXXXX";
+  if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed for " + tmpl);
+  return tmpl;
+}
+
+ServiceProcess::ServiceProcess(const std::string& executable, const std::string& service_name, int domain,
+                               std::vector<std::string> extra_args, std::map<std::string, std::string> env)
+    : service_name_(service_name) {
+  process::ChildSpec spec;
+  spec.executable = executable;
+  spec.args = {"--domain", std::to_string(domain)};
+  spec.args.insert(spec.args.end(), extra_args.begin(), extra_args.end());
+  spec.env = std::move(env);
+  spec.log_file = make_temp_dir(service_name) + "/" + service_name + ".log";
+  child_ = std::make_unique<process::ChildProcess>(spec);
+}
+
+ServiceProcess::~ServiceProcess() { child_->stop(dds::Millis(10000)); }
+
+std::optional<msg::ServiceStatus> ServiceProcess::wait_ready(dds::Reader<msg::ServiceStatus>& status,
+                                                             dds::Millis timeout, std::string* why) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const uint32_t pid = static_cast<uint32_t>(child_->pid());
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (!child_->running()) {
+      if (why) *why = "exited with code " + std::to_string(child_->exit_code()) + "; log:\n" + log_tail();
+      return std::nullopt;
+    }
+    auto s = status.wait_for(
+        [&](const msg::ServiceStatus& st) {
+          return st.pid() == pid && st.service_name() == service_name_ && st.state() == msg::SERVICE_READY;
+        },
+        dds::Millis(200));
+    if (s) return s;
+  }
+  if (why) *why = "no READY status within " + std::to_string(timeout.count()) + " ms; log:\n" + log_tail();
+  return std::nullopt;
+}
+
+int ServiceProcess::stop(dds::Millis grace) { return child_->stop(grace); }
+
+}  // namespace agdds::testing
