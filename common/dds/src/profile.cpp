@@ -2,8 +2,9 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <mutex>
-#include <set>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -37,35 +38,48 @@ int resolve_domain_id(const DdsOptions& options) {
 
 std::string load_profiles(const DdsOptions& options) {
   static std::mutex mutex;
-  static std::set<std::string> loaded;  // Fast DDS rejects loading the same profile names twice
+  static bool qos_loaded = false;
+  static std::string active;  // the participant profile source of this process, once chosen
   std::string file = options.profile_file;
   if (file.empty())
     if (const char* env = std::getenv(kProfileEnv); env && *env) file = env;
+  const std::string key = file.empty() ? std::string("<built-in>") : file;
+
+  // A user file must define our participant profile itself: falling back to anything else would
+  // hide a typo behind different network behaviour.
+  std::string file_text;
+  if (!file.empty()) {
+    std::ifstream in(file);
+    if (!in) throw std::runtime_error("cannot read DDS profile file " + file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    file_text = ss.str();
+    if (file_text.find(std::string("profile_name=\"") + kParticipantProfile + "\"") == std::string::npos)
+      throw std::runtime_error("DDS profile file " + file + " defines no participant profile '" +
+                               kParticipantProfile + "'");
+  }
 
   std::lock_guard<std::mutex> lock(mutex);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  if (!loaded.count("<qos>")) {
+  using RC = eprosima::fastrtps::types::ReturnCode_t;
+  if (!qos_loaded) {
     const char* xml = builtin_qos_profile_xml();
-    if (factory->load_XML_profiles_string(xml, std::strlen(xml)) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    if (factory->load_XML_profiles_string(xml, std::strlen(xml)) != RC::RETCODE_OK)
       throw std::runtime_error("cannot load the built-in QoS profiles (deploy/profiles/qos.xml)");
-    loaded.insert("<qos>");
+    qos_loaded = true;
   }
-  const std::string key = file.empty() ? std::string("<builtin>") : file;
-  if (!loaded.count(key)) {
-    eprosima::fastrtps::types::ReturnCode_t rc;
-    if (file.empty()) {
-      const char* xml = builtin_loopback_profile_xml();
-      rc = factory->load_XML_profiles_string(xml, std::strlen(xml));
-    } else {
-      rc = factory->load_XML_profiles_file(file);
-    }
-    if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("cannot load DDS profile " + (file.empty() ? std::string("(built-in)") : file));
-    loaded.insert(key);
+  if (!active.empty() && active != key)
+    throw std::runtime_error("this process already uses DDS participant profile " + active + "; cannot also use " + key);
+  if (active.empty()) {
+    RC rc = file.empty() ? factory->load_XML_profiles_string(builtin_loopback_profile_xml(),
+                                                             std::strlen(builtin_loopback_profile_xml()))
+                         : factory->load_XML_profiles_string(file_text.c_str(), file_text.size());
+    if (rc != RC::RETCODE_OK) throw std::runtime_error("Fast DDS rejected the DDS profile " + key);
+    fdds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) != RC::RETCODE_OK)
+      throw std::runtime_error("DDS profile " + key + " has no participant profile '" + kParticipantProfile + "'");
+    active = key;
   }
-  fdds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error("DDS profile " + key + " has no participant profile '" + kParticipantProfile + "'");
   return file.empty() ? std::string("built-in loopback profile (deploy/profiles/loopback.xml)") : file;
 }
 
