@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lanes.hpp"
+
 namespace agdds::splat::detail {
 
 namespace {
 
 constexpr int kTilePixels = kTileSize * kTileSize;
+constexpr int kPrefetchAhead = 8;
 
 /// The pixel rectangle of a tile, clipped to the image.
 struct TileRect {
@@ -19,20 +22,44 @@ TileRect tile_rect(int tile, const TileBins& bins, int width, int height) {
   return {tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, width), std::min((ty + 1) * kTileSize, height)};
 }
 
-/// Alpha of splat s at offset (dx, dy) from its centre, shared by every kernel so all passes make
-/// the same skip decisions. Returns false where the splat does not contribute (alpha < 1/255).
-/// `gauss` is exp(-sigma); `clamped` is true where alpha was capped at 0.99 (zero derivative).
+/// One group of L::kCount adjacent pixels of a tile row, as seen by one splat: everything the
+/// kernels need about alpha there, computed once by the same code for every pass so forward,
+/// backward and Fisher make identical decisions.
 template <typename Scalar>
-inline bool splat_alpha(const ProjectedSplat<Scalar>& s, Scalar dx, Scalar dy, Scalar& alpha, Scalar& gauss,
-                        bool& clamped) {
-  const Scalar sigma = Scalar(0.5) * (s.conic_a * dx * dx + s.conic_c * dy * dy) + s.conic_b * dx * dy;
-  if (sigma > s.max_sigma) return false;  // cheap reject before the exp
-  gauss = std::exp(-sigma);
-  const Scalar a = s.opacity * gauss;
-  if (a < Scalar(kMinAlpha)) return false;
-  clamped = a > Scalar(kMaxAlpha);
-  alpha = clamped ? Scalar(kMaxAlpha) : a;
-  return true;
+struct SplatLanes {
+  using L = Lanes<Scalar>;
+  typename L::V dx;     ///< pixel centre minus splat centre, x
+  typename L::V alpha;  ///< min(0.99, opacity exp(-sigma))
+  typename L::V gauss;  ///< exp(-sigma)
+  typename L::M live;   ///< inside the row segment [lx0, lx1) and alpha >= 1/255
+  typename L::M free;   ///< alpha not capped at 0.99 (the cap has zero derivative)
+};
+
+/// Evaluates splat s on the pixel group starting at local column g of a row with offset dy.
+template <typename Scalar>
+inline SplatLanes<Scalar> splat_lanes(const ProjectedSplat<Scalar>& s, int tile_x0, int g, int lx0, int lx1,
+                                      Scalar dy) {
+  using L = Lanes<Scalar>;
+  SplatLanes<Scalar> o;
+  const typename L::M lx = L::iota() + g;
+  // Pixel centre at column + 0.5.
+  o.dx = L::to_scalar(lx) + (Scalar(tile_x0) + Scalar(0.5) - s.mean_x);
+  const typename L::V dx = o.dx;
+  const typename L::V sigma =
+      Scalar(0.5) * (s.conic_a * dx * dx + s.conic_c * dy * dy) + s.conic_b * dx * dy;
+  // Lanes far outside the splat would reach denormal alphas (slow on x86); they are dead anyway
+  // (sigma > max_sigma <= ln 255), so cap sigma where exp stays comfortably normal.
+  o.gauss = L::exp_neg(sigma < Scalar(20) ? sigma : L::broadcast(Scalar(20)));
+  const typename L::V a = s.opacity * o.gauss;
+  o.live = (lx >= lx0) & (lx < lx1) & (sigma <= s.max_sigma) & (a >= Scalar(kMinAlpha));
+  o.free = a <= Scalar(kMaxAlpha);
+  o.alpha = o.free ? a : L::broadcast(Scalar(kMaxAlpha));
+  return o;
+}
+
+template <typename Scalar>
+inline Scalar row_offset(int row, Scalar mean) {
+  return Scalar(row) + Scalar(0.5) - mean;
 }
 
 /// Index of tile (tx, ty) within the tile box of a splat: its slot is slot_offset + this.
@@ -50,54 +77,63 @@ inline int slot_of(const ProjectedSplat<Scalar>& s, int tile, const TileBins& bi
 
 template <typename Scalar>
 long long rasterize_tile_forward(int tile, const std::vector<ProjectedSplat<Scalar>>& splats, const TileBins& bins,
-                            RenderImagesT<Scalar>& out, PixelState<Scalar>& state) {
+                                 RenderImagesT<Scalar>& out, PixelState<Scalar>& state) {
+  using L = Lanes<Scalar>;
+  using V = typename L::V;
+  using M = typename L::M;
+  constexpr int kL = L::kCount;
   const int width = out.width;
   const TileRect r = tile_rect(tile, bins, width, out.height);
   const int tw = r.x1 - r.x0, th = r.y1 - r.y0;
 
-  Scalar T[kTilePixels], acc_r[kTilePixels], acc_g[kTilePixels], acc_b[kTilePixels], acc_z[kTilePixels],
-      acc_w[kTilePixels], acc_t[kTilePixels];
-  int last[kTilePixels];
-  bool done[kTilePixels];
+  // A pixel is done once T < 1e-4; done pixels fail the `live` test, so no separate flag.
+  alignas(64) Scalar T[kTilePixels], acc_r[kTilePixels], acc_g[kTilePixels], acc_b[kTilePixels],
+      acc_z[kTilePixels], acc_w[kTilePixels], acc_t[kTilePixels];
+  alignas(64) int last[kTilePixels];
   for (int p = 0; p < kTilePixels; ++p) {
     T[p] = 1;
     acc_r[p] = acc_g[p] = acc_b[p] = acc_z[p] = acc_w[p] = acc_t[p] = 0;
     last[p] = -1;
-    done[p] = false;
   }
+  const V zero = L::broadcast(Scalar(0)), min_t = L::broadcast(Scalar(kMinTransmittance));
+  M blends = L::broadcast_int(0), done = L::broadcast_int(0);  // per-lane counters
   int active = tw * th;
-  long long blends = 0;
 
   const int begin = bins.tile_offsets[tile], end = bins.tile_offsets[tile + 1];
   for (int e = begin; e < end && active > 0; ++e) {
+    // Tile lists index splats in depth order, i.e. randomly in memory: fetch ahead.
+    if (e + kPrefetchAhead < end) __builtin_prefetch(&splats[bins.entries[e + kPrefetchAhead]]);
     const ProjectedSplat<Scalar>& s = splats[bins.entries[e]];
-    const int x0 = std::max(s.x0, r.x0), x1 = std::min(s.x1, r.x1);
+    const int lx0 = std::max(s.x0, r.x0) - r.x0, lx1 = std::min(s.x1, r.x1) - r.x0;
     const int y0 = std::max(s.y0, r.y0), y1 = std::min(s.y1, r.y1);
+    const M entry = L::broadcast_int(e);
     for (int y = y0; y < y1; ++y) {
-      const Scalar dy = Scalar(y) + Scalar(0.5) - s.mean_y;
-      int p = (y - r.y0) * kTileSize + (x0 - r.x0);
-      for (int x = x0; x < x1; ++x, ++p) {
-        if (done[p]) continue;
-        const Scalar dx = Scalar(x) + Scalar(0.5) - s.mean_x;
-        Scalar alpha, gauss;
-        bool clamped;
-        if (!splat_alpha(s, dx, dy, alpha, gauss, clamped)) continue;
-        const Scalar w = alpha * T[p];
-        ++blends;
-        acc_r[p] += w * s.rgb[0];
-        acc_g[p] += w * s.rgb[1];
-        acc_b[p] += w * s.rgb[2];
-        acc_z[p] += w * s.depth_m;
-        acc_w[p] += w;
-        acc_t[p] += w * s.target;
-        T[p] *= Scalar(1) - alpha;
-        last[p] = e;
-        if (T[p] < Scalar(kMinTransmittance)) {
-          done[p] = true;
-          --active;
-        }
+      const int row = (y - r.y0) * kTileSize;
+      const Scalar dy = row_offset(y, s.mean_y);
+      // Deep tiles are mostly done pixels: skip segments with none left before paying the exp.
+      bool open = false;
+      for (int lx = lx0; lx < lx1; ++lx) open |= T[row + lx] >= Scalar(kMinTransmittance);
+      if (!open) continue;
+      for (int g = lx0 & ~(kL - 1); g < lx1; g += kL) {
+        const SplatLanes<Scalar> a = splat_lanes(s, r.x0, g, lx0, lx1, dy);
+        const int p = row + g;
+        const V Tp = L::load(T + p);
+        const M live = a.live & (Tp >= min_t);
+        const V w = live ? a.alpha * Tp : zero;
+        L::store(acc_r + p, L::load(acc_r + p) + w * s.rgb[0]);
+        L::store(acc_g + p, L::load(acc_g + p) + w * s.rgb[1]);
+        L::store(acc_b + p, L::load(acc_b + p) + w * s.rgb[2]);
+        L::store(acc_z + p, L::load(acc_z + p) + w * s.depth_m);
+        L::store(acc_w + p, L::load(acc_w + p) + w);
+        L::store(acc_t + p, L::load(acc_t + p) + w * s.target);
+        const V Tn = live ? Tp * (Scalar(1) - a.alpha) : Tp;
+        L::store(T + p, Tn);
+        L::store(last + p, live ? entry : L::load(last + p));
+        blends += L::ones(live);
+        done += L::ones(live & (Tn < min_t));
       }
     }
+    active = tw * th - L::sum(done);
   }
 
   for (int ly = 0; ly < th; ++ly)
@@ -115,7 +151,7 @@ long long rasterize_tile_forward(int tile, const std::vector<ProjectedSplat<Scal
       state.alpha[q] = out.alpha[q];
       state.depth_m[q] = out.depth_m[q];
     }
-  return blends;
+  return L::sum(blends);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -126,6 +162,10 @@ template <typename Scalar>
 void rasterize_tile_backward(int tile, const std::vector<ProjectedSplat<Scalar>>& splats, const TileBins& bins,
                              const PixelState<Scalar>& state, const RenderImagesT<Scalar>& grad,
                              std::vector<SplatGradient<Scalar>>& slots) {
+  using L = Lanes<Scalar>;
+  using V = typename L::V;
+  using M = typename L::M;
+  constexpr int kL = L::kCount;
   const int width = grad.width;
   const TileRect r = tile_rect(tile, bins, width, grad.height);
   const int tw = r.x1 - r.x0, th = r.y1 - r.y0;
@@ -134,17 +174,19 @@ void rasterize_tile_backward(int tile, const std::vector<ProjectedSplat<Scalar>>
   // w_j * (dL/dpixel . channels_j), and dL/d(channel) for the six composited channels
   // (r, g, b, z, 1, target). Expected depth D = Z / W with Z = sum z w and W = sum w = alpha, so
   // dL/dZ = g_D / W and dL/dW = g_A - g_D D / W.
-  Scalar T[kTilePixels], S[kTilePixels], g_r[kTilePixels], g_g[kTilePixels], g_b[kTilePixels], g_z[kTilePixels],
-      g_one[kTilePixels], g_t[kTilePixels];
-  int last[kTilePixels];
+  alignas(64) Scalar T[kTilePixels], S[kTilePixels], g_r[kTilePixels], g_g[kTilePixels], g_b[kTilePixels],
+      g_z[kTilePixels], g_one[kTilePixels], g_t[kTilePixels];
+  alignas(64) int last[kTilePixels];
   int max_last = -1;
-  for (int p = 0; p < kTilePixels; ++p) last[p] = -1;
+  for (int p = 0; p < kTilePixels; ++p) {
+    last[p] = -1;
+    T[p] = S[p] = g_r[p] = g_g[p] = g_b[p] = g_z[p] = g_one[p] = g_t[p] = 0;
+  }
   for (int ly = 0; ly < th; ++ly)
     for (int lx = 0; lx < tw; ++lx) {
       const int p = ly * kTileSize + lx;
       const int q = (r.y0 + ly) * width + (r.x0 + lx);
       T[p] = state.final_transmittance[q];
-      S[p] = 0;
       last[p] = state.last_entry[q];
       max_last = std::max(max_last, last[p]);
       g_r[p] = grad.rgb.empty() ? Scalar(0) : grad.rgb[3 * q + 0];
@@ -158,64 +200,74 @@ void rasterize_tile_backward(int tile, const std::vector<ProjectedSplat<Scalar>>
         g_z[p] = gD / W;
         g_one[p] = gA - gD * state.depth_m[q] / W;
       } else {
-        g_z[p] = 0;
         g_one[p] = gA;
       }
     }
+  const V zero = L::broadcast(Scalar(0));
 
   const int begin = bins.tile_offsets[tile], end = bins.tile_offsets[tile + 1];
   for (int e = end - 1; e >= begin; --e) {
+    if (e - kPrefetchAhead >= begin) __builtin_prefetch(&splats[bins.entries[e - kPrefetchAhead]]);
     const ProjectedSplat<Scalar>& s = splats[bins.entries[e]];
     SplatGradient<Scalar>& out = slots[slot_of(s, tile, bins)];
     out.set_zero();
     if (e > max_last) continue;
-    const int x0 = std::max(s.x0, r.x0), x1 = std::min(s.x1, r.x1);
+    const int lx0 = std::max(s.x0, r.x0) - r.x0, lx1 = std::min(s.x1, r.x1) - r.x0;
     const int y0 = std::max(s.y0, r.y0), y1 = std::min(s.y1, r.y1);
-    Scalar s_mx = 0, s_my = 0, s_a = 0, s_b = 0, s_c = 0, s_o = 0, s_r = 0, s_g = 0, s_bl = 0, s_z = 0, s_t = 0;
+    const Scalar qa = s.conic_a, qb = s.conic_b, qc = s.conic_c;
+    const M entry = L::broadcast_int(e);
+    // Lane-wise partial sums of d mean_x, mean_y, conic a, b, c, opacity, r, g, b, depth, target.
+    V acc[11];
+    for (V& v : acc) v = zero;
     for (int y = y0; y < y1; ++y) {
-      const Scalar dy = Scalar(y) + Scalar(0.5) - s.mean_y;
-      int p = (y - r.y0) * kTileSize + (x0 - r.x0);
-      for (int x = x0; x < x1; ++x, ++p) {
-        if (e > last[p]) continue;
-        const Scalar dx = Scalar(x) + Scalar(0.5) - s.mean_x;
-        Scalar alpha, gauss;
-        bool clamped;
-        if (!splat_alpha(s, dx, dy, alpha, gauss, clamped)) continue;
-        const Scalar ra = Scalar(1) / (Scalar(1) - alpha);
-        const Scalar Ti = T[p] * ra;
-        const Scalar w = alpha * Ti;
-        s_r += w * g_r[p];
-        s_g += w * g_g[p];
-        s_bl += w * g_b[p];
-        s_z += w * g_z[p];
-        s_t += w * g_t[p];
-        const Scalar cg = s.rgb[0] * g_r[p] + s.rgb[1] * g_g[p] + s.rgb[2] * g_b[p] + s.depth_m * g_z[p] + g_one[p] +
-                          s.target * g_t[p];
-        const Scalar dL_dalpha = Ti * cg - S[p] * ra;
-        S[p] += w * cg;
-        T[p] = Ti;
-        if (clamped) continue;
-        s_o += gauss * dL_dalpha;
-        const Scalar dL_dsigma = -alpha * dL_dalpha;
-        s_a += Scalar(0.5) * dx * dx * dL_dsigma;
-        s_b += dx * dy * dL_dsigma;
-        s_c += Scalar(0.5) * dy * dy * dL_dsigma;
+      const int row = (y - r.y0) * kTileSize;
+      const Scalar dy = row_offset(y, s.mean_y);
+      // Skip segments whose pixels all stopped compositing in front of this splat.
+      int segment_last = -1;
+      for (int lx = lx0; lx < lx1; ++lx) segment_last = std::max(segment_last, last[row + lx]);
+      if (e > segment_last) continue;
+      for (int g = lx0 & ~(kL - 1); g < lx1; g += kL) {
+        const SplatLanes<Scalar> a = splat_lanes(s, r.x0, g, lx0, lx1, dy);
+        const int p = row + g;
+        const M live = a.live & (entry <= L::load(last + p));
+        const V ra = Scalar(1) / (Scalar(1) - a.alpha);
+        const V Ti = L::load(T + p) * ra;
+        const V w = live ? a.alpha * Ti : zero;
+        const V gr = L::load(g_r + p), gg = L::load(g_g + p), gb = L::load(g_b + p), gz = L::load(g_z + p),
+                gt = L::load(g_t + p);
+        acc[6] += w * gr;
+        acc[7] += w * gg;
+        acc[8] += w * gb;
+        acc[9] += w * gz;
+        acc[10] += w * gt;
+        const V cg = s.rgb[0] * gr + s.rgb[1] * gg + s.rgb[2] * gb + s.depth_m * gz + L::load(g_one + p) +
+                     s.target * gt;
+        const V Sp = L::load(S + p);
+        const V dL_dalpha = (live & a.free) ? Ti * cg - Sp * ra : zero;
+        L::store(S + p, Sp + w * cg);
+        L::store(T + p, live ? Ti : L::load(T + p));
+        acc[5] += a.gauss * dL_dalpha;
+        const V dL_dsigma = -(a.alpha * dL_dalpha);
+        const V dx = a.dx;
+        acc[2] += Scalar(0.5) * dx * dx * dL_dsigma;
+        acc[3] += dx * dy * dL_dsigma;
+        acc[4] += Scalar(0.5) * dy * dy * dL_dsigma;
         // sigma depends on the mean through d = pixel - mean.
-        s_mx -= (s.conic_a * dx + s.conic_b * dy) * dL_dsigma;
-        s_my -= (s.conic_b * dx + s.conic_c * dy) * dL_dsigma;
+        acc[0] -= (qa * dx + qb * dy) * dL_dsigma;
+        acc[1] -= (qb * dx + qc * dy) * dL_dsigma;
       }
     }
-    out.mean_x = s_mx;
-    out.mean_y = s_my;
-    out.conic_a = s_a;
-    out.conic_b = s_b;
-    out.conic_c = s_c;
-    out.opacity = s_o;
-    out.rgb[0] = s_r;
-    out.rgb[1] = s_g;
-    out.rgb[2] = s_bl;
-    out.depth_m = s_z;
-    out.target = s_t;
+    out.mean_x = L::sum(acc[0]);
+    out.mean_y = L::sum(acc[1]);
+    out.conic_a = L::sum(acc[2]);
+    out.conic_b = L::sum(acc[3]);
+    out.conic_c = L::sum(acc[4]);
+    out.opacity = L::sum(acc[5]);
+    out.rgb[0] = L::sum(acc[6]);
+    out.rgb[1] = L::sum(acc[7]);
+    out.rgb[2] = L::sum(acc[8]);
+    out.depth_m = L::sum(acc[9]);
+    out.target = L::sum(acc[10]);
   }
 }
 
@@ -228,93 +280,106 @@ void rasterize_tile_fisher(int tile, const std::vector<ProjectedSplat<Scalar>>& 
                            const PixelState<Scalar>& state, int width, int height,
                            const std::vector<Eigen::Matrix<Scalar, 3, 6>>& mean_maps, Scalar color_weight,
                            std::vector<std::array<Scalar, 3>>& slots) {
+  using L = Lanes<Scalar>;
+  using V = typename L::V;
+  using M = typename L::M;
+  constexpr int kL = L::kCount;
   const TileRect r = tile_rect(tile, bins, width, height);
   const int tw = r.x1 - r.x0, th = r.y1 - r.y0;
   const bool with_color = color_weight > Scalar(0);
 
   // The backward above with a one-hot dL/dD at a single pixel, and separately one-hot dL/drgb_c,
   // evaluated for every pixel at once: each pixel keeps its own "sum behind" per output.
-  Scalar T[kTilePixels], S_d[kTilePixels], S_r[kTilePixels], S_g[kTilePixels], S_b[kTilePixels],
+  alignas(64) Scalar T[kTilePixels], S_d[kTilePixels], S_r[kTilePixels], S_g[kTilePixels], S_b[kTilePixels],
       inv_w[kTilePixels], depth[kTilePixels];
-  int last[kTilePixels];
+  alignas(64) int last[kTilePixels];
   int max_last = -1;
-  for (int p = 0; p < kTilePixels; ++p) last[p] = -1;
+  for (int p = 0; p < kTilePixels; ++p) {
+    last[p] = -1;
+    T[p] = S_d[p] = S_r[p] = S_g[p] = S_b[p] = inv_w[p] = depth[p] = 0;
+  }
   for (int ly = 0; ly < th; ++ly)
     for (int lx = 0; lx < tw; ++lx) {
       const int p = ly * kTileSize + lx;
       const int q = (r.y0 + ly) * width + (r.x0 + lx);
       T[p] = state.final_transmittance[q];
-      S_d[p] = S_r[p] = S_g[p] = S_b[p] = 0;
       last[p] = state.last_entry[q];
       max_last = std::max(max_last, last[p]);
       inv_w[p] = state.alpha[q] > Scalar(0) ? Scalar(1) / state.alpha[q] : Scalar(0);
       depth[p] = state.depth_m[q];
     }
+  const V zero = L::broadcast(Scalar(0));
 
   const int begin = bins.tile_offsets[tile], end = bins.tile_offsets[tile + 1];
   for (int e = end - 1; e >= begin; --e) {
+    if (e - kPrefetchAhead >= begin) __builtin_prefetch(&splats[bins.entries[e - kPrefetchAhead]]);
     const int si = bins.entries[e];
     const ProjectedSplat<Scalar>& s = splats[si];
     std::array<Scalar, 3>& out = slots[slot_of(s, tile, bins)];
     out = {0, 0, 0};
     if (e > max_last) continue;
-    const Eigen::Matrix<Scalar, 3, 6>& M = mean_maps[si];
-    const int x0 = std::max(s.x0, r.x0), x1 = std::min(s.x1, r.x1);
+    const Eigen::Matrix<Scalar, 3, 6>& Mg = mean_maps[si];
+    const int lx0 = std::max(s.x0, r.x0) - r.x0, lx1 = std::min(s.x1, r.x1) - r.x0;
     const int y0 = std::max(s.y0, r.y0), y1 = std::min(s.y1, r.y1);
-    Scalar h0 = 0, h1 = 0, h2 = 0;
+    const Scalar qa = s.conic_a, qb = s.conic_b, qc = s.conic_c;
+    const M entry = L::broadcast_int(e);
+    V h0 = zero, h1 = zero, h2 = zero;
     for (int y = y0; y < y1; ++y) {
-      const Scalar dy = Scalar(y) + Scalar(0.5) - s.mean_y;
-      int p = (y - r.y0) * kTileSize + (x0 - r.x0);
-      for (int x = x0; x < x1; ++x, ++p) {
-        if (e > last[p]) continue;
-        const Scalar dx = Scalar(x) + Scalar(0.5) - s.mean_x;
-        Scalar alpha, gauss;
-        bool clamped;
-        if (!splat_alpha(s, dx, dy, alpha, gauss, clamped)) continue;
-        const Scalar ra = Scalar(1) / (Scalar(1) - alpha);
-        const Scalar Ti = T[p] * ra;
-        const Scalar w = alpha * Ti;
-        T[p] = Ti;
+      const int row = (y - r.y0) * kTileSize;
+      const Scalar dy = row_offset(y, s.mean_y);
+      int segment_last = -1;
+      for (int lx = lx0; lx < lx1; ++lx) segment_last = std::max(segment_last, last[row + lx]);
+      if (e > segment_last) continue;
+      for (int g = lx0 & ~(kL - 1); g < lx1; g += kL) {
+        const SplatLanes<Scalar> a = splat_lanes(s, r.x0, g, lx0, lx1, dy);
+        const int p = row + g;
+        const M live = a.live & (entry <= L::load(last + p));
+        const V ra = Scalar(1) / (Scalar(1) - a.alpha);
+        const V Ti = L::load(T + p) * ra;
+        const V w = live ? a.alpha * Ti : zero;
+        L::store(T + p, live ? Ti : L::load(T + p));
         // v = world-mean gradient per unit dL/dalpha: M[:, 0:5] * dalpha/d(mean_x, mean_y, conic).
-        Scalar v0 = 0, v1 = 0, v2 = 0;
-        if (!clamped) {
-          const Scalar da_mx = alpha * (s.conic_a * dx + s.conic_b * dy);
-          const Scalar da_my = alpha * (s.conic_b * dx + s.conic_c * dy);
-          const Scalar da_a = -Scalar(0.5) * alpha * dx * dx;
-          const Scalar da_b = -alpha * dx * dy;
-          const Scalar da_c = -Scalar(0.5) * alpha * dy * dy;
-          v0 = M(0, 0) * da_mx + M(0, 1) * da_my + M(0, 2) * da_a + M(0, 3) * da_b + M(0, 4) * da_c;
-          v1 = M(1, 0) * da_mx + M(1, 1) * da_my + M(1, 2) * da_a + M(1, 3) * da_b + M(1, 4) * da_c;
-          v2 = M(2, 0) * da_mx + M(2, 1) * da_my + M(2, 2) * da_a + M(2, 3) * da_b + M(2, 4) * da_c;
-        }
-        // Depth: dD/dZ = 1/W, dD/dW = -D/W, so the channel value of splat i is (z_i - D) / W.
-        const Scalar cg_d = (s.depth_m - depth[p]) * inv_w[p];
-        const Scalar dD_dalpha = Ti * cg_d - S_d[p] * ra;
-        S_d[p] += w * cg_d;
-        const Scalar dD_dz = w * inv_w[p];
-        const Scalar m0 = dD_dalpha * v0 + dD_dz * M(0, 5);
-        const Scalar m1 = dD_dalpha * v1 + dD_dz * M(1, 5);
-        const Scalar m2 = dD_dalpha * v2 + dD_dz * M(2, 5);
-        h0 += m0 * m0;
-        h1 += m1 * m1;
-        h2 += m2 * m2;
+        const V ga = (live & a.free) ? a.alpha : zero;
+        const V dx = a.dx;
+        const V da_mx = ga * (qa * dx + qb * dy);
+        const V da_my = ga * (qb * dx + qc * dy);
+        const V da_a = Scalar(-0.5) * ga * dx * dx;
+        const V da_b = -(ga * dx * dy);
+        const V da_c = Scalar(-0.5) * dy * dy * ga;
+        const V v0 = Mg(0, 0) * da_mx + Mg(0, 1) * da_my + Mg(0, 2) * da_a + Mg(0, 3) * da_b + Mg(0, 4) * da_c;
+        const V v1 = Mg(1, 0) * da_mx + Mg(1, 1) * da_my + Mg(1, 2) * da_a + Mg(1, 3) * da_b + Mg(1, 4) * da_c;
+        const V v2 = Mg(2, 0) * da_mx + Mg(2, 1) * da_my + Mg(2, 2) * da_a + Mg(2, 3) * da_b + Mg(2, 4) * da_c;
+        // Depth: dD/dZ = 1/W, dD/dW = -D/W, so the channel value of the splat is (z - D) / W.
+        const V iw = L::load(inv_w + p);
+        const V cg_d = (s.depth_m - L::load(depth + p)) * iw;
+        const V Sd = L::load(S_d + p);
+        const V dD_dalpha = Ti * cg_d - Sd * ra;
+        L::store(S_d + p, Sd + w * cg_d);
+        const V dD_dz = w * iw;
+        const V g0 = dD_dalpha * v0 + dD_dz * Mg(0, 5);
+        const V g1 = dD_dalpha * v1 + dD_dz * Mg(1, 5);
+        const V g2 = dD_dalpha * v2 + dD_dz * Mg(2, 5);
+        V sq0 = g0 * g0, sq1 = g1 * g1, sq2 = g2 * g2;
         if (with_color) {
-          Scalar* S_c[3] = {S_r, S_g, S_b};
-          for (int ch = 0; ch < 3; ++ch) {
-            const Scalar dC_dalpha = Ti * s.rgb[ch] - S_c[ch][p] * ra;
-            S_c[ch][p] += w * s.rgb[ch];
-            const Scalar c0 = dC_dalpha * v0, c1 = dC_dalpha * v1, c2 = dC_dalpha * v2;
-            h0 += color_weight * c0 * c0;
-            h1 += color_weight * c1 * c1;
-            h2 += color_weight * c2 * c2;
-          }
+          const V Sr = L::load(S_r + p), Sg = L::load(S_g + p), Sb = L::load(S_b + p);
+          const V dr = Ti * s.rgb[0] - Sr * ra, dg = Ti * s.rgb[1] - Sg * ra, db = Ti * s.rgb[2] - Sb * ra;
+          L::store(S_r + p, Sr + w * s.rgb[0]);
+          L::store(S_g + p, Sg + w * s.rgb[1]);
+          L::store(S_b + p, Sb + w * s.rgb[2]);
+          const V c2 = color_weight * (dr * dr + dg * dg + db * db);
+          sq0 += c2 * v0 * v0;
+          sq1 += c2 * v1 * v1;
+          sq2 += c2 * v2 * v2;
         }
+        // v vanishes off `live`, but dD_dz and the recovered T do not: mask the whole pixel.
+        h0 += live ? sq0 : zero;
+        h1 += live ? sq1 : zero;
+        h2 += live ? sq2 : zero;
       }
     }
-    out = {h0, h1, h2};
+    out = {L::sum(h0), L::sum(h1), L::sum(h2)};
   }
 }
-
 
 template long long rasterize_tile_forward<float>(int, const std::vector<ProjectedSplat<float>>&, const TileBins&,
                                             RenderImagesT<float>&, PixelState<float>&);

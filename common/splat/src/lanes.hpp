@@ -1,0 +1,98 @@
+#pragma once
+// Fixed-width lane packs for the compositing loops: float runs on GCC/Clang vector extensions
+// (4 lanes with SSE2, 8 with AVX2), double runs one lane (the reference used by the tests). The
+// kernels are written once against this interface, so both scalar types share the same maths.
+// Internal to agdds_splat.
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace agdds::splat::detail {
+
+template <typename Scalar>
+struct Lanes;
+
+template <>
+struct Lanes<float> {
+#ifdef __AVX2__
+  static constexpr int kCount = 8;
+#else
+  static constexpr int kCount = 4;
+#endif
+  typedef float V __attribute__((vector_size(kCount * sizeof(float))));
+  typedef int32_t M __attribute__((vector_size(kCount * sizeof(int32_t))));  ///< masks are -1 / 0; also counters
+
+  static V broadcast(float x) { return V{} + x; }
+  static M broadcast_int(int x) { return M{} + x; }
+  static V load(const float* p) {
+    V v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  static M load(const int* p) {
+    M v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  static void store(float* p, V v) { std::memcpy(p, &v, sizeof v); }
+  static void store(int* p, M v) { std::memcpy(p, &v, sizeof v); }
+  static M iota() {
+    M m;
+    for (int k = 0; k < kCount; ++k) m[k] = k;
+    return m;
+  }
+  static V to_scalar(M m) { return __builtin_convertvector(m, V); }
+  /// 1 where the mask is set, 0 elsewhere (to count lanes).
+  static M ones(M m) { return m & 1; }
+  static float sum(V v) {
+    float s = 0;
+    for (int k = 0; k < kCount; ++k) s += v[k];
+    return s;
+  }
+  static int sum(M v) {
+    int s = 0;
+    for (int k = 0; k < kCount; ++k) s += v[k];
+    return s;
+  }
+  /// exp(-s) for 0 <= s <= 80: a Cephes-style polynomial (about 1 ulp), branch-free.
+  static V exp_neg(V s) {
+    const V x = -s;
+    // Round x / ln 2 to the nearest integer with the 1.5 * 2^23 trick.
+    const V n = (x * 1.44269504088896341f + 12582912.f) - 12582912.f;
+    const V r = x - n * 0.693359375f + n * 2.12194440e-4f;  // x - n ln 2 in two parts
+    V p = broadcast(1.9875691500e-4f);
+    p = p * r + 1.3981999507e-3f;
+    p = p * r + 8.3334519073e-3f;
+    p = p * r + 4.1665795894e-2f;
+    p = p * r + 1.6666665459e-1f;
+    p = p * r + 5.0000001201e-1f;
+    p = p * r * r + r + 1.f;
+    const M bits = (__builtin_convertvector(n, M) + 127) << 23;
+    V scale;
+    std::memcpy(&scale, &bits, sizeof scale);
+    return p * scale;
+  }
+};
+
+template <>
+struct Lanes<double> {
+  static constexpr int kCount = 1;
+  using V = double;
+  using M = int;  ///< 1 / 0
+
+  static V broadcast(double x) { return x; }
+  static M broadcast_int(int x) { return x; }
+  static V load(const double* p) { return *p; }
+  static M load(const int* p) { return *p; }
+  static void store(double* p, V v) { *p = v; }
+  static void store(int* p, M v) { *p = v; }
+  static M iota() { return 0; }
+  static V to_scalar(M m) { return static_cast<double>(m); }
+  static M ones(M m) { return m != 0; }
+  static double sum(V v) { return v; }
+  static int sum(M v) { return v; }
+  static V exp_neg(V s) { return std::exp(-s); }
+};
+
+}  // namespace agdds::splat::detail

@@ -1,0 +1,185 @@
+// splat_bench: steps/s and pixel-Gaussian blends/s of one training step (forward + backward) of
+// the CPU splatting renderer on a synthetic table-top scene, and the time of one candidate-view
+// Fisher diagonal. Configurations run interleaved (round-robin) and the table reports medians,
+// because the benchmark machines throttle by ~1.4x at times.
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "agdds/splat/splat_renderer.hpp"
+
+namespace {
+
+using agdds::splat::FisherDiagonal;
+using agdds::splat::FisherSettings;
+using agdds::splat::GaussianGradient;
+using agdds::splat::GaussianMap;
+using agdds::splat::RenderImages;
+using agdds::splat::RenderSettings;
+using agdds::splat::SplatRenderer;
+using Clock = std::chrono::steady_clock;
+
+/// A table top (0.5 m x 0.5 m plane at z = 0) with eight ball-shaped objects on it, covered by
+/// n Gaussians whose size follows the surface area per Gaussian, as after mapping.
+GaussianMap table_top_scene(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  struct Ball {
+    Eigen::Vector3d centre;
+    double radius_m;
+  };
+  std::vector<Ball> balls;
+  double area_m2 = 0.25;
+  for (int b = 0; b < 8; ++b) {
+    const double r = 0.03 + 0.03 * u(rng);
+    balls.push_back({{-0.15 + 0.3 * u(rng), -0.15 + 0.3 * u(rng), r}, r});
+    area_m2 += 4 * M_PI * r * r;
+  }
+  const double spacing_m = std::sqrt(area_m2 / n);
+  GaussianMap m;
+  m.resize(n);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d p;
+    if (u(rng) < 0.25 / area_m2) {
+      p = {-0.25 + 0.5 * u(rng), -0.25 + 0.5 * u(rng), 0.002 * normal(rng)};
+    } else {
+      const Ball& b = balls[static_cast<size_t>(u(rng) * balls.size()) % balls.size()];
+      p = b.centre + b.radius_m * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    }
+    m.means.row(i) = p.cast<float>().transpose();
+    m.log_scales[i] = static_cast<float>(std::log(0.6 * spacing_m) + 0.3 * normal(rng));
+    m.opacity_logits[i] = static_cast<float>(1.0 + 1.5 * normal(rng));
+    for (int c = 0; c < 3; ++c) m.colors(i, c) = static_cast<float>(normal(rng));
+    m.target_logits[i] = static_cast<float>(normal(rng));
+  }
+  return m;
+}
+
+RenderImages random_image_gradient(int w, int h, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  RenderImages g;
+  g.resize_zero(w, h);
+  for (auto* ch : {&g.rgb, &g.depth_m, &g.alpha, &g.target})
+    for (float& x : *ch) x = u(rng) / static_cast<float>(w * h);
+  return g;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+struct Config {
+  int width, height, gaussians, threads;
+};
+
+struct Samples {
+  std::vector<double> forward_ms, step_ms;
+  long long blends = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"CPU Gaussian splatting speed benchmark (prints a markdown table)"};
+  int rounds = 5;
+  int steps = 10;
+  int fisher_calls = 5;
+  unsigned seed = 1;
+  bool quick = false;
+  app.add_option("--rounds", rounds, "interleaved rounds over all configurations (medians over rounds)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--steps", steps, "forward+backward steps per configuration per round")->check(CLI::PositiveNumber);
+  app.add_option("--fisher-calls", fisher_calls, "Fisher calls per round")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "scene seed");
+  app.add_flag("--quick", quick, "only 160x160 with 20000 Gaussians (the mapping goal)");
+  CLI11_PARSE(app, argc, argv);
+
+  const std::vector<std::pair<int, int>> sizes =
+      quick ? std::vector<std::pair<int, int>>{{160, 160}} : std::vector<std::pair<int, int>>{{160, 160}, {320, 240}};
+  const std::vector<int> counts = quick ? std::vector<int>{20000} : std::vector<int>{5000, 20000, 50000};
+  const std::vector<int> thread_counts = {1, 2};
+  std::vector<Config> configs;
+  for (auto [w, h] : sizes)
+    for (int n : counts)
+      for (int t : thread_counts) configs.push_back({w, h, n, t});
+
+  std::map<int, GaussianMap> scenes;
+  for (int n : counts) scenes[n] = table_top_scene(n, seed);
+  std::map<int, std::unique_ptr<SplatRenderer>> renderers;
+  for (int t : thread_counts) renderers[t] = std::make_unique<SplatRenderer>(RenderSettings{t});
+  // 45 degrees down onto the table from 0.6 m, 60 degree horizontal field of view.
+  const agdds::geometry::Pose world_T_camera =
+      agdds::geometry::look_at({0.42, 0.0, 0.45}, {0.0, 0.0, 0.03}, Eigen::Vector3d::UnitZ());
+  auto camera_for = [](int w, int h) {
+    return agdds::camera::PinholeCamera::from_horizontal_fov(w, h, 60.0 * M_PI / 180.0);
+  };
+
+  std::vector<Samples> samples(configs.size());
+  std::map<int, std::vector<double>> fisher_ms;
+  RenderImages img;
+  GaussianGradient grad;
+  FisherDiagonal fisher;
+  for (int r = 0; r < rounds; ++r) {
+    for (size_t c = 0; c < configs.size(); ++c) {
+      const Config& cfg = configs[c];
+      const auto cam = camera_for(cfg.width, cfg.height);
+      const GaussianMap& map = scenes[cfg.gaussians];
+      SplatRenderer& renderer = *renderers[cfg.threads];
+      const RenderImages dL = random_image_gradient(cfg.width, cfg.height, 7);
+      renderer.render(map, cam, world_T_camera, img);  // warm-up: sizes the workspace
+      renderer.backward(map, dL, grad);
+      double forward_ms = 0, step_ms = 0;
+      for (int s = 0; s < steps; ++s) {
+        const auto t0 = Clock::now();
+        renderer.render(map, cam, world_T_camera, img);
+        forward_ms += ms_since(t0);
+        renderer.backward(map, dL, grad);
+        step_ms += ms_since(t0);
+      }
+      samples[c].forward_ms.push_back(forward_ms / steps);
+      samples[c].step_ms.push_back(step_ms / steps);
+      samples[c].blends = renderer.last_blend_count();
+    }
+    for (int t : thread_counts) {
+      const auto cam = camera_for(160, 160);
+      SplatRenderer& renderer = *renderers[t];
+      renderer.fisher_means(scenes[20000], cam, world_T_camera, FisherSettings{}, fisher);
+      const auto t0 = Clock::now();
+      for (int k = 0; k < fisher_calls; ++k)
+        renderer.fisher_means(scenes[20000], cam, world_T_camera, FisherSettings{}, fisher);
+      fisher_ms[t].push_back(ms_since(t0) / fisher_calls);
+    }
+  }
+
+  std::printf("Forward + backward per training step (median of %d interleaved rounds of %d steps)\n\n", rounds,
+              steps);
+  std::printf("| image | Gaussians | threads | forward ms | fwd+bwd ms | steps/s | blends/step | Mblends/s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (size_t c = 0; c < configs.size(); ++c) {
+    const Config& cfg = configs[c];
+    const double f = median(samples[c].forward_ms), s = median(samples[c].step_ms);
+    std::printf("| %dx%d | %d | %d | %.2f | %.2f | %.0f | %lld | %.1f |\n", cfg.width, cfg.height, cfg.gaussians,
+                cfg.threads, f, s, 1000.0 / s, samples[c].blends, samples[c].blends / (s * 1e3));
+  }
+  std::printf("\nFisher diagonal over means, one candidate view, 160x160, 20000 Gaussians, depth term\n\n");
+  std::printf("| threads | ms per view |\n|---|---|\n");
+  for (int t : thread_counts) std::printf("| %d | %.2f |\n", t, median(fisher_ms[t]));
+  return 0;
+}
