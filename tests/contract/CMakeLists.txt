@@ -37,3 +37,5 @@ endfunction()
 agdds_contract_test(NAME contract_service_runtime SOURCES test_service_runtime.cpp SERVICES dds_bench SERIAL)
 agdds_contract_test(NAME contract_network_isolation SOURCES test_network_isolation.cpp SERVICES dds_bench SERIAL
                     TIMEOUT 180)
+agdds_contract_test(NAME contract_arm_sim SOURCES test_arm_sim.cpp LIBS agdds_msg_convert SERVICES arm_sim_service
+                    TIMEOUT 300)

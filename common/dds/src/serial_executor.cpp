@@ -19,13 +19,13 @@ void SerialExecutor::stop() {
   if (worker_.joinable() && worker_.get_id() != std::this_thread::get_id()) worker_.join();
 }
 
-bool SerialExecutor::try_submit(std::function<void()> job) {
+bool SerialExecutor::try_submit(std::function<void()> job, std::function<void()> then) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stopping_) return false;
     const size_t occupied = jobs_.size() + (running_job_ ? 1 : 0);
     if (occupied > max_pending_) return false;
-    jobs_.push_back(std::move(job));
+    jobs_.push_back({std::move(job), std::move(then)});
   }
   cv_.notify_all();
   return true;
@@ -50,15 +50,22 @@ void SerialExecutor::loop() {
     jobs_.pop_front();
     running_job_ = true;
     lock.unlock();
-    try {
-      job();
-    } catch (const std::exception& e) {
-      spdlog::error("executor: job threw: {}", e.what());
-    } catch (...) {
-      spdlog::error("executor: job threw a non-standard exception");
-    }
+    auto guarded = [](const std::function<void()>& f) {
+      if (!f) return;
+      try {
+        f();
+      } catch (const std::exception& e) {
+        spdlog::error("executor: job threw: {}", e.what());
+      } catch (...) {
+        spdlog::error("executor: job threw a non-standard exception");
+      }
+    };
+    guarded(job.work);
     lock.lock();
     running_job_ = false;
+    lock.unlock();
+    guarded(job.then);
+    lock.lock();
     cv_.notify_all();
   }
   running_job_ = false;

@@ -137,38 +137,41 @@ class Server {
       return;
     }
     if (!executor_) {
-      run(req);
+      if (auto rep = handle(req)) send(req, *rep);
       return;
     }
-    if (!executor_->try_submit([this, req] { run(req); })) {
+    // The reply goes out after the executor counts as idle again (see SerialExecutor::try_submit).
+    auto reply = std::make_shared<std::optional<Rep>>();
+    if (!executor_->try_submit([this, req, reply] { *reply = handle(req); },
+                               [this, req, reply] {
+                                 if (*reply) send(req, **reply);
+                               })) {
       Rep rep;
       rep.reply().status(msg::STATUS_BUSY);
       rep.reply().reason("service is busy with another request; retry when its status is READY");
-      finish(req, rep);
+      send(req, rep);
       if (observer_) observer_->on_request_refused_busy();
     }
   }
 
-  void run(const Req& req) {
+  // Runs the handler; nullopt when the request is not addressed to this server.
+  std::optional<Rep> handle(const Req& req) {
     if (observer_) observer_->on_request_started();
-    Rep rep;
+    std::optional<Rep> rep;
     try {
-      std::optional<Rep> r = handler_(req);
-      if (!r) {
-        if (observer_) observer_->on_request_finished(msg::STATUS_OK, "");
-        return;
-      }
-      rep = std::move(*r);
+      rep = handler_(req);
     } catch (const std::exception& e) {
       rep = Rep();
-      rep.reply().status(msg::STATUS_INTERNAL);
-      rep.reply().reason(std::string("internal error: ") + e.what());
+      rep->reply().status(msg::STATUS_INTERNAL);
+      rep->reply().reason((std::string("internal error: ") + e.what()).substr(0, 255));
     }
-    finish(req, rep);
-    if (observer_) observer_->on_request_finished(rep.reply().status(), rep.reply().reason().to_string());
+    if (observer_)
+      observer_->on_request_finished(rep ? rep->reply().status() : msg::STATUS_OK,
+                                     rep ? rep->reply().reason().to_string() : std::string());
+    return rep;
   }
 
-  void finish(const Req& req, Rep& rep) {
+  void send(const Req& req, Rep& rep) {
     rep.reply().client_id(req.request().client_id());
     rep.reply().request_id(req.request().request_id());
     rep.reply().stamp(now_stamp());

@@ -20,8 +20,10 @@ class SerialExecutor {
   SerialExecutor(const SerialExecutor&) = delete;
   SerialExecutor& operator=(const SerialExecutor&) = delete;
 
-  /// Queues `job` unless the executor is full or stopping. Never blocks.
-  bool try_submit(std::function<void()> job);
+  /// Queues `job` unless the executor is full or stopping. Never blocks. `then` runs on the
+  /// worker right after `job`, once the executor already counts as idle again: a server sends its
+  /// reply there, so a client that sends its next request on receipt is never refused as busy.
+  bool try_submit(std::function<void()> job, std::function<void()> then = nullptr);
   /// True while a job runs.
   bool busy() const;
   /// Blocks until no job runs or waits (for tests and orderly shutdown).
@@ -33,7 +35,10 @@ class SerialExecutor {
   const size_t max_pending_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<std::function<void()>> jobs_;
+  struct Job {
+    std::function<void()> work, then;
+  };
+  std::deque<Job> jobs_;
   bool running_job_ = false;
   bool stopping_ = false;
   std::thread worker_;

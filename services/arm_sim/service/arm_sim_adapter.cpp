@@ -1,0 +1,161 @@
+#include "arm_sim_adapter.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "agdds/dds/time.hpp"
+#include "agdds/msg_convert/convert.hpp"
+#include "agdds/msg_convert/validate.hpp"
+
+namespace agdds::arm_sim {
+namespace {
+
+msg::ReplyStatus to_status(WorldError::Kind k) {
+  switch (k) {
+    case WorldError::Kind::kInvalidArgument: return msg::STATUS_INVALID_ARGUMENT;
+    case WorldError::Kind::kNotFound: return msg::STATUS_NOT_FOUND;
+    case WorldError::Kind::kFailedPrecondition: return msg::STATUS_FAILED_PRECONDITION;
+    case WorldError::Kind::kUnreachable: return msg::STATUS_UNREACHABLE;
+  }
+  return msg::STATUS_INTERNAL;
+}
+
+template <class Rep>
+Rep refuse(msg::ReplyStatus status, const std::string& reason) {
+  Rep rep;
+  rep.reply().status(status);
+  rep.reply().reason(reason.substr(0, 255));
+  return rep;
+}
+
+}  // namespace
+
+msg::RgbdFrame to_frame_msg(const RgbdFrame& frame, const camera::PinholeCamera& camera, const Pose& world_T_camera) {
+  msg::RgbdFrame m;
+  m.header().stamp(dds::now_stamp());
+  m.header().frame_id("world");
+  m.intrinsics(msg_convert::to_msg(camera));
+  m.camera_pose(msg_convert::to_msg(world_T_camera));
+  m.rgb(frame.rgb);
+  m.depth_m(frame.depth_m);
+  m.target_mask().resize(frame.target_mask.size());
+  for (size_t i = 0; i < frame.target_mask.size(); ++i) m.target_mask()[i] = frame.target_mask[i] ? 1 : 0;
+  m.instance_ids(frame.instance);
+  return m;
+}
+
+ArmSimAdapter::ArmSimAdapter(dds::ServiceRuntime& runtime, WorldConfig config)
+    : runtime_(runtime), world_(std::move(config)), frames_(runtime.node(), dds::topics::rgbd_frames()) {
+  auto& node = runtime.node();
+  scene_server_ = std::make_unique<dds::Server<msg::SceneResetRequest, msg::SceneDescription>>(
+      node, dds::topics::scene_reset_request(), dds::topics::scene_reset_reply(),
+      [this](const msg::SceneResetRequest& r) { return on_scene_reset(r); }, &runtime.executor(), &runtime.status());
+  camera_server_ = std::make_unique<dds::Server<msg::CameraMoveRequest, msg::CameraMoveReply>>(
+      node, dds::topics::camera_move_request(), dds::topics::camera_move_reply(),
+      [this](const msg::CameraMoveRequest& r) { return on_camera_move(r); }, &runtime.executor(), &runtime.status());
+  runtime.set_describe([this] {
+    const auto& c = world_.camera();
+    nlohmann::json j{{"service", "arm_sim"},
+                     {"camera", {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}}},
+                     {"robot", world_.robot().description().name},
+                     {"dof", world_.robot().dof()},
+                     {"episode_id", episode_id_}};
+    return j.dump();
+  });
+}
+
+ArmSimAdapter::~ArmSimAdapter() {
+  // No request may run while the servers and the world go away.
+  runtime_.executor().stop();
+}
+
+std::optional<msg::SceneDescription> ArmSimAdapter::on_scene_reset(const msg::SceneResetRequest& req) {
+  using Rep = msg::SceneDescription;
+  if (req.episode_id().size() == 0) return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "episode_id is empty");
+  SceneKind kind;
+  switch (req.kind()) {
+    case msg::SCENE_PILE: kind = SceneKind::kPile; break;
+    case msg::SCENE_PACKED: kind = SceneKind::kPacked; break;
+    case msg::SCENE_SINGLE: kind = SceneKind::kSingle; break;
+    default: return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "unknown scene kind " + std::to_string(static_cast<int>(req.kind())));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene* scene = nullptr;
+  try {
+    scene = &world_.reset(kind, req.seed(), static_cast<int>(req.num_objects()), req.target_object_id());
+  } catch (const WorldError& e) {
+    return refuse<Rep>(to_status(e.kind()), e.what());
+  }
+  episode_id_ = req.episode_id().to_string();
+  Rep rep;
+  rep.episode_id(req.episode_id());
+  rep.kind(req.kind());
+  rep.seed(req.seed());
+  rep.scene_hash(scene->pose_hash());
+  rep.target_object_id(static_cast<uint32_t>(scene->target_id));
+  rep.table_pose(msg_convert::to_msg(Pose(Eigen::Translation3d(0, 0, scene->table.top_z_m))));
+  rep.workspace_min_m(msg_convert::to_msg(Eigen::Vector3d(scene->table.min_xy_m.x(), scene->table.min_xy_m.y(), scene->table.top_z_m)));
+  rep.workspace_max_m(msg_convert::to_msg(Eigen::Vector3d(scene->table.max_xy_m.x(), scene->table.max_xy_m.y(), scene->table.top_z_m + 0.5)));
+  for (const auto& o : scene->objects) {
+    msg::SceneObject so;
+    so.object_id(static_cast<uint32_t>(o.id));
+    so.shape_family(family_name(o.model.family));
+    so.pose(msg_convert::to_msg(o.world_T_object));
+    so.mass_kg(o.model.mass_kg);
+    so.friction(o.model.friction);
+    // Extent: twice the bounding radius is an upper bound; use the mesh's axis-aligned box.
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
+    for (const auto& v : o.model.render_mesh.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    so.extent_m(msg_convert::to_msg(Eigen::Vector3d(hi - lo)));
+    rep.objects().push_back(so);
+  }
+  spdlog::info("scene {} ({}, seed {}): {} objects, target {}, hash {:016x}, {:.2f} s", episode_id_, scene->kind,
+               req.seed(), scene->objects.size(), scene->target_id, scene->pose_hash(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return rep;
+}
+
+std::optional<msg::CameraMoveReply> ArmSimAdapter::on_camera_move(const msg::CameraMoveRequest& req) {
+  using Rep = msg::CameraMoveReply;
+  if (!world_.scene()) return refuse<Rep>(msg::STATUS_FAILED_PRECONDITION, "no scene yet: send a scene reset first");
+  if (req.episode_id().to_string() != episode_id_)
+    return refuse<Rep>(msg::STATUS_NOT_FOUND, "unknown episode '" + req.episode_id().to_string() +
+                                                  "' (current: '" + episode_id_ + "')");
+  if (const std::string why = msg_convert::validate_pose(req.target_camera_pose()); !why.empty())
+    return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "target_camera_" + why);
+  CameraMoveResult r;
+  try {
+    r = world_.move_camera(msg_convert::to_pose(req.target_camera_pose()), req.capture());
+  } catch (const WorldError& e) {
+    return refuse<Rep>(to_status(e.kind()), e.what());
+  }
+  Rep rep;
+  rep.episode_id(req.episode_id());
+  rep.view_id(req.view_id());
+  rep.reached(r.reached);
+  rep.achieved_camera_pose(msg_convert::to_msg(r.achieved_world_T_camera));
+  rep.position_error_m(r.position_error_m);
+  rep.orientation_error_rad(r.rotation_error_rad);
+  for (int i = 0; i < 7 && i < r.q.size(); ++i) rep.joint_positions_rad()[i] = r.q(i);
+  if (!r.reached) {
+    rep.reply().status(msg::STATUS_UNREACHABLE);
+    rep.reply().reason(("camera pose unreachable: " + r.reason).substr(0, 255));
+    return rep;
+  }
+  if (r.frame) {
+    msg::RgbdFrame f = to_frame_msg(*r.frame, world_.camera(), r.achieved_world_T_camera);
+    f.header().seq(++frame_seq_);
+    f.episode_id(req.episode_id());
+    f.view_id(req.view_id());
+    f.source_request_id(req.request().request_id());
+    rep.frame_published(frames_.write(f));
+  }
+  return rep;
+}
+
+}  // namespace agdds::arm_sim

@@ -1,0 +1,169 @@
+// Contract of arm_sim_service as a real process: seeded scenes, camera moves with RGB-D frames,
+// and clear refusals of bad requests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <future>
+
+#include "agdds/dds/request_reply.hpp"
+#include "agdds/geometry/se3.hpp"
+#include "agdds/msg_convert/convert.hpp"
+#include "agdds/testing/contract_harness.hpp"
+
+namespace agdds {
+namespace {
+
+using dds::Millis;
+using SceneClient = dds::Client<msg::SceneResetRequest, msg::SceneDescription>;
+using CameraClient = dds::Client<msg::CameraMoveRequest, msg::CameraMoveReply>;
+
+class ArmSimContract : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dds::DdsOptions o;
+    o.domain_id = domain_.id();
+    node_ = std::make_unique<dds::Node>("arm_sim_contract", o);
+    status_ = std::make_unique<dds::Reader<msg::ServiceStatus>>(*node_, dds::topics::service_status());
+    frames_ = std::make_unique<dds::Reader<msg::RgbdFrame>>(*node_, dds::topics::rgbd_frames(), nullptr, 8);
+    scene_ = std::make_unique<SceneClient>(*node_, dds::topics::scene_reset_request(), dds::topics::scene_reset_reply());
+    camera_ = std::make_unique<CameraClient>(*node_, dds::topics::camera_move_request(), dds::topics::camera_move_reply());
+    service_ = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_ARM_SIM_SERVICE, "arm_sim", domain_.id());
+    std::string why;
+    ASSERT_TRUE(service_->wait_ready(*status_, Millis(30000), &why)) << why;
+    ASSERT_TRUE(scene_->wait_for_server(Millis(10000)));
+    ASSERT_TRUE(camera_->wait_for_server(Millis(10000)));
+    ASSERT_TRUE(frames_->wait_for_writers(1, Millis(10000)));
+  }
+
+  // Piles of 6 keep the suite quick on 2 cores; 10-object piles are measured by the benchmark.
+  dds::CallResult<msg::SceneDescription> reset(uint32_t seed, uint32_t n = 6, int32_t target = -1,
+                                               msg::SceneKind kind = msg::SCENE_PILE) {
+    msg::SceneResetRequest r;
+    r.episode_id("ep1");
+    r.kind(kind);
+    r.seed(seed);
+    r.num_objects(n);
+    r.target_object_id(target);
+    return scene_->call(r, Millis(120000));
+  }
+
+  dds::CallResult<msg::CameraMoveReply> move(const geometry::Pose& pose, uint32_t view_id, const std::string& ep = "ep1") {
+    msg::CameraMoveRequest r;
+    r.episode_id(ep);
+    r.view_id(view_id);
+    r.target_camera_pose(msg_convert::to_msg(pose));
+    r.capture(true);
+    return camera_->call(r, Millis(30000));
+  }
+
+  static Eigen::Vector3d target_position(const msg::SceneDescription& d) {
+    for (const auto& o : d.objects())
+      if (o.object_id() == d.target_object_id()) return msg_convert::to_eigen(o.pose().position());
+    return Eigen::Vector3d::Zero();
+  }
+
+  testing::DomainLease domain_;
+  std::unique_ptr<dds::Node> node_;
+  std::unique_ptr<dds::Reader<msg::ServiceStatus>> status_;
+  std::unique_ptr<dds::Reader<msg::RgbdFrame>> frames_;
+  std::unique_ptr<SceneClient> scene_;
+  std::unique_ptr<CameraClient> camera_;
+  std::unique_ptr<testing::ServiceProcess> service_;
+};
+
+TEST_F(ArmSimContract, SeededPileSceneIsDeterministicAndViewsSeeTheTarget) {
+  auto a = reset(5);
+  ASSERT_TRUE(a.ok()) << a.error << (a.reply ? a.reply->reply().reason().to_string() : "");
+  EXPECT_GE(a.reply->objects().size(), 5u);
+  auto b = reset(5);
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(a.reply->scene_hash(), b.reply->scene_hash()) << "same seed must give identical poses";
+  auto c = reset(6);
+  ASSERT_TRUE(c.ok());
+  EXPECT_NE(a.reply->scene_hash(), c.reply->scene_hash());
+
+  // Look at the target from 40 cm, 30 degrees off vertical.
+  ASSERT_TRUE(reset(5).ok());
+  const Eigen::Vector3d t = target_position(*a.reply);
+  const Eigen::Vector3d eye = t + 0.4 * Eigen::Vector3d(-std::sin(0.5), 0.0, std::cos(0.5));
+  const geometry::Pose view = geometry::look_at(eye, t, Eigen::Vector3d::UnitX());
+  auto m = move(view, 3);
+  ASSERT_TRUE(m) << m.error;
+  ASSERT_TRUE(m.ok()) << m.reply->reply().reason();
+  EXPECT_TRUE(m.reply->reached());
+  EXPECT_TRUE(m.reply->frame_published());
+  EXPECT_LT(m.reply->position_error_m(), 1e-3);
+  EXPECT_LT((msg_convert::to_eigen(m.reply->achieved_camera_pose().position()) - eye).norm(), 1e-3);
+
+  auto f = frames_->wait_for([](const msg::RgbdFrame& fr) { return fr.view_id() == 3; }, Millis(10000));
+  ASSERT_TRUE(f) << "no frame with view_id 3";
+  EXPECT_EQ(f->source_request_id(), m.reply->reply().request_id());
+  EXPECT_EQ(f->episode_id(), "ep1");
+  EXPECT_EQ(f->intrinsics().width(), 320u);
+  EXPECT_EQ(f->intrinsics().height(), 240u);
+  ASSERT_EQ(f->rgb().size(), 320u * 240 * 3);
+  ASSERT_EQ(f->depth_m().size(), 320u * 240);
+  size_t valid = 0, target = 0;
+  for (size_t i = 0; i < f->depth_m().size(); ++i) {
+    valid += f->depth_m()[i] > 0;
+    target += f->target_mask()[i];
+  }
+  EXPECT_GT(valid, 0.9 * 320 * 240) << "looking down at a table, nearly every pixel has depth";
+  EXPECT_GT(target, 50u) << "the target must be visible when the camera looks at it";
+}
+
+TEST_F(ArmSimContract, RefusesBadRequestsWithReasons) {
+  // Before any scene.
+  auto early = move(geometry::look_at({0.4, 0, 0.4}, {0.5, 0, 0}), 1);
+  ASSERT_TRUE(early) << early.error;
+  EXPECT_EQ(early.reply->reply().status(), msg::STATUS_FAILED_PRECONDITION);
+
+  auto none = reset(1, 0);
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none.reply->reply().status(), msg::STATUS_INVALID_ARGUMENT);
+  auto unknown_target = reset(1, 3, 99, msg::SCENE_PACKED);
+  ASSERT_TRUE(unknown_target);
+  EXPECT_EQ(unknown_target.reply->reply().status(), msg::STATUS_NOT_FOUND);
+  EXPECT_NE(unknown_target.reply->reply().reason().to_string().find("99"), std::string::npos);
+
+  ASSERT_TRUE(reset(2, 3, -1, msg::SCENE_PACKED).ok());
+  msg::CameraMoveRequest nan_req;
+  nan_req.episode_id("ep1");
+  nan_req.target_camera_pose().orientation().w(NAN);
+  auto nan = camera_->call(nan_req, Millis(10000));
+  ASSERT_TRUE(nan);
+  EXPECT_EQ(nan.reply->reply().status(), msg::STATUS_INVALID_ARGUMENT);
+  EXPECT_NE(nan.reply->reply().reason().to_string().find("quaternion"), std::string::npos);
+
+  auto wrong_episode = move(geometry::look_at({0.4, 0, 0.4}, {0.5, 0, 0}), 1, "ep-unknown");
+  ASSERT_TRUE(wrong_episode);
+  EXPECT_EQ(wrong_episode.reply->reply().status(), msg::STATUS_NOT_FOUND);
+
+  auto far = move(geometry::look_at({1.5, 0, 0.5}, {0.5, 0, 0}), 1);
+  ASSERT_TRUE(far);
+  EXPECT_EQ(far.reply->reply().status(), msg::STATUS_INVALID_ARGUMENT);
+  EXPECT_NE(far.reply->reply().reason().to_string().find("workspace"), std::string::npos);
+
+  // Inside the workspace sphere but 0.98 m from the shoulder: beyond the arm's ~0.91 m reach.
+  auto unreachable = move(geometry::look_at({0.95, 0.0, 0.1}, {0.95, 0.0, 0.0}, Eigen::Vector3d::UnitX()), 1);
+  ASSERT_TRUE(unreachable);
+  EXPECT_EQ(unreachable.reply->reply().status(), msg::STATUS_UNREACHABLE);
+  EXPECT_FALSE(unreachable.reply->reached());
+  EXPECT_FALSE(unreachable.reply->reply().reason().to_string().empty());
+
+  // The service survived all of it.
+  EXPECT_TRUE(move(geometry::look_at({0.35, 0, 0.45}, {0.5, 0, 0}, Eigen::Vector3d::UnitX()), 2).ok());
+  EXPECT_TRUE(service_->child().running());
+}
+
+TEST_F(ArmSimContract, RequestWhileBusyIsRefused) {
+  auto slow = std::async(std::launch::async, [&] { return reset(11); });
+  std::this_thread::sleep_for(Millis(150));  // the reset settles a pile: it takes far longer
+  auto second = move(geometry::look_at({0.4, 0, 0.4}, {0.5, 0, 0}), 1);
+  ASSERT_TRUE(second) << second.error;
+  EXPECT_EQ(second.reply->reply().status(), msg::STATUS_BUSY);
+  EXPECT_TRUE(slow.get().ok());
+}
+
+}  // namespace
+}  // namespace agdds

@@ -1,0 +1,157 @@
+// agdds_launch SPEC: start every service of SPEC as its own process, wait until each is READY,
+// run the job (its output passes through), then stop the services and print a summary.
+// Ctrl-C stops everything cleanly. Exit code: the job's, or 1 when a service failed.
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <map>
+
+#include "agdds/dds/cli.hpp"
+#include "agdds/dds/io.hpp"
+#include "agdds/dds/shutdown.hpp"
+#include "agdds/dds/status_publisher.hpp"
+#include "agdds/process/child_process.hpp"
+#include "launch_spec.hpp"
+
+namespace fs = std::filesystem;
+
+namespace agdds {
+namespace {
+
+using dds::Millis;
+
+struct Running {
+  launch::ProcessSpec spec;
+  std::unique_ptr<process::ChildProcess> child;
+  std::optional<msg::ServiceStatus> last_status;
+};
+
+std::string timestamp() {
+  char buf[32];
+  const std::time_t t = std::time(nullptr);
+  std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", std::localtime(&t));
+  return buf;
+}
+
+std::string resolve_executable(const std::string& exe, const fs::path& bin_dir) {
+  if (exe.find('/') != std::string::npos) return exe;
+  const fs::path p = bin_dir / exe;
+  if (!fs::exists(p)) throw std::runtime_error("no executable " + p.string() + " (is the project built?)");
+  return p.string();
+}
+
+int launch_main(int argc, char** argv) {
+  dds::install_shutdown_signals();
+  CLI::App app{"Start the services of a launch spec as separate processes and run its job"};
+  std::string spec_path, bin_dir, run_dir;
+  dds::DdsOptions options;
+  app.add_option("spec", spec_path, "launch spec (YAML), e.g. deploy/launch/episode.yaml")->required()->check(CLI::ExistingFile);
+  app.add_option("--bin-dir", bin_dir, "where the service executables are (default: next to agdds_launch)");
+  app.add_option("--run-dir", run_dir, "folder for logs and outputs (default: out/run-<time>)");
+  dds::add_dds_cli_options(app, options);
+  CLI11_PARSE(app, argc, argv);
+  dds::setup_logging("launch", options.log_level);
+
+  const launch::LaunchSpec spec = launch::load_launch_spec(spec_path);
+  if (bin_dir.empty()) bin_dir = fs::canonical("/proc/self/exe").parent_path().string();
+  if (run_dir.empty()) run_dir = "out/run-" + timestamp();
+  fs::create_directories(fs::path(run_dir) / "logs");
+  run_dir = fs::canonical(run_dir).string();
+  const int domain = dds::resolve_domain_id(options);
+  const std::vector<std::pair<std::string, std::string>> vars{
+      {"RUN_DIR", run_dir}, {"BIN_DIR", bin_dir}, {"SOURCE_DIR", AGDDS_SOURCE_DIR}};
+
+  auto child_args = [&](const launch::ProcessSpec& p) {
+    std::vector<std::string> args{"--domain", std::to_string(domain)};
+    if (!options.profile_file.empty()) args.insert(args.end(), {"--dds-profile", options.profile_file});
+    for (const auto& a : p.args) args.push_back(launch::expand(a, vars));
+    return args;
+  };
+
+  std::printf("[launch] %s: %zu service(s) on DDS domain %d, logs in %s/logs\n", spec.name.c_str(),
+              spec.services.size(), domain, run_dir.c_str());
+  std::fflush(stdout);
+  dds::Node node("agdds_launch", options);
+  dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
+
+  std::vector<Running> services;
+  int rc = 0;
+  for (const auto& s : spec.services) {
+    Running r{s, nullptr, std::nullopt};
+    const auto t0 = std::chrono::steady_clock::now();
+    r.child = std::make_unique<process::ChildProcess>(process::ChildSpec{
+        resolve_executable(s.executable, bin_dir), child_args(s), {}, run_dir + "/logs/" + s.name + ".log"});
+    const uint32_t pid = static_cast<uint32_t>(r.child->pid());
+    const auto deadline = t0 + std::chrono::milliseconds(static_cast<int>(s.ready_timeout_s * 1000));
+    while (!r.last_status && std::chrono::steady_clock::now() < deadline && r.child->running() &&
+           !dds::shutdown_requested())
+      r.last_status = status.wait_for(
+          [&](const msg::ServiceStatus& st) { return st.pid() == pid && st.state() == msg::SERVICE_READY; }, Millis(200));
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!r.last_status) {
+      std::printf("[launch] %-16s FAILED to become READY within %.0f s (%s); log tail:\n%s\n", s.name.c_str(),
+                  s.ready_timeout_s, r.child->running() ? "still running" : "exited", r.child->log_tail(2000).c_str());
+      rc = 1;
+      services.push_back(std::move(r));
+      break;
+    }
+    std::printf("[launch] %-16s READY  pid %-7u %.1f s\n", s.name.c_str(), pid, secs);
+    std::fflush(stdout);
+    services.push_back(std::move(r));
+  }
+
+  if (rc == 0 && spec.has_job && !dds::shutdown_requested()) {
+    std::printf("[launch] job: %s\n", spec.job.executable.c_str());
+    std::fflush(stdout);
+    process::ChildProcess job({resolve_executable(spec.job.executable, bin_dir), child_args(spec.job), {}, ""});
+    // The job's output is this terminal's; watch the services while it runs.
+    while (job.running() && !dds::shutdown_requested()) {
+      for (auto& s : services)
+        if (!s.child->running()) {
+          std::printf("[launch] service %s exited (code %d) during the job; log tail:\n%s\n", s.spec.name.c_str(),
+                      s.child->exit_code(), s.child->log_tail(2000).c_str());
+          rc = 1;
+        }
+      if (rc) break;
+      dds::wait_for_shutdown(Millis(200));
+    }
+    if (job.running()) job.stop(Millis(10000));
+    if (rc == 0) rc = job.exit_code();
+    std::printf("[launch] job finished with exit code %d\n", job.exit_code());
+  } else if (rc == 0 && !spec.has_job) {
+    std::printf("[launch] all services READY; Ctrl-C stops them\n");
+    std::fflush(stdout);
+    dds::wait_for_shutdown();
+  }
+
+  // Latest status of each service, for the summary.
+  while (auto st = status.take(Millis(0)))
+    for (auto& s : services)
+      if (s.child && st->pid() == static_cast<uint32_t>(s.child->pid())) s.last_status = *st;
+  std::printf("[launch] stopping services\n| service | pid | exit | served | rejected | last error |\n|---|---:|---:|---:|---:|---|\n");
+  for (auto it = services.rbegin(); it != services.rend(); ++it) {
+    const int code = it->child->stop(Millis(10000));
+    if (code != 0) rc = rc ? rc : 1;
+    std::printf("| %s | %d | %d | %lu | %lu | %s |\n", it->spec.name.c_str(), it->child->pid(), code,
+                it->last_status ? (unsigned long)it->last_status->requests_served() : 0UL,
+                it->last_status ? (unsigned long)it->last_status->requests_rejected() : 0UL,
+                it->last_status ? it->last_status->last_error().c_str() : "");
+  }
+  std::printf("[launch] done: exit code %d, run folder %s\n", rc, run_dir.c_str());
+  return rc;
+}
+
+}  // namespace
+}  // namespace agdds
+
+int main(int argc, char** argv) {
+  try {
+    return agdds::launch_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "agdds_launch: %s\n", e.what());
+    return 1;
+  }
+}
