@@ -1,0 +1,33 @@
+#pragma once
+// Seeded scene generation: "pile" (objects dropped into a box on the table, settled in Simbody,
+// box removed, settled again) and "packed" (objects standing upright side by side). The same
+// seed and options give bit-identical poses.
+
+#include <cstdint>
+
+#include "agdds/arm_sim/scene.hpp"
+
+namespace agdds::arm_sim {
+
+struct SceneOptions {
+  int object_count = 10;            ///< objects requested; >= 1
+  double region_size_m = 0.24;      ///< side of the square drop box / placement area
+  double settle_with_box_s = 0.8;   ///< simulated-time caps of the two pile settling phases
+  double settle_without_box_s = 0.5;
+  /// Objects that end farther than this from the workspace centre (rolled away) are removed.
+  double keep_radius_m = 0.3;
+};
+
+/// What settling took; filled by the generators when asked.
+struct SettleReport {
+  double simulated_s = 0.0;
+  double cpu_s = 0.0;
+  int removed_objects = 0;
+};
+
+/// Pile scene. Precondition: options.object_count >= 1. Throws std::invalid_argument otherwise.
+Scene generate_pile_scene(std::uint64_t seed, const SceneOptions& options = {}, SettleReport* report = nullptr);
+/// Packed scene: upright objects without overlap (as many as fit, up to object_count).
+Scene generate_packed_scene(std::uint64_t seed, const SceneOptions& options = {}, SettleReport* report = nullptr);
+
+}  // namespace agdds::arm_sim

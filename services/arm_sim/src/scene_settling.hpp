@@ -1,0 +1,23 @@
+#pragma once
+// Internal: lets objects come to rest on the table in Simbody (mesh contact, CPodes).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "agdds/arm_sim/scene.hpp"
+
+namespace agdds::arm_sim {
+
+struct SettleOptions {
+  bool walls = false;  ///< four vertical walls around [wall_min, wall_max] (a box without lid)
+  Eigen::Vector2d wall_min_xy{0, 0}, wall_max_xy{0, 0};
+  double max_time_s = 1.0;
+  double min_time_s = 0.2;
+  double rest_speed_mps = 0.02;  ///< every surface point slower than this: at rest
+};
+
+/// Simulates the objects from their current poses (at rest velocity) and writes the settled poses
+/// back. Returns the simulated time.
+double settle_objects(std::vector<SceneObject>& objects, const Table& table, const SettleOptions& options);
+
+}  // namespace agdds::arm_sim

@@ -1,0 +1,71 @@
+// arm_sim_bench: render time of a 320x240 RGB-D frame of a 10-object pile (goal <= 20 ms on one
+// core), with and without the robot in view, and the CPU time of settling the pile.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "agdds/arm_sim/scene_generation.hpp"
+#include "agdds/arm_sim/scene_rendering.hpp"
+
+using namespace agdds;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"arm_sim renderer and scene benchmark"};
+  int width = 320, height = 240, frames = 200, objects = 10;
+  std::uint64_t seed = 1;
+  app.add_option("--width", width);
+  app.add_option("--height", height);
+  app.add_option("--frames", frames, "frames per configuration")->check(CLI::PositiveNumber);
+  app.add_option("--objects", objects)->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed);
+  CLI11_PARSE(app, argc, argv);
+
+  arm_sim::SceneOptions so;
+  so.object_count = objects;
+  arm_sim::SettleReport rep;
+  const arm_sim::Scene scene = arm_sim::generate_pile_scene(seed, so, &rep);
+  std::printf("pile seed %llu: %zu objects, settled %.2f s simulated in %.2f s CPU\n", (unsigned long long)seed,
+              scene.objects.size(), rep.simulated_s, rep.cpu_s);
+  size_t tris = 0;
+  for (const auto& o : scene.objects) tris += o.model.render_mesh.triangles.size();
+  std::printf("object triangles: %zu\n", tris);
+
+  const auto cam = camera::PinholeCamera::from_horizontal_fov(width, height, M_PI / 2);
+  const auto model = robot::RobotModel::from_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
+  const arm_sim::RobotAppearance looks(model);
+  const geometry::Pose view = geometry::look_at(scene.workspace_centre_m + Eigen::Vector3d(-0.25, 0.1, 0.35), scene.workspace_centre_m);
+  arm_sim::SceneRenderOptions with_robot;
+  with_robot.robot = &looks;
+  with_robot.robot_q = model.neutral_q();
+
+  // Interleaved A/B runs: the machine's speed drifts (platform-notes).
+  std::vector<double> plain_ms, robot_ms;
+  double valid = 0.0;
+  for (int i = 0; i < frames; ++i) {
+    auto t0 = std::chrono::steady_clock::now();
+    const auto f = arm_sim::render_scene(scene, cam, view);
+    auto t1 = std::chrono::steady_clock::now();
+    const auto g = arm_sim::render_scene(scene, cam, view, with_robot);
+    auto t2 = std::chrono::steady_clock::now();
+    plain_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    robot_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    valid = f.valid_depth_ratio() + 0.0 * g.width;
+  }
+  std::printf("render %dx%d scene+table: median %.2f ms, min %.2f ms (valid depth %.2f)\n", width, height,
+              median(plain_ms), *std::min_element(plain_ms.begin(), plain_ms.end()), valid);
+  std::printf("render %dx%d scene+table+robot: median %.2f ms, min %.2f ms\n", width, height, median(robot_ms),
+              *std::min_element(robot_ms.begin(), robot_ms.end()));
+  return 0;
+}
