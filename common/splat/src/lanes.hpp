@@ -45,6 +45,14 @@ struct Lanes<float> {
   static V to_scalar(M m) { return __builtin_convertvector(m, V); }
   /// 1 where the mask is set, 0 elsewhere (to count lanes).
   static M ones(M m) { return m & 1; }
+  /// True when any lane of the mask is set.
+  static bool any(M m) {
+    uint64_t words[sizeof(M) / 8];
+    std::memcpy(words, &m, sizeof m);
+    uint64_t acc = 0;
+    for (uint64_t w : words) acc |= w;
+    return acc != 0;
+  }
   static float sum(V v) {
     float s = 0;
     for (int k = 0; k < kCount; ++k) s += v[k];
@@ -61,13 +69,13 @@ struct Lanes<float> {
     // Round x / ln 2 to the nearest integer with the 1.5 * 2^23 trick.
     const V n = (x * 1.44269504088896341f + 12582912.f) - 12582912.f;
     const V r = x - n * 0.693359375f + n * 2.12194440e-4f;  // x - n ln 2 in two parts
-    V p = broadcast(1.9875691500e-4f);
-    p = p * r + 1.3981999507e-3f;
-    p = p * r + 8.3334519073e-3f;
-    p = p * r + 4.1665795894e-2f;
-    p = p * r + 1.6666665459e-1f;
-    p = p * r + 5.0000001201e-1f;
-    p = p * r * r + r + 1.f;
+    // exp(r) = 1 + r + r^2 P(r) with Cephes' P, evaluated in Estrin form (shorter dependency chain).
+    const V r2 = r * r;
+    const V q01 = 5.0000001201e-1f + 1.6666665459e-1f * r;
+    const V q23 = 4.1665795894e-2f + 8.3334519073e-3f * r;
+    const V q45 = 1.3981999507e-3f + 1.9875691500e-4f * r;
+    const V P = q01 + r2 * (q23 + r2 * q45);
+    const V p = (1.f + r) + r2 * P;
     const M bits = (__builtin_convertvector(n, M) + 127) << 23;
     V scale;
     std::memcpy(&scale, &bits, sizeof scale);
@@ -90,6 +98,7 @@ struct Lanes<double> {
   static M iota() { return 0; }
   static V to_scalar(M m) { return static_cast<double>(m); }
   static M ones(M m) { return m != 0; }
+  static bool any(M m) { return m != 0; }
   static double sum(V v) { return v; }
   static int sum(M v) { return v; }
   static V exp_neg(V s) { return std::exp(-s); }

@@ -127,15 +127,21 @@ void project_gaussian(const GaussianMapT<Scalar>& map, int i, const CameraView<S
   const Scalar ey = std::min(r3, std::sqrt(Scalar(2) * max_sigma * g.c));
   // Pixel col has its centre at col + 0.5; keep the centres within [m - e, m + e].
   const Scalar W = Scalar(cam.width), H = Scalar(cam.height);
-  const Scalar fx0 = std::clamp(std::ceil(mx - ex - Scalar(0.5)), Scalar(0), W);
-  const Scalar fx1 = std::clamp(std::floor(mx + ex - Scalar(0.5)) + Scalar(1), Scalar(0), W);
-  const Scalar fy0 = std::clamp(std::ceil(my - ey - Scalar(0.5)), Scalar(0), H);
-  const Scalar fy1 = std::clamp(std::floor(my + ey - Scalar(0.5)) + Scalar(1), Scalar(0), H);
-  if (!(fx0 < fx1 && fy0 < fy1)) return;  // also rejects NaN
-  out.x0 = static_cast<int>(fx0);
-  out.x1 = static_cast<int>(fx1);
-  out.y0 = static_cast<int>(fy0);
-  out.y1 = static_cast<int>(fy1);
+  // Clamped to [0, size] first, so truncation is floor and the casts cannot overflow.
+  auto first = [](Scalar lo, Scalar size) {  // ceil(lo) clamped
+    const Scalar c = std::clamp(lo, Scalar(0), size);
+    const int i = static_cast<int>(c);
+    return i + (Scalar(i) < c ? 1 : 0);
+  };
+  auto end = [](Scalar hi, Scalar size) {  // floor(hi) + 1 clamped
+    return static_cast<int>(std::clamp(hi + Scalar(1), Scalar(0), size));
+  };
+  if (!(std::isfinite(mx) && std::isfinite(my))) return;
+  out.x0 = first(mx - ex - Scalar(0.5), W);
+  out.x1 = end(mx + ex - Scalar(0.5), W);
+  out.y0 = first(my - ey - Scalar(0.5), H);
+  out.y1 = end(my + ey - Scalar(0.5), H);
+  if (!(out.x0 < out.x1 && out.y0 < out.y1)) return;
   out.tx0 = out.x0 / kTileSize;
   out.tx1 = (out.x1 - 1) / kTileSize + 1;
   out.ty0 = out.y0 / kTileSize;

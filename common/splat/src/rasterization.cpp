@@ -45,8 +45,8 @@ inline SplatLanes<Scalar> splat_lanes(const ProjectedSplat<Scalar>& s, int tile_
   // Pixel centre at column + 0.5.
   o.dx = L::to_scalar(lx) + (Scalar(tile_x0) + Scalar(0.5) - s.mean_x);
   const typename L::V dx = o.dx;
-  const typename L::V sigma =
-      Scalar(0.5) * (s.conic_a * dx * dx + s.conic_c * dy * dy) + s.conic_b * dx * dy;
+  // sigma = 0.5 (a dx^2 + c dy^2) + b dx dy, grouped so the per-lane chain is short.
+  const typename L::V sigma = dx * (Scalar(0.5) * s.conic_a * dx + s.conic_b * dy) + Scalar(0.5) * s.conic_c * dy * dy;
   // Lanes far outside the splat would reach denormal alphas (slow on x86); they are dead anyway
   // (sigma > max_sigma <= ln 255), so cap sigma where exp stays comfortably normal.
   o.gauss = L::exp_neg(sigma < Scalar(20) ? sigma : L::broadcast(Scalar(20)));
@@ -110,15 +110,14 @@ long long rasterize_tile_forward(int tile, const std::vector<ProjectedSplat<Scal
     for (int y = y0; y < y1; ++y) {
       const int row = (y - r.y0) * kTileSize;
       const Scalar dy = row_offset(y, s.mean_y);
-      // Deep tiles are mostly done pixels: skip segments with none left before paying the exp.
-      bool open = false;
-      for (int lx = lx0; lx < lx1; ++lx) open |= T[row + lx] >= Scalar(kMinTransmittance);
-      if (!open) continue;
       for (int g = lx0 & ~(kL - 1); g < lx1; g += kL) {
-        const SplatLanes<Scalar> a = splat_lanes(s, r.x0, g, lx0, lx1, dy);
         const int p = row + g;
         const V Tp = L::load(T + p);
-        const M live = a.live & (Tp >= min_t);
+        // Deep tiles are mostly done pixels: skip groups with none left before paying the exp.
+        const M open = Tp >= min_t;
+        if (!L::any(open)) continue;
+        const SplatLanes<Scalar> a = splat_lanes(s, r.x0, g, lx0, lx1, dy);
+        const M live = a.live & open;
         const V w = live ? a.alpha * Tp : zero;
         L::store(acc_r + p, L::load(acc_r + p) + w * s.rgb[0]);
         L::store(acc_g + p, L::load(acc_g + p) + w * s.rgb[1]);
@@ -216,58 +215,65 @@ void rasterize_tile_backward(int tile, const std::vector<ProjectedSplat<Scalar>>
     const int y0 = std::max(s.y0, r.y0), y1 = std::min(s.y1, r.y1);
     const Scalar qa = s.conic_a, qb = s.conic_b, qc = s.conic_c;
     const M entry = L::broadcast_int(e);
-    // Lane-wise partial sums of d mean_x, mean_y, conic a, b, c, opacity, r, g, b, depth, target.
-    V acc[11];
-    for (V& v : acc) v = zero;
+    // Lane-wise partial sums. With ds = dL/dsigma and d = (dx, dy), the conic and mean gradients
+    // are moments of ds: d conic = 0.5 sum(dx^2 ds), sum(dx dy ds), 0.5 sum(dy^2 ds); d mean =
+    // -(a sum(dx ds) + b sum(dy ds), b sum(dx ds) + c sum(dy ds)). dy is constant along a row, so
+    // a row only needs sum(dx^2 ds), sum(dx ds), sum(ds), folded with dy once per row.
+    V m_xx = zero, m_x = zero, m_xy = zero, m_y = zero, m_yy = zero;
+    V acc_o = zero, acc_r = zero, acc_g = zero, acc_b = zero, acc_z = zero, acc_t = zero;
     for (int y = y0; y < y1; ++y) {
       const int row = (y - r.y0) * kTileSize;
       const Scalar dy = row_offset(y, s.mean_y);
-      // Skip segments whose pixels all stopped compositing in front of this splat.
-      int segment_last = -1;
-      for (int lx = lx0; lx < lx1; ++lx) segment_last = std::max(segment_last, last[row + lx]);
-      if (e > segment_last) continue;
+      V row_x = zero, row_1 = zero;
       for (int g = lx0 & ~(kL - 1); g < lx1; g += kL) {
-        const SplatLanes<Scalar> a = splat_lanes(s, r.x0, g, lx0, lx1, dy);
         const int p = row + g;
-        const M live = a.live & (entry <= L::load(last + p));
+        // Skip groups whose pixels all stopped compositing in front of this splat.
+        const M reached = entry <= L::load(last + p);
+        if (!L::any(reached)) continue;
+        const SplatLanes<Scalar> a = splat_lanes(s, r.x0, g, lx0, lx1, dy);
+        const M live = a.live & reached;
         const V ra = Scalar(1) / (Scalar(1) - a.alpha);
-        const V Ti = L::load(T + p) * ra;
+        const V Tp = L::load(T + p);
+        const V Ti = Tp * ra;
         const V w = live ? a.alpha * Ti : zero;
         const V gr = L::load(g_r + p), gg = L::load(g_g + p), gb = L::load(g_b + p), gz = L::load(g_z + p),
                 gt = L::load(g_t + p);
-        acc[6] += w * gr;
-        acc[7] += w * gg;
-        acc[8] += w * gb;
-        acc[9] += w * gz;
-        acc[10] += w * gt;
+        acc_r += w * gr;
+        acc_g += w * gg;
+        acc_b += w * gb;
+        acc_z += w * gz;
+        acc_t += w * gt;
         const V cg = s.rgb[0] * gr + s.rgb[1] * gg + s.rgb[2] * gb + s.depth_m * gz + L::load(g_one + p) +
                      s.target * gt;
         const V Sp = L::load(S + p);
         const V dL_dalpha = (live & a.free) ? Ti * cg - Sp * ra : zero;
         L::store(S + p, Sp + w * cg);
-        L::store(T + p, live ? Ti : L::load(T + p));
-        acc[5] += a.gauss * dL_dalpha;
-        const V dL_dsigma = -(a.alpha * dL_dalpha);
-        const V dx = a.dx;
-        acc[2] += Scalar(0.5) * dx * dx * dL_dsigma;
-        acc[3] += dx * dy * dL_dsigma;
-        acc[4] += Scalar(0.5) * dy * dy * dL_dsigma;
-        // sigma depends on the mean through d = pixel - mean.
-        acc[0] -= (qa * dx + qb * dy) * dL_dsigma;
-        acc[1] -= (qb * dx + qc * dy) * dL_dsigma;
+        L::store(T + p, live ? Ti : Tp);
+        acc_o += a.gauss * dL_dalpha;
+        const V ds = -(a.alpha * dL_dalpha);
+        const V ds_x = ds * a.dx;
+        m_xx += ds_x * a.dx;
+        row_x += ds_x;
+        row_1 += ds;
       }
+      m_x += row_x;
+      m_xy += dy * row_x;
+      m_y += dy * row_1;
+      m_yy += (dy * dy) * row_1;
     }
-    out.mean_x = L::sum(acc[0]);
-    out.mean_y = L::sum(acc[1]);
-    out.conic_a = L::sum(acc[2]);
-    out.conic_b = L::sum(acc[3]);
-    out.conic_c = L::sum(acc[4]);
-    out.opacity = L::sum(acc[5]);
-    out.rgb[0] = L::sum(acc[6]);
-    out.rgb[1] = L::sum(acc[7]);
-    out.rgb[2] = L::sum(acc[8]);
-    out.depth_m = L::sum(acc[9]);
-    out.target = L::sum(acc[10]);
+    const Scalar sxx = L::sum(m_xx), sx = L::sum(m_x), sxy = L::sum(m_xy), sy = L::sum(m_y), syy = L::sum(m_yy);
+    out.conic_a = Scalar(0.5) * sxx;
+    out.conic_b = sxy;
+    out.conic_c = Scalar(0.5) * syy;
+    // sigma depends on the mean through d = pixel - mean.
+    out.mean_x = -(qa * sx + qb * sy);
+    out.mean_y = -(qb * sx + qc * sy);
+    out.opacity = L::sum(acc_o);
+    out.rgb[0] = L::sum(acc_r);
+    out.rgb[1] = L::sum(acc_g);
+    out.rgb[2] = L::sum(acc_b);
+    out.depth_m = L::sum(acc_z);
+    out.target = L::sum(acc_t);
   }
 }
 
@@ -327,13 +333,12 @@ void rasterize_tile_fisher(int tile, const std::vector<ProjectedSplat<Scalar>>& 
     for (int y = y0; y < y1; ++y) {
       const int row = (y - r.y0) * kTileSize;
       const Scalar dy = row_offset(y, s.mean_y);
-      int segment_last = -1;
-      for (int lx = lx0; lx < lx1; ++lx) segment_last = std::max(segment_last, last[row + lx]);
-      if (e > segment_last) continue;
       for (int g = lx0 & ~(kL - 1); g < lx1; g += kL) {
-        const SplatLanes<Scalar> a = splat_lanes(s, r.x0, g, lx0, lx1, dy);
         const int p = row + g;
-        const M live = a.live & (entry <= L::load(last + p));
+        const M reached = entry <= L::load(last + p);
+        if (!L::any(reached)) continue;
+        const SplatLanes<Scalar> a = splat_lanes(s, r.x0, g, lx0, lx1, dy);
+        const M live = a.live & reached;
         const V ra = Scalar(1) / (Scalar(1) - a.alpha);
         const V Ti = L::load(T + p) * ra;
         const V w = live ? a.alpha * Ti : zero;
