@@ -24,16 +24,19 @@ void GaussianMapT<Scalar>::set_zero(int n) {
 
 template <typename Scalar>
 std::string GaussianMapT<Scalar>::validate() const {
+  // Called on every render: the common (valid) path must not allocate.
   const Eigen::Index n = means.rows();
-  std::ostringstream why;
-  if (log_scales.size() != n || opacity_logits.size() != n || colors.rows() != n || target_logits.size() != n)
+  if (log_scales.size() != n || opacity_logits.size() != n || colors.rows() != n || target_logits.size() != n) {
+    std::ostringstream why;
     why << "members have different row counts (means " << n << ", log_scales " << log_scales.size()
         << ", opacity_logits " << opacity_logits.size() << ", colors " << colors.rows() << ", target_logits "
         << target_logits.size() << ")";
-  else if (!means.allFinite() || !log_scales.allFinite() || !opacity_logits.allFinite() || !colors.allFinite() ||
-           !target_logits.allFinite())
-    why << "non-finite parameter";
-  return why.str();
+    return why.str();
+  }
+  if (!means.allFinite() || !log_scales.allFinite() || !opacity_logits.allFinite() || !colors.allFinite() ||
+      !target_logits.allFinite())
+    return "non-finite parameter";
+  return {};
 }
 
 template struct GaussianMapT<float>;

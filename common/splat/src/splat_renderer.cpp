@@ -16,6 +16,11 @@ namespace {
 constexpr int kGaussiansPerTask = 2048;
 
 int task_count_for(int n) { return (n + kGaussiansPerTask - 1) / kGaussiansPerTask; }
+
+bool same_intrinsics(const camera::PinholeCamera& a, const camera::PinholeCamera& b) {
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx &&
+         a.cy == b.cy && a.near_m == b.near_m && a.far_m == b.far_m;
+}
 }  // namespace
 
 template <typename Scalar>
@@ -29,6 +34,7 @@ struct SplatRendererT<Scalar>::Workspace {
   std::vector<Eigen::Matrix<Scalar, 3, 6>> mean_maps;
   std::vector<std::array<Scalar, 3>> fisher_slots;
   RenderImagesT<Scalar> fisher_images;
+  camera::PinholeCamera validated_camera;  // width 0: nothing validated yet
   int width = 0, height = 0;
   int map_size = -1;  // -1 until the first render
 };
@@ -48,11 +54,16 @@ long long SplatRendererT<Scalar>::last_blend_count() const {
 template <typename Scalar>
 void SplatRendererT<Scalar>::render(const GaussianMapT<Scalar>& map, const camera::PinholeCamera& camera,
                                     const geometry::Pose& world_T_camera, RenderImagesT<Scalar>& out) {
-  if (const std::string why = camera.validate(); !why.empty())
-    throw std::invalid_argument("SplatRenderer::render: camera: " + why);
+  Workspace& ws = *ws_;
+  // PinholeCamera::validate formats through a string stream; check each new camera once so a
+  // training loop over a few views stays allocation-free.
+  if (!same_intrinsics(camera, ws.validated_camera)) {
+    if (const std::string why = camera.validate(); !why.empty())
+      throw std::invalid_argument("SplatRenderer::render: camera: " + why);
+    ws.validated_camera = camera;
+  }
   if (const std::string why = map.validate(); !why.empty())
     throw std::invalid_argument("SplatRenderer::render: map: " + why);
-  Workspace& ws = *ws_;
   const int n = map.size();
   ws.cam = detail::make_camera_view<Scalar>(camera, world_T_camera);
   ws.width = camera.width;
