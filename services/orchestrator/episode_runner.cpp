@@ -1,0 +1,238 @@
+#include "episode_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "agdds/dds/request_reply.hpp"
+#include "agdds/dds/status_publisher.hpp"
+#include "agdds/image_io/image_io.hpp"
+#include "agdds/msg_convert/convert.hpp"
+#include "episode_views.hpp"
+
+namespace agdds::orchestrator {
+namespace {
+
+using dds::Millis;
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::json;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+class Progress {
+ public:
+  Progress(dds::Node& node, const EpisodeOptions& o) : writer_(node, dds::topics::episode_progress()), o_(o) {}
+  void report(msg::EpisodePhase phase, uint32_t views, uint32_t planned, const std::string& text) {
+    std::printf("[episode %s] %6.1f s  %s\n", o_.episode_id.c_str(), since(t0_), text.c_str());
+    std::fflush(stdout);
+    msg::EpisodeProgress p;
+    p.header().stamp(dds::now_stamp());
+    p.episode_id(o_.episode_id);
+    p.phase(phase);
+    p.views_captured(views);
+    p.views_planned(planned);
+    p.elapsed_s(since(t0_));
+    p.message(text.substr(0, 255));
+    writer_.write(p);
+  }
+  double elapsed() const { return since(t0_); }
+
+ private:
+  dds::Writer<msg::EpisodeProgress> writer_;
+  const EpisodeOptions& o_;
+  Clock::time_point t0_ = Clock::now();
+};
+
+// Services seen on the status topic within `wait`, by name.
+std::map<std::string, msg::ServiceStatus> running_services(dds::Reader<msg::ServiceStatus>& status, Millis wait) {
+  std::map<std::string, msg::ServiceStatus> out;
+  const auto deadline = Clock::now() + wait;
+  while (Clock::now() < deadline)
+    if (auto s = status.take(Millis(100)))
+      if (s->state() != msg::SERVICE_STOPPING) out[s->service_name().to_string()] = *s;
+  return out;
+}
+
+msg::SceneKind scene_kind(const std::string& k) {
+  if (k == "pile") return msg::SCENE_PILE;
+  if (k == "packed") return msg::SCENE_PACKED;
+  if (k == "single") return msg::SCENE_SINGLE;
+  throw std::invalid_argument("unknown scene kind '" + k + "' (pile, packed, single)");
+}
+
+}  // namespace
+
+int run_episode(dds::Node& node, const EpisodeOptions& o) {
+  namespace fs = std::filesystem;
+  fs::create_directories(fs::path(o.out_dir) / "views");
+  Progress progress(node, o);
+  dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
+  dds::Client<msg::SceneResetRequest, msg::SceneDescription> scene_client(node, dds::topics::scene_reset_request(),
+                                                                          dds::topics::scene_reset_reply());
+  dds::Client<msg::CameraMoveRequest, msg::CameraMoveReply> camera_client(node, dds::topics::camera_move_request(),
+                                                                          dds::topics::camera_move_reply());
+  dds::Reader<msg::RgbdFrame> frames(node, dds::topics::rgbd_frames(), nullptr, 8);
+  json report{{"episode_id", o.episode_id},
+              {"scene", {{"kind", o.scene_kind}, {"seed", o.seed}, {"num_objects", o.num_objects}}},
+              {"stages", json::array()}};
+  auto stage = [&](const std::string& name, bool ok, const std::string& detail, double secs) {
+    report["stages"].push_back({{"stage", name}, {"ok", ok}, {"detail", detail}, {"time_s", secs}});
+  };
+  const Millis timeout(static_cast<int>(o.service_timeout_s * 1000));
+  int rc = 0;
+
+  progress.report(msg::PHASE_IDLE, 0, o.fixed_views, "waiting for arm_sim");
+  if (!scene_client.wait_for_server(timeout) || !camera_client.wait_for_server(timeout) ||
+      !frames.wait_for_writers(1, timeout)) {
+    progress.report(msg::PHASE_ABORTED, 0, o.fixed_views, "arm_sim did not answer: is arm_sim_service running?");
+    return 1;
+  }
+
+  // 1. Scene.
+  auto t = Clock::now();
+  msg::SceneResetRequest reset;
+  reset.episode_id(o.episode_id);
+  reset.kind(scene_kind(o.scene_kind));
+  reset.seed(o.seed);
+  reset.num_objects(o.num_objects);
+  reset.target_object_id(-1);
+  progress.report(msg::PHASE_SCENE_RESET, 0, o.fixed_views,
+                  "scene reset: " + o.scene_kind + ", seed " + std::to_string(o.seed) + ", " +
+                      std::to_string(o.num_objects) + " objects (settling in Simbody)");
+  auto scene = scene_client.call(reset, Millis(300000));
+  if (!scene.ok()) {
+    const std::string why = scene ? scene.reply->reply().reason().to_string() : scene.error;
+    progress.report(msg::PHASE_ABORTED, 0, o.fixed_views, "scene reset failed: " + why);
+    stage("scene_reset", false, why, since(t));
+    rc = 1;
+  } else {
+    const auto& d = *scene.reply;
+    Eigen::Vector3d target(0.5, 0, 0);
+    std::string target_family;
+    json objects = json::array();
+    for (const auto& ob : d.objects()) {
+      const Eigen::Vector3d p = msg_convert::to_eigen(ob.pose().position());
+      objects.push_back({{"id", ob.object_id()}, {"family", ob.shape_family().to_string()},
+                         {"position_m", {p.x(), p.y(), p.z()}}, {"mass_kg", ob.mass_kg()}});
+      if (ob.object_id() == d.target_object_id()) {
+        target = p + Eigen::Vector3d(0, 0, 0.5 * ob.extent_m().z());
+        target_family = ob.shape_family().to_string();
+      }
+    }
+    report["scene"]["objects"] = objects;
+    report["scene"]["target_object_id"] = d.target_object_id();
+    char hash[32];
+    std::snprintf(hash, sizeof(hash), "%016llx", static_cast<unsigned long long>(d.scene_hash()));
+    report["scene"]["hash"] = hash;
+    stage("scene_reset", true, std::to_string(d.objects().size()) + " objects", since(t));
+    progress.report(msg::PHASE_SCENE_RESET, 0, o.fixed_views,
+                    "scene ready: " + std::to_string(d.objects().size()) + " objects, target " +
+                        std::to_string(d.target_object_id()) + " (" + target_family + "), hash " + hash);
+
+    // 2. Fixed views, evenly spread over the reachable side of the target.
+    std::vector<double> azimuths;
+    for (int k = 0; k < o.fixed_views; ++k)
+      azimuths.push_back(M_PI / 2 + (o.fixed_views > 1 ? k * M_PI / (o.fixed_views - 1) : M_PI / 2));
+    const auto views = fixed_views(target, o.view_radius_m, o.view_polar_deg * M_PI / 180, azimuths);
+    std::vector<image_io::RgbImage> sheet_rows;
+    json views_json = json::array();
+    uint32_t captured = 0;
+    for (size_t v = 0; v < views.size(); ++v) {
+      t = Clock::now();
+      msg::CameraMoveRequest move;
+      move.episode_id(o.episode_id);
+      move.view_id(static_cast<uint32_t>(v));
+      move.target_camera_pose(msg_convert::to_msg(views[v]));
+      move.capture(true);
+      progress.report(msg::PHASE_CAPTURE, captured, o.fixed_views,
+                      "view " + std::to_string(v + 1) + "/" + std::to_string(views.size()) + ": moving the camera");
+      auto r = camera_client.call(move, Millis(60000));
+      if (!r.ok()) {
+        const std::string why = r ? r.reply->reply().reason().to_string() : r.error;
+        progress.report(msg::PHASE_CAPTURE, captured, o.fixed_views, "view " + std::to_string(v + 1) + " skipped: " + why);
+        views_json.push_back({{"view_id", v}, {"reached", false}, {"reason", why}});
+        continue;
+      }
+      auto f = frames.wait_for([&](const msg::RgbdFrame& fr) { return fr.view_id() == v && fr.episode_id() == o.episode_id; },
+                               Millis(10000));
+      if (!f) {
+        views_json.push_back({{"view_id", v}, {"reached", true}, {"reason", "frame did not arrive"}});
+        rc = 1;
+        continue;
+      }
+      ++captured;
+      const int w = static_cast<int>(f->intrinsics().width()), h = static_cast<int>(f->intrinsics().height());
+      size_t valid = 0, target_px = 0;
+      for (size_t i = 0; i < f->depth_m().size(); ++i) {
+        valid += f->depth_m()[i] > 0;
+        target_px += f->target_mask()[i] != 0;
+      }
+      image_io::RgbImage rgb{w, h, std::vector<uint8_t>(f->rgb().begin(), f->rgb().end())};
+      const auto depth = image_io::colorize_depth(w, h, f->depth_m().data());
+      const auto overlay = image_io::overlay_mask(w, h, f->rgb().data(), f->target_mask().data());
+      char name[64];
+      std::snprintf(name, sizeof(name), "view_%02zu", v);
+      const std::string base = (fs::path(o.out_dir) / "views" / name).string();
+      image_io::write_png(base + "_rgb.png", rgb);
+      image_io::write_png(base + "_depth.png", depth);
+      image_io::write_png(base + "_target.png", overlay);
+      sheet_rows.push_back(image_io::hstack({rgb, depth, overlay}, {std::string(name) + " rgb", "depth", "target"}));
+      const Eigen::Vector3d p = msg_convert::to_eigen(r.reply->achieved_camera_pose().position());
+      views_json.push_back({{"view_id", v},
+                            {"reached", true},
+                            {"camera_position_m", {p.x(), p.y(), p.z()}},
+                            {"position_error_m", r.reply->position_error_m()},
+                            {"valid_depth_ratio", double(valid) / (w * h)},
+                            {"target_pixels", target_px},
+                            {"time_s", since(t)}});
+      char line[160];
+      std::snprintf(line, sizeof(line), "view %zu/%zu captured: %dx%d, %.0f%% valid depth, %zu target pixels (%.1f s)",
+                    v + 1, views.size(), w, h, 100.0 * valid / (w * h), target_px, since(t));
+      progress.report(msg::PHASE_CAPTURE, captured, o.fixed_views, line);
+    }
+    report["views"] = views_json;
+    stage("fixed_views", captured == views.size(), std::to_string(captured) + "/" + std::to_string(views.size()) + " captured", 0);
+    if (captured != views.size()) rc = 1;
+    if (!sheet_rows.empty()) image_io::write_png((fs::path(o.out_dir) / "views.png").string(), image_io::vstack(sheet_rows));
+  }
+
+  // 3. Later stages run when their services are up; say plainly which are not.
+  const auto services = running_services(status, Millis(1500));
+  json missing = json::array();
+  for (const char* s : {"mapping", "inference", "view_selection"})
+    if (!services.count(s)) missing.push_back(s);
+  report["services_running"] = json::array();
+  for (const auto& [name, st] : services) report["services_running"].push_back(name);
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m.get<std::string>();
+    report["stopped_after"] = "fixed_views";
+    report["not_run"] = "mapping, grasp sampling, active view selection and grasp execution: services not running (" + list + ")";
+    progress.report(msg::PHASE_DONE, 0, o.fixed_views,
+                    "stopping after the fixed views: no " + list + " service is running in this launch");
+  }
+  report["total_time_s"] = progress.elapsed();
+
+  std::ofstream(fs::path(o.out_dir) / "report.json") << report.dump(2) << "\n";
+  std::ofstream md(fs::path(o.out_dir) / "report.md");
+  md << "# Episode " << o.episode_id << "\n\n"
+     << "Scene: " << o.scene_kind << ", seed " << o.seed << ", " << report["scene"].value("objects", json::array()).size()
+     << " objects, target " << report["scene"].value("target_object_id", -1) << ", hash "
+     << report["scene"].value("hash", std::string("-")) << "\n\n| view | reached | valid depth | target px | camera error (mm) |\n|---:|---|---:|---:|---:|\n";
+  for (const auto& v : report.value("views", json::array()))
+    md << "| " << v["view_id"] << " | " << (v["reached"].get<bool>() ? "yes" : "no") << " | "
+       << (v.contains("valid_depth_ratio") ? std::to_string(int(100 * v["valid_depth_ratio"].get<double>())) + " %" : "-")
+       << " | " << v.value("target_pixels", 0) << " | "
+       << (v.contains("position_error_m") ? std::to_string(1000 * v["position_error_m"].get<double>()) : "-") << " |\n";
+  if (report.contains("not_run")) md << "\nNot run: " << report["not_run"].get<std::string>() << "\n";
+  md << "\n![views](views.png)\n";
+  std::printf("[episode %s] report: %s/report.md, pictures: %s/views.png\n", o.episode_id.c_str(), o.out_dir.c_str(),
+              o.out_dir.c_str());
+  return rc;
+}
+
+}  // namespace agdds::orchestrator
