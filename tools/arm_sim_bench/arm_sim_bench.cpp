@@ -4,11 +4,14 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <random>
 #include <cstdio>
 #include <vector>
 
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
+#include "agdds/robot/inverse_kinematics.hpp"
 
 using namespace agdds;
 
@@ -67,5 +70,23 @@ int main(int argc, char** argv) {
               median(plain_ms), *std::min_element(plain_ms.begin(), plain_ms.end()), valid);
   std::printf("render %dx%d scene+table+robot: median %.2f ms, min %.2f ms\n", width, height, median(robot_ms),
               *std::min_element(robot_ms.begin(), robot_ms.end()));
+
+  // Reachability of candidate wrist views as view selection draws them (method.md section 6):
+  // radius U[0.3, 0.5], polar U[0, pi/3], azimuth U[pi/8, 15 pi/8] about the workspace centre.
+  std::mt19937 rng(static_cast<std::mt19937::result_type>(seed));
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<double> ik_ms;
+  int reachable = 0;
+  const int views = 100;
+  for (int i = 0; i < views; ++i) {
+    const double r = 0.3 + 0.2 * U(rng), th = M_PI / 3 * U(rng), ph = M_PI / 8 + 14 * M_PI / 8 * U(rng);
+    const Eigen::Vector3d eye = scene.workspace_centre_m + r * Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+    const auto t0 = std::chrono::steady_clock::now();
+    const robot::IkResult ik = robot::solve_ik(model, "camera_link", geometry::look_at(eye, scene.workspace_centre_m));
+    ik_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    reachable += ik.reachable;
+  }
+  std::printf("camera-view IK (17 seeds max): median %.2f ms, max %.2f ms, reachable %d/%d\n", median(ik_ms),
+              *std::max_element(ik_ms.begin(), ik_ms.end()), reachable, views);
   return 0;
 }
