@@ -60,6 +60,15 @@ TEST(TopicCatalogue, EveryQosClassHasWriterAndReaderProfilesThatAreCompatible) {
   }
 }
 
+TEST(TopicCatalogue, EveryTopicIsDocumentedInTheArchitecture) {
+  std::ifstream in(std::string(AGDDS_SOURCE_DIR) + "/docs/architecture.md");
+  ASSERT_TRUE(in);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  for (const auto& t : topics::all())
+    EXPECT_NE(ss.str().find("`" + t.name + "`"), std::string::npos) << t.name << " is missing from docs/architecture.md";
+}
+
 TEST(TopicCatalogue, LargeTopicsUseBoundedTypesSoDataSharingApplies) {
   msg::RgbdFramePubSubType frame;
   msg::BenchSamplePubSubType bench;
