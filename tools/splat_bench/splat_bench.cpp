@@ -85,6 +85,25 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+/// Speed-up of a pure compute loop on `threads` threads over one thread: shows how many cores the
+/// machine really gave this run (other jobs share them), to read the multithreaded rows against.
+double parallel_speedup_probe(int threads) {
+  agdds::splat::ThreadPool pool(threads);
+  std::vector<double> sink(threads);
+  auto spin = [&](int task, int) {
+    double s = 0;
+    for (int i = 0; i < 20000000; ++i) s += std::sqrt(static_cast<double>(i));
+    sink[task] = s;
+  };
+  const auto t0 = Clock::now();
+  pool.parallel_for(1, spin);
+  const double one_ms = ms_since(t0);
+  const auto t1 = Clock::now();
+  pool.parallel_for(threads, spin);
+  const double many_ms = ms_since(t1);
+  return threads * one_ms / many_ms;
+}
+
 struct Config {
   int width, height, gaussians, threads;
 };
@@ -131,12 +150,14 @@ int main(int argc, char** argv) {
     return agdds::camera::PinholeCamera::from_horizontal_fov(w, h, 60.0 * M_PI / 180.0);
   };
 
+  std::vector<double> probe;
   std::vector<Samples> samples(configs.size());
   std::map<int, std::vector<double>> fisher_ms;
   RenderImages img;
   GaussianGradient grad;
   FisherDiagonal fisher;
   for (int r = 0; r < rounds; ++r) {
+    probe.push_back(parallel_speedup_probe(2));
     for (size_t c = 0; c < configs.size(); ++c) {
       const Config& cfg = configs[c];
       const auto cam = camera_for(cfg.width, cfg.height);
@@ -178,6 +199,8 @@ int main(int argc, char** argv) {
     std::printf("| %dx%d | %d | %d | %.2f | %.2f | %.0f | %lld | %.1f |\n", cfg.width, cfg.height, cfg.gaussians,
                 cfg.threads, f, s, 1000.0 / s, samples[c].blends, samples[c].blends / (s * 1e3));
   }
+  std::printf("\nCores available: a pure compute loop ran %.2fx faster on 2 threads than on 1 (median; 2.00 = two free cores)\n",
+              median(probe));
   std::printf("\nFisher diagonal over means, one candidate view, 160x160, 20000 Gaussians, depth term\n\n");
   std::printf("| threads | ms per view |\n|---|---|\n");
   for (int t : thread_counts) std::printf("| %d | %.2f |\n", t, median(fisher_ms[t]));
