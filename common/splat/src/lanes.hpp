@@ -1,6 +1,6 @@
 #pragma once
 // Fixed-width lane packs for the compositing loops: float runs on GCC/Clang vector extensions
-// (4 lanes with SSE2, 8 with AVX2), double runs one lane (the reference used by the tests). The
+// (4 lanes), double runs one lane (the reference used by the tests). The
 // kernels are written once against this interface, so both scalar types share the same maths.
 // Internal to agdds_splat.
 
@@ -15,11 +15,9 @@ struct Lanes;
 
 template <>
 struct Lanes<float> {
-#ifdef __AVX2__
-  static constexpr int kCount = 8;
-#else
+  // Four lanes match SSE2, the baseline x86-64 target, and the ~6-pixel row segments of typical
+  // splats in a 16-pixel tile row (wider groups waste more masked lanes).
   static constexpr int kCount = 4;
-#endif
   typedef float V __attribute__((vector_size(kCount * sizeof(float))));
   typedef int32_t M __attribute__((vector_size(kCount * sizeof(int32_t))));  ///< masks are -1 / 0; also counters
 

@@ -11,6 +11,8 @@ namespace {
 
 constexpr int kTilePixels = kTileSize * kTileSize;
 constexpr int kPrefetchAhead = 8;
+// Lane groups start at multiples of the lane count, so a tile row holds whole groups.
+static_assert(kTileSize % Lanes<float>::kCount == 0 && kTileSize % Lanes<double>::kCount == 0);
 
 /// The pixel rectangle of a tile, clipped to the image.
 struct TileRect {
