@@ -34,7 +34,8 @@ struct SplatRendererT<Scalar>::Workspace {
   std::vector<Eigen::Matrix<Scalar, 3, 6>> mean_maps;
   std::vector<std::array<Scalar, 3>> fisher_slots;
   RenderImagesT<Scalar> fisher_images;
-  camera::PinholeCamera validated_camera;  // width 0: nothing validated yet
+  camera::PinholeCamera validated_camera;
+  bool has_validated_camera = false;
   int width = 0, height = 0;
   int map_size = -1;  // -1 until the first render
 };
@@ -57,10 +58,11 @@ void SplatRendererT<Scalar>::render(const GaussianMapT<Scalar>& map, const camer
   Workspace& ws = *ws_;
   // PinholeCamera::validate formats through a string stream; check each new camera once so a
   // training loop over a few views stays allocation-free.
-  if (!same_intrinsics(camera, ws.validated_camera)) {
+  if (!ws.has_validated_camera || !same_intrinsics(camera, ws.validated_camera)) {
     if (const std::string why = camera.validate(); !why.empty())
       throw std::invalid_argument("SplatRenderer::render: camera: " + why);
     ws.validated_camera = camera;
+    ws.has_validated_camera = true;
   }
   if (const std::string why = map.validate(); !why.empty())
     throw std::invalid_argument("SplatRenderer::render: map: " + why);

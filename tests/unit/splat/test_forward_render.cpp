@@ -142,8 +142,22 @@ TEST(ForwardRender, InvalidInputsAreRejectedLoudly) {
   camera::PinholeCamera bad = centred_camera();
   bad.fx = 0;
   EXPECT_THROW(renderer.render(map, bad, geometry::Pose::Identity(), img), std::invalid_argument);
+  EXPECT_THROW(renderer.render(map, camera::PinholeCamera{}, geometry::Pose::Identity(), img), std::invalid_argument);
   GaussianGradientT<float> grad;
   EXPECT_THROW(renderer.backward(map, img, grad), std::invalid_argument);  // no render yet
+  renderer.render(map, centred_camera(), geometry::Pose::Identity(), img);
+  EXPECT_THROW(renderer.render(map, bad, geometry::Pose::Identity(), img), std::invalid_argument);  // after a good one
+  GaussianMapT<float> smaller = map;
+  smaller.resize(1);
+  smaller.means.setZero();
+  smaller.log_scales.setZero();
+  smaller.opacity_logits.setZero();
+  smaller.colors.setZero();
+  smaller.target_logits.setZero();
+  EXPECT_THROW(renderer.backward(smaller, img, grad), std::invalid_argument);  // not the rendered map
+  RenderImagesT<float> wrong_size;
+  wrong_size.resize_zero(5, 5);
+  EXPECT_THROW(renderer.backward(map, wrong_size, grad), std::invalid_argument);
 }
 
 }  // namespace
