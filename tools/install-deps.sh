@@ -9,11 +9,11 @@ PACKAGES=(
   # DDS: runtime, type generator (a Java program), CLI tools (shm clean, discovery server)
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless fastdds-tools
   # maths, geometry, images, physics, robot models
-  libeigen3-dev libpcl-dev libopencv-dev libsimbody-dev liburdfdom-dev
+  libeigen3-dev libopencv-dev libsimbody-dev liburdfdom-dev
   # small helpers
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libzstd-dev liblz4-dev
   # tests
-  libgtest-dev libgmock-dev tcpdump iproute2
+  libgtest-dev tcpdump iproute2
 )
 
 missing=()
