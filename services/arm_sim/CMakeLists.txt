@@ -5,14 +5,16 @@ find_package(Simbody REQUIRED CONFIG)
 add_library(agdds_arm_sim
   src/object_library.cpp
   src/scene.cpp
+  src/contact_model.cpp
   src/scene_settling.cpp
+  src/grasp_trial.cpp
   src/scene_generation.cpp
   src/rgbd_renderer.cpp
   src/scene_rendering.cpp)
 target_include_directories(agdds_arm_sim PUBLIC include PRIVATE src)
 target_link_libraries(agdds_arm_sim PUBLIC agdds_robot agdds_camera agdds_geometry)
 # Sources that include Simbody must not see NDEBUG (see common/robot/CMakeLists.txt).
-set_source_files_properties(src/scene_settling.cpp PROPERTIES COMPILE_OPTIONS "${AGDDS_SIMBODY_COMPILE_OPTIONS}")
+set_source_files_properties(src/contact_model.cpp src/scene_settling.cpp src/grasp_trial.cpp PROPERTIES COMPILE_OPTIONS "${AGDDS_SIMBODY_COMPILE_OPTIONS}")
 # Where binaries find the shipped robot model when run from the build tree.
 target_compile_definitions(agdds_arm_sim PUBLIC AGDDS_ARM_SIM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "agdds/arm_sim/grasp_trial.hpp"
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
 #include "agdds/robot/inverse_kinematics.hpp"
@@ -88,5 +89,28 @@ int main(int argc, char** argv) {
   }
   std::printf("camera-view IK (17 seeds max): median %.2f ms, max %.2f ms, reachable %d/%d\n", median(ik_ms),
               *std::max_element(ik_ms.begin(), ik_ms.end()), reachable, views);
+
+  // Floating-gripper trials on a single-object scene (the pile's first object alone on the table):
+  // top-down grasps at its centre and 15 cm beside it. Trials inside the full pile take minutes
+  // of CPU each with mesh-mesh contact and are not timed here.
+  arm_sim::Scene single = scene;
+  single.objects.resize(1);
+  single.target_id = single.objects[0].id;
+  const Eigen::Vector3d c = single.objects[0].world_T_object * single.objects[0].model.bounds_centre_m;
+  int counts[3] = {0, 0, 0};
+  double trial_cpu = 0.0;
+  const int trials = 6;
+  for (int i = 0; i < trials; ++i) {
+    geometry::Pose g = geometry::Pose::Identity();
+    g.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                 Eigen::AngleAxisd(i * M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    g.translation() = c + Eigen::Vector3d(0.0, (i % 2) * 0.15, 0.0);
+    const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(single, model.description(), {g});
+    ++counts[static_cast<int>(r.outcome)];
+    trial_cpu += r.cpu_s;
+  }
+  std::printf("floating-gripper trials, single %s: %d in %.2f s CPU = %.2f trials/s (success %d, drop %d, fail %d)\n",
+              arm_sim::family_name(single.objects[0].model.family), trials, trial_cpu, trials / trial_cpu, counts[0],
+              counts[1], counts[2]);
   return 0;
 }

@@ -1,20 +1,12 @@
 #include "scene_settling.hpp"
 
-#include "agdds/robot/simbody_robot.hpp"  // Simbody.h and the Eigen <-> SimTK conversions
+#include "contact_model.hpp"
 
 namespace agdds::arm_sim {
 namespace {
 
-// Stiff enough that a 0.4 kg object sinks well under a millimetre into the table, soft enough for
-// CPodes to take millisecond steps. The elastic-foundation layer is thin like a rubbery skin.
-constexpr double kStiffnessPa = 1e6;
-constexpr double kDissipation = 3.0;  // 1/(m/s)
-constexpr double kThicknessM = 0.05;
-constexpr double kTableFriction = 0.8;
 // Viscous damping on every mobility: only for settling, so round objects stop rolling soon.
 constexpr double kGlobalDamping = 0.04;
-
-SimTK::ContactMaterial material(double mu) { return SimTK::ContactMaterial(kStiffnessPa, kDissipation, mu, 0.8 * mu, 0.0); }
 
 }  // namespace
 
@@ -29,13 +21,10 @@ double settle_objects(std::vector<SceneObject>& objects, const Table& table, con
   SimTK::Force::Gravity(forces, matter, -SimTK::ZAxis, 9.81);
   SimTK::Force::GlobalDamper(forces, matter, kGlobalDamping);
 
-  // Half-spaces occupy local x > 0 with the surface at x = 0: turn local x into the solid side.
+  add_table_surface(matter, table);
   SimTK::Body& ground = matter.updGround().updBody();
-  const SimTK::ContactSurface table_surface(SimTK::ContactGeometry::HalfSpace(), material(kTableFriction), kThicknessM);
-  ground.addContactSurface(SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis), SimTK::Vec3(0, 0, table.top_z_m)),
-                           table_surface);
   if (o.walls) {
-    const SimTK::ContactSurface wall(SimTK::ContactGeometry::HalfSpace(), material(0.3), kThicknessM);
+    const SimTK::ContactSurface wall(SimTK::ContactGeometry::HalfSpace(), contact_material(0.3), kContactThicknessM);
     ground.addContactSurface(SimTK::Transform(SimTK::Rotation(), SimTK::Vec3(o.wall_max_xy.x(), 0, 0)), wall);
     ground.addContactSurface(SimTK::Transform(SimTK::Rotation(SimTK::Pi, SimTK::ZAxis), SimTK::Vec3(o.wall_min_xy.x(), 0, 0)), wall);
     ground.addContactSurface(SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::ZAxis), SimTK::Vec3(0, o.wall_max_xy.y(), 0)), wall);
@@ -44,19 +33,7 @@ double settle_objects(std::vector<SceneObject>& objects, const Table& table, con
 
   std::vector<SimTK::MobilizedBody::Free> bodies;
   bodies.reserve(objects.size());
-  for (const SceneObject& obj : objects) {
-    const ObjectModel& m = obj.model;
-    SimTK::Mat33 I;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) I(r, c) = 0.5 * (m.inertia_com_kgm2(r, c) + m.inertia_com_kgm2(c, r));
-    const SimTK::Vec3 com(m.com_m.x(), m.com_m.y(), m.com_m.z());
-    SimTK::Body::Rigid body(SimTK::MassProperties(m.mass_kg, com, SimTK::Inertia(I).shiftFromMassCenter(-com, m.mass_kg)));
-    for (const auto& part : m.parts) {
-      const SimTK::ContactGeometry::TriangleMesh geo(robot::to_polygonal_mesh(part));
-      body.addContactSurface(SimTK::Transform(), SimTK::ContactSurface(geo, material(m.friction), kThicknessM));
-    }
-    bodies.emplace_back(matter.updGround(), SimTK::Transform(), body, SimTK::Transform());
-  }
+  for (const SceneObject& obj : objects) bodies.push_back(add_object_body(matter, obj.model));
 
   SimTK::State state = system.realizeTopology();
   system.realizeModel(state);

@@ -1,0 +1,24 @@
+#pragma once
+// Internal: the contact model shared by scene settling and grasp trials (Simbody; compile with
+// AGDDS_SIMBODY_COMPILE_OPTIONS).
+
+#include "agdds/arm_sim/scene.hpp"
+#include "agdds/robot/simbody_robot.hpp"
+
+namespace agdds::arm_sim {
+
+// Stiff enough that a 0.4 kg object sinks about a millimetre into the table, soft enough for
+// CPodes to take millisecond steps (a 1 cm layer was twice as slow to settle).
+constexpr double kContactStiffnessPa = 1e6;
+constexpr double kContactDissipation = 3.0;  // 1/(m/s)
+constexpr double kContactThicknessM = 0.05;
+constexpr double kTableFriction = 0.8;
+
+/// Elastic-foundation material with static friction mu and dynamic 0.8 mu.
+SimTK::ContactMaterial contact_material(double mu);
+/// The table top as a half-space on Ground.
+void add_table_surface(SimTK::SimbodyMatterSubsystem& matter, const Table& table);
+/// A free body with the object's mass properties and one mesh contact surface per part, at rest.
+SimTK::MobilizedBody::Free add_object_body(SimTK::SimbodyMatterSubsystem& matter, const ObjectModel& model);
+
+}  // namespace agdds::arm_sim
