@@ -140,6 +140,18 @@ TEST(GradientCheck, ClampedJacobianOffScreenGaussianMatchesCentralDifferences) {
   expect_gradients_match(map, view, Channel::kAll, 9, "clamped");
 }
 
+TEST(GradientCheck, GaussiansSpanningManyTilesMatchCentralDifferences) {
+  // 40 x 40 px is 3 x 3 tiles; a large near Gaussian covers all of them, so its gradient is the
+  // sum of nine per-tile slots.
+  const test::TestView view = test::make_view(40, 40);
+  GaussianMapT<double> map = test::random_cluster<double>(5, 17, 0.08, 0.02, 0.06);
+  const Eigen::Vector3d p_cam(0.01, -0.02, 0.35);
+  map.means.row(0) = (view.world_T_camera * p_cam).transpose();
+  map.log_scales[0] = std::log(0.05);
+  map.opacity_logits[0] = -0.5;
+  expect_gradients_match(map, view, Channel::kAll, 23, "many tiles");
+}
+
 TEST(GradientCheck, FloatBackwardAgreesWithDouble) {
   const test::TestView view = test::make_view(40, 32);
   const GaussianMapT<double> map_d = test::random_cluster<double>(30, 11);
