@@ -1,0 +1,23 @@
+# agdds_record: records catalogue topics type-agnostically (serialized CDR as it arrives) into MCAP.
+
+# The IDL text of every file, compiled in so a recording carries its schemas wherever the binary runs.
+file(GLOB idl_files ${AGDDS_IDL_SOURCE_DIR}/*.idl)
+list(SORT idl_files)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${idl_files})
+set(idl_table "")
+foreach(f IN LISTS idl_files)
+  get_filename_component(n ${f} NAME)
+  file(READ ${f} text)
+  string(APPEND idl_table "    {\"${n}\", R\"agdds_idl(${text})agdds_idl\"},\n")
+endforeach()
+configure_file(idl_files.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_files.cpp @ONLY)
+
+add_executable(agdds_record
+  agdds_record.cpp
+  opaque_type.cpp
+  idl_schema.cpp
+  topic_filter.cpp
+  topic_recorder.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/idl_files.cpp)
+target_include_directories(agdds_record PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(agdds_record PRIVATE agdds_dds agdds_mcap)

@@ -1,0 +1,161 @@
+#include "topic_recorder.hpp"
+
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <spdlog/spdlog.h>
+
+#include "idl_schema.hpp"
+#include "opaque_type.hpp"
+
+namespace agdds::recorder {
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+uint64_t wall_ns() {
+  return static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
+std::map<std::string, std::string> qos_metadata(const dds::TopicInfo& t, const fdds::DataReaderQos& q) {
+  return {{"qos_class", t.qos},
+          {"type_name", t.type_name},
+          {"reliability", q.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS ? "RELIABLE" : "BEST_EFFORT"},
+          {"durability", q.durability().kind == fdds::TRANSIENT_LOCAL_DURABILITY_QOS ? "TRANSIENT_LOCAL"
+                         : q.durability().kind == fdds::VOLATILE_DURABILITY_QOS       ? "VOLATILE"
+                                                                                       : "OTHER"},
+          {"history", q.history().kind == fdds::KEEP_ALL_HISTORY_QOS ? "KEEP_ALL"
+                                                                       : "KEEP_LAST " + std::to_string(q.history().depth)}};
+}
+
+}  // namespace
+
+// One subscribed topic: its reader, its channel, and the listener that forwards samples.
+class TopicRecorder::Tap : public fdds::DataReaderListener {
+ public:
+  Tap(TopicRecorder& owner, const dds::TopicInfo& topic, uint16_t channel, const fdds::DataReaderQos& qos)
+      : owner_(owner), topic_(topic.name), channel_(channel) {
+    fdds::Topic* t = owner.node_.topic_by_type(
+        topic.name, [&] { return fdds::TypeSupport(new OpaqueType(topic.type_name)); });
+    reader_ = owner.node_.subscriber()->create_datareader(t, qos, this);
+    if (!reader_) throw std::runtime_error("recorder: cannot create a reader for " + topic.name);
+  }
+  void remove() {
+    if (!reader_) return;
+    reader_->set_listener(nullptr);
+    owner_.node_.subscriber()->delete_datareader(reader_);
+    reader_ = nullptr;
+  }
+  ~Tap() override { remove(); }
+
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      owner_.on_sample(channel_, sequence_++, static_cast<uint64_t>(info.source_timestamp.to_ns()), sample_.bytes);
+    }
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    spdlog::info("recorder: {} matched {} writer(s)", topic_, s.current_count);
+  }
+
+ private:
+  TopicRecorder& owner_;
+  std::string topic_;
+  uint16_t channel_;
+  uint32_t sequence_ = 0;
+  SerializedSample sample_;
+  fdds::DataReader* reader_ = nullptr;
+};
+
+TopicRecorder::TopicRecorder(dds::Node& node, const std::vector<dds::TopicInfo>& topics, const RecorderOptions& options)
+    : node_(node) {
+  mcap::WriterOptions wo;
+  wo.profile = "";  // no well-known MCAP profile fits DDS CDR (ros2 is for ROS 2 types)
+  wo.library = "agdds_record";
+  wo.compression = options.compression;
+  wo.chunk_size_bytes = options.chunk_size_bytes;
+  writer_ = std::make_unique<mcap::Writer>(options.output_path, wo);
+
+  std::map<std::string, uint16_t> schema_ids;
+  std::vector<std::pair<uint16_t, fdds::DataReaderQos>> channels;
+  for (const dds::TopicInfo& t : topics) {
+    fdds::DataReaderQos qos;
+    const std::string profile = t.qos + ".reader";
+    if (node.subscriber()->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("recorder: no DDS profile '" + profile + "' for topic " + t.name);
+    // The opaque type has no fixed size: payloads must grow to whatever arrives.
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    if (!schema_ids.count(t.type_name)) {
+      const std::string idl = idl_schema_for(t.type_name);
+      schema_ids[t.type_name] = writer_->add_schema(t.type_name, "omgidl", std::vector<uint8_t>(idl.begin(), idl.end()));
+    }
+    channels.emplace_back(writer_->add_channel(schema_ids[t.type_name], t.name, "cdr", qos_metadata(t, qos)), qos);
+  }
+  writer_->flush_chunk();
+  // Subscribe only once every channel exists: samples may arrive as soon as a reader is created.
+  for (size_t i = 0; i < topics.size(); ++i)
+    taps_.push_back(std::make_unique<Tap>(*this, topics[i], channels[i].first, channels[i].second));
+}
+
+TopicRecorder::~TopicRecorder() {
+  try {
+    stop();
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+  }
+}
+
+void TopicRecorder::on_sample(uint16_t channel, uint32_t sequence, uint64_t publish_time_ns, const std::vector<uint8_t>& bytes) {
+  const uint64_t log_time_ns = wall_ns();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!error_.empty() || !writer_) return;
+  try {
+    if (!chunk_open_) {
+      chunk_open_ = true;
+      chunk_opened_ = std::chrono::steady_clock::now();
+    }
+    writer_->write(channel, sequence, log_time_ns, publish_time_ns, bytes.data(), bytes.size());
+    chunk_open_ = writer_->chunk_pending();
+    ++messages_;
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    spdlog::error("recorder: {}: recording stops", error_);
+  }
+}
+
+void TopicRecorder::flush_if_older_than(std::chrono::milliseconds max_age) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!error_.empty() || !writer_ || !chunk_open_ || std::chrono::steady_clock::now() - chunk_opened_ < max_age) return;
+  try {
+    writer_->flush_chunk();
+    chunk_open_ = false;
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    spdlog::error("recorder: {}: recording stops", error_);
+  }
+}
+
+void TopicRecorder::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  for (auto& tap : taps_) tap->remove();  // no callback may run while the file closes
+  std::lock_guard<std::mutex> lock(mutex_);
+  writer_->close();
+}
+
+std::string TopicRecorder::error() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return error_;
+}
+
+uint64_t TopicRecorder::file_bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return writer_->file_bytes();
+}
+
+}  // namespace agdds::recorder
