@@ -7,23 +7,27 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <!-- Requests: reliable, volatile (a late server must not replay stale requests). -->
+    <!-- Requests: reliable, volatile (a late server must not replay stale requests). KEEP_ALL with
+         bounded resources: a writer waits (max_blocking_time) for a slow reader instead of
+         overwriting samples it has not acknowledged, so nothing is lost silently. -->
     <data_writer profile_name="request.writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos><resourceLimitsQos><max_samples>16</max_samples><max_instances>1</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>16</max_samples><max_instances>1</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
     </data_writer>
     <data_reader profile_name="request.reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos><resourceLimitsQos><max_samples>16</max_samples><max_instances>1</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>16</max_samples><max_instances>1</max_instances><max_samples_per_instance>16</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
     </data_reader>
 
-    <!-- Replies and events (progress, frame status, results): reliable, volatile, a burst deep. -->
+    <!-- Replies and events (progress, frame status, results): reliable, volatile, KEEP_ALL, 64 deep. -->
     <data_writer profile_name="event.writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos><resourceLimitsQos><max_samples>32</max_samples><max_instances>1</max_instances><max_samples_per_instance>32</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>64</max_samples><max_instances>1</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
     </data_writer>
     <data_reader profile_name="event.reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos><resourceLimitsQos><max_samples>32</max_samples><max_instances>1</max_instances><max_samples_per_instance>32</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>64</max_samples><max_instances>1</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
     </data_reader>
 
@@ -48,7 +52,10 @@
     </data_reader>
 
     <!-- Large samples (RGB-D frames, benchmark payloads): data-sharing on one host, few samples
-         allocated because each preallocated slot is the type's bound (about 10 MiB for a frame). -->
+         allocated because each preallocated slot is the type's bound (about 10 MiB for a frame).
+         Under overload (a writer faster than its reader) a data-sharing writer reuses pool slots
+         the reader has not taken yet, and Fast DDS 2.9 does so with KEEP_ALL too; frames are one per
+         camera move, far below that rate (docs/benchmarks.md has the measurements). -->
     <data_writer profile_name="large.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
@@ -57,6 +64,7 @@
           <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>1</allocated_samples>
         </resourceLimitsQos>
       </topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>

@@ -1,6 +1,6 @@
 // dds_bench: one-way latency, throughput and loss of large samples between two processes.
 //
-//   dds_bench run  [--sizes-mb 0.1,1,2,4] [--rate-hz 10] [--count 200] [--delivery auto|shm]
+//   dds_bench run  [--sizes-mb 0.1,1,2,4] [--rate-hz 10 | 0 = closed loop] [--count 200] [--delivery auto|shm]
 //   dds_bench echo                       (the responder; `run` starts it as a child process)
 //
 // The responder stamps CLOCK_MONOTONIC when it takes each sample and echoes the stamps back on a
@@ -104,6 +104,10 @@ int run_bench(const dds::DdsOptions& options, const std::vector<double>& sizes_m
       if (rate_hz > 0) {
         next += period;
         std::this_thread::sleep_until(next);
+      } else {
+        // Closed loop: the next sample goes once this one is acknowledged, which measures the
+        // sustained reliable throughput instead of how fast a queue overflows.
+        ping.wait_for_acknowledgments(Millis(2000));
       }
     }
     ping.wait_for_acknowledgments(Millis(5000));
@@ -170,7 +174,7 @@ int dds_bench_main(int argc, char** argv) {
   double rate_hz = 10;
   int count = 200;
   run_cmd->add_option("--sizes-mb", sizes, "comma-separated payload sizes in MiB (<= 4)");
-  run_cmd->add_option("--rate-hz", rate_hz, "publish rate; 0 = as fast as reliable delivery allows");
+  run_cmd->add_option("--rate-hz", rate_hz, "publish rate; 0 = closed loop (each sample waits for the previous one's acknowledgment)");
   run_cmd->add_option("--count", count, "samples per size")->check(CLI::PositiveNumber);
   echo_cmd->fallthrough();
   run_cmd->fallthrough();
