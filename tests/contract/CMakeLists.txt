@@ -39,3 +39,7 @@ agdds_contract_test(NAME contract_network_isolation SOURCES test_network_isolati
                     TIMEOUT 180)
 agdds_contract_test(NAME contract_arm_sim SOURCES test_arm_sim.cpp LIBS agdds_msg_convert SERVICES arm_sim_service
                     TIMEOUT 300)
+# The recorder (tools/recorder) against live traffic of the benchmark responder; read back with our
+# MCAP reader and, where npm is available, with @mcap/core (installed into the build tree).
+agdds_contract_test(NAME contract_recorder SOURCES test_recorder.cpp LIBS agdds_mcap SERVICES dds_bench agdds_record
+                    SERIAL TIMEOUT 300)

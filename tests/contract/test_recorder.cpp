@@ -1,0 +1,253 @@
+// Contract of agdds_record: with `dds_bench echo` running, the test publishes N BenchSamples;
+// recorders running as their own processes (zstd / uncompressed with an include filter / one
+// killed with SIGKILL) must hold every sample and every echo, with the IDL schemas, "cdr"
+// channels carrying their QoS, and both timestamps. The files are read with our reader and, where
+// node and npm exist, with the independent @mcap/core implementation.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <cstring>
+#include <set>
+#include <sstream>
+
+#include "agdds/dds/time.hpp"
+#include "agdds/mcap/reader.hpp"
+#include "agdds/testing/contract_harness.hpp"
+
+namespace agdds {
+namespace {
+
+namespace fs = std::filesystem;
+using dds::Millis;
+
+constexpr int kSamples = 30;
+constexpr size_t kPayloadBytes = 256 * 1024;
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// The recorder logs "<topic> matched N writer(s)" when a subscription matches.
+bool wait_for_log(const process::ChildProcess& child, const std::string& text, Millis timeout) {
+  return dds::poll_until([&] { return read_text(child.log_file()).find(text) != std::string::npos; }, timeout);
+}
+
+struct Recording {
+  std::string zstd_file, plain_file, killed_file;
+  std::string setup_error;
+};
+
+Recording& recording() {
+  static Recording r;
+  return r;
+}
+
+class RecorderContract : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    Recording& rec = recording();
+    testing::DomainLease domain;
+    const std::string dir = testing::make_temp_dir("recorder_contract");
+    rec.zstd_file = dir + "/all_zstd.mcap";
+    rec.plain_file = dir + "/bench_plain.mcap";
+    rec.killed_file = dir + "/killed.mcap";
+    dds::DdsOptions opts;
+    opts.domain_id = domain.id();
+    dds::Node node("contract_test", opts);
+    dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status());
+    testing::ServiceProcess echo_service(AGDDS_BIN_DDS_BENCH, "dds_bench_echo", domain.id(), {"echo"});
+    std::string why;
+    if (!echo_service.wait_ready(status, Millis(20000), &why)) {
+      rec.setup_error = "dds_bench echo not ready: " + why;
+      return;
+    }
+    testing::ServiceProcess zstd(AGDDS_BIN_AGDDS_RECORD, "recorder_zstd", domain.id(),
+                                 {"-o", rec.zstd_file, "--compression", "zstd", "--chunk-size-mb", "1"});
+    testing::ServiceProcess plain(AGDDS_BIN_AGDDS_RECORD, "recorder_plain", domain.id(),
+                                  {"-o", rec.plain_file, "--include", "ag/bench/*"});
+    testing::ServiceProcess killed(AGDDS_BIN_AGDDS_RECORD, "recorder_killed", domain.id(),
+                                   {"-o", rec.killed_file, "--compression", "lz4", "--flush-interval-s", "0.1"});
+    dds::Writer<msg::BenchSample> ping(node, dds::topics::bench_ping());
+    dds::Reader<msg::BenchEcho> echoes(node, dds::topics::bench_echo(), nullptr, 1024);
+    const std::string ping_topic = dds::topics::bench_ping().name, echo_topic = dds::topics::bench_echo().name;
+    for (auto* r : {&zstd, &plain, &killed}) {
+      for (const std::string& topic : {ping_topic, echo_topic}) {
+        if (!wait_for_log(r->child(), topic + " matched 1 writer", Millis(20000))) {
+          rec.setup_error = r->service_name() + " did not match " + topic + "; log:\n" + r->log_tail();
+          return;
+        }
+      }
+    }
+    if (!ping.wait_for_readers(4, Millis(10000)) || !echoes.wait_for_writers(1, Millis(10000))) {
+      rec.setup_error = "the test's endpoints did not match the echo service and three recorders";
+      return;
+    }
+    msg::BenchSample sample;
+    sample.payload().resize(kPayloadBytes);
+    for (int i = 1; i <= kSamples; ++i) {
+      sample.seq(static_cast<uint64_t>(i));
+      sample.send_time_ns(dds::monotonic_ns());
+      for (size_t k = 0; k < kPayloadBytes; k += 4096) sample.payload()[k] = static_cast<uint8_t>(i);
+      if (!ping.write(sample)) rec.setup_error = "write " + std::to_string(i) + " failed";
+      std::this_thread::sleep_for(Millis(10));
+    }
+    ping.wait_for_acknowledgments(Millis(10000));
+    int echoed = 0;
+    while (echoed < kSamples && echoes.take(Millis(5000))) ++echoed;
+    if (echoed != kSamples) rec.setup_error = "only " + std::to_string(echoed) + " echoes came back";
+    // Let the last echoes reach the recorders and the killed one flush its chunk (0.1 s interval).
+    std::this_thread::sleep_for(Millis(1000));
+    killed.child().signal(SIGKILL);
+    for (auto* r : {&zstd, &plain}) {
+      r->child().signal(SIGINT);
+      const auto rc = r->child().wait(Millis(15000));
+      if (!rc || *rc != 0) rec.setup_error = r->service_name() + " did not exit 0 on SIGINT; log:\n" + r->log_tail();
+    }
+    killed.child().wait(Millis(5000));
+  }
+
+  void SetUp() override { ASSERT_TRUE(recording().setup_error.empty()) << recording().setup_error; }
+};
+
+const mcap::Channel* channel_of(const mcap::Reader& r, const std::string& topic) {
+  for (const auto& [id, ch] : r.channels())
+    if (ch.topic == topic) return &ch;
+  return nullptr;
+}
+
+// Checks the bench topics of a recording: counts, schema, encodings, QoS metadata, timestamps,
+// and that every ping payload is the CDR of the sample that was sent.
+void expect_bench_topics(const mcap::Reader& r) {
+  const mcap::Channel* ping = channel_of(r, dds::topics::bench_ping().name);
+  const mcap::Channel* echo = channel_of(r, dds::topics::bench_echo().name);
+  ASSERT_TRUE(ping && echo);
+  EXPECT_EQ(ping->message_encoding, "cdr");
+  EXPECT_EQ(ping->metadata.at("qos_class"), "large");
+  EXPECT_EQ(ping->metadata.at("reliability"), "RELIABLE");
+  EXPECT_EQ(echo->metadata.at("qos_class"), "event");
+  const mcap::Schema& schema = r.schemas().at(ping->schema_id);
+  EXPECT_EQ(schema.name, "agdds::msg::BenchSample");
+  EXPECT_EQ(schema.encoding, "omgidl");
+  const std::string idl(schema.data.begin(), schema.data.end());
+  EXPECT_NE(idl.find("struct BenchSample"), std::string::npos);
+  EXPECT_NE(idl.find("struct Stamp"), std::string::npos) << "included common.idl is inlined";
+  EXPECT_EQ(r.schemas().at(echo->schema_id).name, "agdds::msg::BenchEcho");
+
+  std::set<uint64_t> seqs;
+  uint64_t echoes = 0;
+  r.for_each_message([&](const mcap::Message& m) {
+    EXPECT_GT(m.publish_time_ns, 0u);
+    EXPECT_GE(m.log_time_ns + 1000000, m.publish_time_ns) << "received before it was sent (beyond 1 ms)";
+    if (m.channel_id == echo->id) ++echoes;
+    if (m.channel_id != ping->id) return;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.data.size()));
+    std::memcpy(payload.data, m.data.data(), m.data.size());
+    payload.length = static_cast<uint32_t>(m.data.size());
+    msg::BenchSamplePubSubType type;
+    msg::BenchSample s;
+    ASSERT_TRUE(type.deserialize(&payload, &s)) << "recorded bytes are not a BenchSample's CDR";
+    EXPECT_EQ(s.payload().size(), kPayloadBytes);
+    EXPECT_EQ(s.payload()[4096], static_cast<uint8_t>(s.seq()));
+    seqs.insert(s.seq());
+  });
+  EXPECT_EQ(seqs.size(), static_cast<size_t>(kSamples));
+  EXPECT_EQ(*seqs.begin(), 1u);
+  EXPECT_EQ(*seqs.rbegin(), static_cast<uint64_t>(kSamples));
+  EXPECT_EQ(echoes, static_cast<uint64_t>(kSamples));
+  EXPECT_EQ(r.statistics().channel_message_counts.at(ping->id), static_cast<uint64_t>(kSamples));
+  EXPECT_EQ(r.verify_message_indexes(), r.statistics().message_count);
+}
+
+TEST_F(RecorderContract, SigintClosesAFileWithSummaryHoldingEverySample) {
+  mcap::Reader zstd(recording().zstd_file);
+  EXPECT_TRUE(zstd.has_summary());
+  EXPECT_EQ(zstd.channels().size(), dds::topics::all().size()) << "every catalogue topic gets a channel";
+  for (const auto& c : zstd.chunk_indexes()) EXPECT_EQ(c.compression, "zstd");
+  expect_bench_topics(zstd);
+
+  mcap::Reader plain(recording().plain_file);
+  EXPECT_TRUE(plain.has_summary());
+  EXPECT_EQ(plain.channels().size(), 2u) << "--include ag/bench/* keeps only the bench topics";
+  for (const auto& c : plain.chunk_indexes()) EXPECT_EQ(c.compression, "");
+  expect_bench_topics(plain);
+}
+
+TEST_F(RecorderContract, KilledRecorderLeavesAFileReadableUpToItsLastChunk) {
+  mcap::Reader killed(recording().killed_file);
+  EXPECT_FALSE(killed.has_summary());
+  EXPECT_FALSE(killed.recovery_note().empty());
+  // Its chunks were flushed every 0.1 s and it was killed 1 s after the last sample.
+  expect_bench_topics(killed);
+}
+
+// Where node and npm exist: install @mcap/core into the build tree and read the uncompressed
+// file with it (indexed reader through the summary, stream reader through every record with CRCs).
+TEST_F(RecorderContract, IndependentMcapReaderSeesTheSameTopicsSchemasAndCounts) {
+  if (std::system("command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "node or npm not installed: no independent reader available";
+  const fs::path build_dir = fs::read_symlink("/proc/self/exe").parent_path().parent_path();
+  const fs::path npm_dir = build_dir / "npm-mcap";
+  const fs::path module_dir = npm_dir / "node_modules";
+  if (!fs::exists(module_dir / "@mcap" / "core" / "package.json")) {
+    fs::create_directories(npm_dir);
+    const std::string cmd = "timeout 180 npm install --prefix '" + npm_dir.string() +
+                            "' --no-audit --no-fund @mcap/core@2 > '" + (npm_dir / "npm.log").string() + "' 2>&1";
+    if (std::system(cmd.c_str()) != 0)
+      GTEST_SKIP() << "npm install @mcap/core failed (offline?); see " << (npm_dir / "npm.log").string();
+  }
+  const std::string dir = testing::make_temp_dir("recorder_interop");
+  const std::string script = dir + "/mcap_check.js";
+  std::ofstream(script) << R"js(
+const path = require("path");
+const fs = require("fs");
+const { McapIndexedReader, McapStreamReader } = require(path.join(process.argv[2], "@mcap/core"));
+async function main() {
+  const buf = fs.readFileSync(process.argv[3]);
+  const readable = { size: async () => BigInt(buf.length),
+                     read: async (offset, size) => buf.subarray(Number(offset), Number(offset + size)) };
+  const reader = await McapIndexedReader.Initialize({ readable });
+  const topics = {};
+  for (const ch of reader.channelsById.values()) {
+    const schema = reader.schemasById.get(ch.schemaId);
+    topics[ch.topic] = { count: 0, schema: schema ? schema.name : "", schema_encoding: schema ? schema.encoding : "",
+                         message_encoding: ch.messageEncoding, qos_class: ch.metadata.get("qos_class") || "" };
+  }
+  for await (const m of reader.readMessages()) topics[reader.channelsById.get(m.channelId).topic].count++;
+  const stream = new McapStreamReader({ validateCrcs: true });
+  stream.append(buf);
+  let streamMessages = 0;
+  for (let r; (r = stream.nextRecord()); ) if (r.type === "Message") streamMessages++;
+  if (!stream.done()) throw new Error("stream reader did not reach the end of the file");
+  console.log(JSON.stringify({ topics, stream_messages: streamMessages,
+                               statistics_messages: Number(reader.statistics.messageCount) }));
+}
+main().catch((e) => { console.error("mcap_check: " + e.message); process.exit(1); });
+)js";
+  const std::string out = dir + "/out.json";
+  const std::string cmd = "node '" + script + "' '" + module_dir.string() + "' '" + recording().plain_file + "' > '" + out +
+                          "' 2> '" + dir + "/err.txt'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "@mcap/core could not read the file: " << read_text(dir + "/err.txt");
+  const nlohmann::json j = nlohmann::json::parse(read_text(out));
+  const auto& ping = j.at("topics").at(dds::topics::bench_ping().name);
+  EXPECT_EQ(ping.at("count"), kSamples);
+  EXPECT_EQ(ping.at("schema"), "agdds::msg::BenchSample");
+  EXPECT_EQ(ping.at("schema_encoding"), "omgidl");
+  EXPECT_EQ(ping.at("message_encoding"), "cdr");
+  EXPECT_EQ(ping.at("qos_class"), "large");
+  EXPECT_EQ(j.at("topics").at(dds::topics::bench_echo().name).at("count"), kSamples);
+  mcap::Reader ours(recording().plain_file);
+  EXPECT_EQ(j.at("stream_messages").get<uint64_t>(), ours.statistics().message_count);
+  EXPECT_EQ(j.at("statistics_messages").get<uint64_t>(), ours.statistics().message_count);
+}
+
+}  // namespace
+}  // namespace agdds
