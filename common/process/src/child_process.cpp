@@ -50,6 +50,10 @@ ChildProcess::ChildProcess(const ChildSpec& spec) : log_file_(spec.log_file) {
   if (pid_ < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid_ == 0) {
     ::close(err_pipe[0]);
+    // Its own process group: stop() signals the whole group, so grandchildren (a shell's
+    // commands, `ip netns exec` targets) go too, and a terminal's Ctrl-C reaches only the parent,
+    // which then stops its children in order.
+    setpgid(0, 0);
     // Signals blocked by the parent (see shutdown.hpp) must not stay blocked in the child.
     sigset_t none;
     sigemptyset(&none);
@@ -69,6 +73,7 @@ ChildProcess::ChildProcess(const ChildSpec& spec) : log_file_(spec.log_file) {
     _exit(127);
   }
   ::close(err_pipe[1]);
+  setpgid(pid_, pid_);  // also from the parent, so the group exists before any signal
   if (log_fd >= 0) ::close(log_fd);
   int child_errno = 0;
   const ssize_t n = ::read(err_pipe[0], &child_errno, sizeof(child_errno));
@@ -103,7 +108,8 @@ bool ChildProcess::running() {
 }
 
 void ChildProcess::signal(int sig) {
-  if (!reaped_) ::kill(pid_, sig);
+  if (reaped_) return;
+  if (::kill(-pid_, sig) != 0) ::kill(pid_, sig);  // the group; the process alone if it left it
 }
 
 std::optional<int> ChildProcess::wait(std::chrono::milliseconds timeout) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <cstdio>
 #include <thread>
 
 #include "agdds/process/child_process.hpp"
@@ -18,11 +19,32 @@ TEST(ChildProcess, ReportsExitCodeAndCapturesOutput) {
 }
 
 TEST(ChildProcess, StopEscalatesToSigkillWhenSigtermIsIgnored) {
-  ChildProcess c({"/bin/sh", {"-c", "trap '' TERM; sleep 30"}, {}, ""});
+  ChildProcess c({"/bin/sh", {"-c", "trap '' TERM; sleep 30"}, {}, ::testing::TempDir() + "/ignore_term.log"});
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto t0 = std::chrono::steady_clock::now();
   const int code = c.stop(std::chrono::milliseconds(300));
   EXPECT_EQ(code, 128 + SIGKILL);
   EXPECT_FALSE(c.running());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+}
+
+TEST(ChildProcess, StopAlsoEndsTheChildsOwnChildren) {
+  const std::string pidfile = ::testing::TempDir() + "/grandchild.pid";
+  ChildProcess c({"/bin/sh", {"-c", "sleep 30 & echo $! > " + pidfile + "; wait"}, {}, ""});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  FILE* f = std::fopen(pidfile.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  int grandchild = 0;
+  ASSERT_EQ(std::fscanf(f, "%d", &grandchild), 1);
+  std::fclose(f);
+  EXPECT_EQ(::kill(grandchild, 0), 0) << "grandchild should be running before stop";
+  c.stop(std::chrono::milliseconds(2000));
+  bool gone = false;
+  for (int i = 0; i < 100 && !gone; ++i) {
+    gone = ::kill(grandchild, 0) != 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(gone) << "the grandchild (a sleep) outlived stop()";
 }
 
 TEST(ChildProcess, WrongPathIsAnErrorAtStart) {

@@ -1,5 +1,6 @@
 #pragma once
 // A child process that is always reaped: the destructor sends SIGTERM, waits, then SIGKILL.
+// The child runs in its own process group and signals go to the whole group.
 
 #include <sys/types.h>
 
