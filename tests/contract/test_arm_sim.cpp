@@ -16,6 +16,7 @@ namespace {
 using dds::Millis;
 using SceneClient = dds::Client<msg::SceneResetRequest, msg::SceneDescription>;
 using CameraClient = dds::Client<msg::CameraMoveRequest, msg::CameraMoveReply>;
+using GraspClient = dds::Client<msg::GraspExecuteRequest, msg::GraspOutcome>;
 
 class ArmSimContract : public ::testing::Test {
  protected:
@@ -27,11 +28,13 @@ class ArmSimContract : public ::testing::Test {
     frames_ = std::make_unique<dds::Reader<msg::RgbdFrame>>(*node_, dds::topics::rgbd_frames(), nullptr, 8);
     scene_ = std::make_unique<SceneClient>(*node_, dds::topics::scene_reset_request(), dds::topics::scene_reset_reply());
     camera_ = std::make_unique<CameraClient>(*node_, dds::topics::camera_move_request(), dds::topics::camera_move_reply());
+    grasp_ = std::make_unique<GraspClient>(*node_, dds::topics::grasp_execute_request(), dds::topics::grasp_execute_reply());
     service_ = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_ARM_SIM_SERVICE, "arm_sim", domain_.id());
     std::string why;
     ASSERT_TRUE(service_->wait_ready(*status_, Millis(30000), &why)) << why;
     ASSERT_TRUE(scene_->wait_for_server(Millis(10000)));
     ASSERT_TRUE(camera_->wait_for_server(Millis(10000)));
+    ASSERT_TRUE(grasp_->wait_for_server(Millis(10000)));
     ASSERT_TRUE(frames_->wait_for_writers(1, Millis(10000)));
   }
 
@@ -56,6 +59,32 @@ class ArmSimContract : public ::testing::Test {
     return camera_->call(r, Millis(30000));
   }
 
+  dds::CallResult<msg::GraspOutcome> execute(const std::vector<geometry::Pose>& candidates) {
+    msg::GraspExecuteRequest r;
+    r.episode_id("ep1");
+    for (const auto& p : candidates) {
+      msg::Grasp g;
+      g.pose(msg_convert::to_msg(p));
+      g.width_m(0.08);
+      r.candidates().push_back(g);
+    }
+    return grasp_->call(r, Millis(120000));
+  }
+
+  // A top-down grasp (approach -z) through the middle of an upright object, closing along the
+  // object's narrower horizontal axis.
+  static geometry::Pose top_down_grasp(const msg::SceneObject& o) {
+    const geometry::Pose X = msg_convert::to_pose(o.pose());
+    const Eigen::Vector3d axis = o.extent_m().x() <= o.extent_m().y() ? X.linear().col(0) : X.linear().col(1);
+    const Eigen::Vector3d x = Eigen::Vector3d(axis.x(), axis.y(), 0).normalized(), z(0, 0, -1);
+    geometry::Pose g = geometry::Pose::Identity();
+    g.linear().col(0) = x;
+    g.linear().col(1) = z.cross(x);
+    g.linear().col(2) = z;
+    g.translation() = X.translation() + Eigen::Vector3d(0, 0, 0.5 * o.extent_m().z() + 0.005);
+    return g;
+  }
+
   static Eigen::Vector3d target_position(const msg::SceneDescription& d) {
     for (const auto& o : d.objects())
       if (o.object_id() == d.target_object_id()) return msg_convert::to_eigen(o.pose().position());
@@ -68,6 +97,7 @@ class ArmSimContract : public ::testing::Test {
   std::unique_ptr<dds::Reader<msg::RgbdFrame>> frames_;
   std::unique_ptr<SceneClient> scene_;
   std::unique_ptr<CameraClient> camera_;
+  std::unique_ptr<GraspClient> grasp_;
   std::unique_ptr<testing::ServiceProcess> service_;
 };
 
@@ -154,6 +184,64 @@ TEST_F(ArmSimContract, RefusesBadRequestsWithReasons) {
   // The service survived all of it.
   EXPECT_TRUE(move(geometry::look_at({0.35, 0, 0.45}, {0.5, 0, 0}, Eigen::Vector3d::UnitX()), 2).ok());
   EXPECT_TRUE(service_->child().running());
+}
+
+TEST_F(ArmSimContract, GraspOutcomesOnASingleObject) {
+  // Find a seed whose single object is a box or cylinder narrow enough for the 8 cm stroke.
+  std::optional<msg::SceneDescription> scene;
+  for (uint32_t seed = 1; seed < 40 && !scene; ++seed) {
+    auto r = reset(seed, 1, -1, msg::SCENE_SINGLE);
+    ASSERT_TRUE(r.ok()) << r.error;
+    const auto& o = r.reply->objects()[0];
+    const std::string f = o.shape_family().to_string();
+    if ((f == "box" || f == "cylinder") && std::min(o.extent_m().x(), o.extent_m().y()) < 0.06 &&
+        o.extent_m().z() > 0.03)
+      scene = *r.reply;
+  }
+  ASSERT_TRUE(scene) << "no single box/cylinder scene in seeds 1..39";
+  const auto& object = scene->objects()[0];
+
+  auto empty = execute({});
+  ASSERT_TRUE(empty.ok()) << empty.error;
+  EXPECT_EQ(empty.reply->outcome(), msg::GRASP_INVALID);
+  EXPECT_EQ(empty.reply->executed_index(), -1);
+
+  geometry::Pose far = top_down_grasp(object);
+  far.translation() = Eigen::Vector3d(1.3, 0.0, 0.05);
+  auto unreachable = execute({far});
+  ASSERT_TRUE(unreachable.ok());
+  EXPECT_EQ(unreachable.reply->outcome(), msg::GRASP_INVALID);
+  EXPECT_NE(unreachable.reply->details().to_string().find("reachable"), std::string::npos);
+
+  // The first candidate is unreachable, the second is the good one: the second runs.
+  auto good = execute({far, top_down_grasp(object)});
+  ASSERT_TRUE(good.ok()) << good.error;
+  EXPECT_EQ(good.reply->executed_index(), 1);
+  EXPECT_EQ(good.reply->outcome(), msg::GRASP_SUCCESS) << good.reply->details() << " (" << object.shape_family() << ")";
+  EXPECT_GT(good.reply->final_width_m(), 0.01);
+  EXPECT_GT(good.reply->target_lift_m(), 0.05);
+  EXPECT_EQ(good.reply->lifted_object_id(), static_cast<int>(object.object_id()));
+
+  geometry::Pose beside = top_down_grasp(object);
+  beside.translation() += Eigen::Vector3d(0.0, 0.15, 0.0);
+  auto miss = execute({beside});
+  ASSERT_TRUE(miss.ok()) << miss.error;
+  EXPECT_EQ(miss.reply->outcome(), msg::GRASP_FAIL) << miss.reply->details();
+  EXPECT_LT(miss.reply->final_width_m(), 0.005);
+
+  msg::GraspExecuteRequest nan_req;
+  nan_req.episode_id("ep1");
+  nan_req.candidates().resize(1);
+  nan_req.candidates()[0].pose().position().x(NAN);
+  auto nan = grasp_->call(nan_req, Millis(10000));
+  ASSERT_TRUE(nan);
+  EXPECT_EQ(nan.reply->reply().status(), msg::STATUS_INVALID_ARGUMENT);
+}
+
+TEST_F(ArmSimContract, GraspBeforeAnySceneIsRefused) {
+  auto r = execute({geometry::Pose::Identity()});
+  ASSERT_TRUE(r) << r.error;
+  EXPECT_EQ(r.reply->reply().status(), msg::STATUS_FAILED_PRECONDITION);
 }
 
 TEST_F(ArmSimContract, RequestWhileBusyIsRefused) {

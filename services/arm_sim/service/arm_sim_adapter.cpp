@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "agdds/dds/time.hpp"
@@ -55,6 +56,9 @@ ArmSimAdapter::ArmSimAdapter(dds::ServiceRuntime& runtime, WorldConfig config)
   camera_server_ = std::make_unique<dds::Server<msg::CameraMoveRequest, msg::CameraMoveReply>>(
       node, dds::topics::camera_move_request(), dds::topics::camera_move_reply(),
       [this](const msg::CameraMoveRequest& r) { return on_camera_move(r); }, &runtime.executor(), &runtime.status());
+  grasp_server_ = std::make_unique<dds::Server<msg::GraspExecuteRequest, msg::GraspOutcome>>(
+      node, dds::topics::grasp_execute_request(), dds::topics::grasp_execute_reply(),
+      [this](const msg::GraspExecuteRequest& r) { return on_grasp_execute(r); }, &runtime.executor(), &runtime.status());
   runtime.set_describe([this] {
     const auto& c = world_.camera();
     nlohmann::json j{{"service", "arm_sim"},
@@ -155,6 +159,54 @@ std::optional<msg::CameraMoveReply> ArmSimAdapter::on_camera_move(const msg::Cam
     f.source_request_id(req.request().request_id());
     rep.frame_published(frames_.write(f));
   }
+  return rep;
+}
+
+std::optional<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::GraspExecuteRequest& req) {
+  using Rep = msg::GraspOutcome;
+  if (!world_.scene()) return refuse<Rep>(msg::STATUS_FAILED_PRECONDITION, "no scene yet: send a scene reset first");
+  if (req.episode_id().to_string() != episode_id_)
+    return refuse<Rep>(msg::STATUS_NOT_FOUND, "unknown episode '" + req.episode_id().to_string() + "' (current: '" +
+                                                  episode_id_ + "')");
+  if (!(std::isfinite(req.lift_height_m()) && req.lift_height_m() >= 0 && req.lift_height_m() <= 0.3))
+    return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "lift_height_m must be in [0, 0.3] (0: default 0.10 m)");
+  std::vector<Pose> poses;
+  for (size_t i = 0; i < req.candidates().size(); ++i) {
+    const auto& g = req.candidates()[i];
+    if (const std::string why = msg_convert::validate_pose(g.pose()); !why.empty())
+      return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "candidate " + std::to_string(i) + ": " + why);
+    poses.push_back(msg_convert::to_pose(g.pose()));
+  }
+  GraspExecution ex;
+  try {
+    ex = world_.execute_grasp(poses, req.lift_height_m());
+  } catch (const WorldError& e) {
+    return refuse<Rep>(to_status(e.kind()), e.what());
+  }
+  Rep rep;
+  rep.episode_id(req.episode_id());
+  rep.executed_index(ex.executed_index);
+  rep.wall_time_s(ex.wall_s);
+  rep.lifted_object_id(-1);
+  if (ex.executed_index < 0) {
+    rep.outcome(msg::GRASP_INVALID);
+    rep.details(ex.reason.substr(0, 255));
+    return rep;
+  }
+  const GraspTrialResult& t = ex.trial;
+  rep.executed(req.candidates()[ex.executed_index]);
+  rep.outcome(t.outcome == GraspOutcome::kSuccess ? msg::GRASP_SUCCESS
+              : t.outcome == GraspOutcome::kDrop  ? msg::GRASP_DROP
+                                                  : msg::GRASP_FAIL);
+  rep.final_width_m(t.final_width_m);
+  rep.target_contact(t.target_max_displacement_m > 1e-3 || t.outcome != GraspOutcome::kFail);
+  rep.lifted_object_id(t.outcome == GraspOutcome::kSuccess ? world_.scene()->target_id : t.lifted_other_id);
+  rep.target_lift_m(t.target_lift_m);
+  rep.sim_time_s(t.simulated_s);
+  rep.details(("floating-gripper execution: " + t.detail).substr(0, 255));
+  spdlog::info("grasp {}: candidate {} of {} -> {} ({}), width {:.1f} mm, lift {:.1f} mm, {:.2f} s",
+               episode_id_, ex.executed_index, poses.size(), outcome_name(t.outcome), t.detail,
+               1000 * t.final_width_m, 1000 * t.target_lift_m, ex.wall_s);
   return rep;
 }
 

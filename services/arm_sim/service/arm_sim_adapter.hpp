@@ -1,5 +1,6 @@
 #pragma once
-// DDS adapter of arm_sim: scene reset and camera move requests in, replies and RGB-D frames out.
+// DDS adapter of arm_sim: scene reset, camera move and grasp execution requests in, replies and
+// RGB-D frames out.
 // All requests run one at a time on the runtime's executor; one arriving meanwhile gets BUSY.
 
 #include <memory>
@@ -21,6 +22,7 @@ class ArmSimAdapter {
  private:
   std::optional<msg::SceneDescription> on_scene_reset(const msg::SceneResetRequest& req);
   std::optional<msg::CameraMoveReply> on_camera_move(const msg::CameraMoveRequest& req);
+  std::optional<msg::GraspOutcome> on_grasp_execute(const msg::GraspExecuteRequest& req);
 
   dds::ServiceRuntime& runtime_;
   ArmWorld world_;
@@ -29,6 +31,7 @@ class ArmSimAdapter {
   dds::Writer<msg::RgbdFrame> frames_;
   std::unique_ptr<dds::Server<msg::SceneResetRequest, msg::SceneDescription>> scene_server_;
   std::unique_ptr<dds::Server<msg::CameraMoveRequest, msg::CameraMoveReply>> camera_server_;
+  std::unique_ptr<dds::Server<msg::GraspExecuteRequest, msg::GraspOutcome>> grasp_server_;
 };
 
 }  // namespace agdds::arm_sim

@@ -1,5 +1,6 @@
 #include "arm_world.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "agdds/arm_sim/scene_generation.hpp"
@@ -95,6 +96,46 @@ CameraMoveResult ArmWorld::move_camera(const Pose& world_T_camera, bool capture)
   out.q = q_;
   out.achieved_world_T_camera = camera_pose();
   if (capture) out.frame = render(out.achieved_world_T_camera);
+  return out;
+}
+
+GraspExecution ArmWorld::execute_grasp(const std::vector<Pose>& candidates, double lift_m) {
+  if (!scene_) throw WorldError(WorldError::Kind::kFailedPrecondition, "no scene yet: send a scene reset first");
+  const auto t0 = std::chrono::steady_clock::now();
+  GraspExecution out;
+  if (candidates.empty()) {
+    out.reason = "the candidate list is empty";
+    return out;
+  }
+  const int tcp = robot_->description().link_index("panda_tcp");
+  GraspTrialOptions trial;
+  if (lift_m > 0) trial.lift_m = lift_m;
+  int unreachable = 0;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const Pose& g = candidates[i];
+    Pose pregrasp = g;
+    pregrasp.translation() -= trial.pregrasp_m * g.linear().col(2);
+    robot::IkOptions ik;
+    ik.initial_q = q_;
+    ik.random_seeds = 6;  // many candidates may be tried: keep each check short
+    const auto pre = robot::solve_ik(*robot_, tcp, pregrasp, ik);
+    if (!pre.reachable) {
+      ++unreachable;
+      continue;
+    }
+    ik.initial_q = pre.q;
+    const auto at = robot::solve_ik(*robot_, tcp, g, ik);
+    if (!at.reachable) {
+      ++unreachable;
+      continue;
+    }
+    out.executed_index = static_cast<int>(i);
+    out.trial = run_floating_grasp_trial(*scene_, robot_->description(), GraspCandidate{g}, trial);
+    break;
+  }
+  if (out.executed_index < 0)
+    out.reason = "none of the " + std::to_string(candidates.size()) + " candidates is reachable (grasp and pregrasp by IK)";
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

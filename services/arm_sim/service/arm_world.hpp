@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "agdds/arm_sim/grasp_trial.hpp"
 #include "agdds/arm_sim/rgbd_renderer.hpp"
 #include "agdds/arm_sim/scene.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
@@ -46,6 +47,13 @@ struct CameraMoveResult {
   std::optional<RgbdFrame> frame;
 };
 
+struct GraspExecution {
+  int executed_index = -1;        ///< -1: none reachable (or the list was empty)
+  GraspTrialResult trial;         ///< valid when executed_index >= 0
+  std::string reason;             ///< why nothing ran
+  double wall_s = 0;
+};
+
 class ArmWorld {
  public:
   explicit ArmWorld(WorldConfig config);
@@ -59,6 +67,12 @@ class ArmWorld {
   /// configuration when the pose is unreachable) and renders a frame there when `capture`.
   /// Throws WorldError: kFailedPrecondition before any reset, kInvalidArgument outside the workspace.
   CameraMoveResult move_camera(const Pose& world_T_camera, bool capture);
+
+  /// Executes the first candidate (world_T_tcp) whose grasp and pregrasp poses (5 cm back along
+  /// the approach axis) the arm reaches by IK. The grasp itself runs as a floating-gripper trial
+  /// in the scene's contact physics (the hand without the arm; see grasp_trial.hpp) on a copy of
+  /// the scene, so the scene stays as it was. Throws WorldError before any reset.
+  GraspExecution execute_grasp(const std::vector<Pose>& candidates, double lift_m);
 
   /// Renders the current scene from any pose (pictures, tests); does not move the arm.
   RgbdFrame render(const Pose& world_T_camera) const;
