@@ -43,3 +43,6 @@ agdds_contract_test(NAME contract_arm_sim SOURCES test_arm_sim.cpp LIBS agdds_ms
 # MCAP reader and, where npm is available, with @mcap/core (installed into the build tree).
 agdds_contract_test(NAME contract_recorder SOURCES test_recorder.cpp LIBS agdds_mcap SERVICES dds_bench agdds_record
                     SERIAL TIMEOUT 300)
+# The player (tools/player) replaying files of our MCAP writer and of a live agdds_record run.
+agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap SERVICES agdds_play agdds_record
+                    SERIAL TIMEOUT 300)

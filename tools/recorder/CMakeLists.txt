@@ -12,12 +12,16 @@ foreach(f IN LISTS idl_files)
 endforeach()
 configure_file(idl_files.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_files.cpp @ONLY)
 
+# Shared with agdds_play (tools/player): the opaque type-name-only TopicDataType and the
+# include/exclude topic globs, so recorder and player select topics and carry CDR the same way.
+add_library(agdds_dds_opaque STATIC opaque_type.cpp topic_filter.cpp)
+target_include_directories(agdds_dds_opaque PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(agdds_dds_opaque PUBLIC agdds_dds)
+
 add_executable(agdds_record
   agdds_record.cpp
-  opaque_type.cpp
   idl_schema.cpp
-  topic_filter.cpp
   topic_recorder.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/idl_files.cpp)
 target_include_directories(agdds_record PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agdds_record PRIVATE agdds_dds agdds_mcap)
+target_link_libraries(agdds_record PRIVATE agdds_dds_opaque agdds_dds agdds_mcap)

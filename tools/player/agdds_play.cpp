@@ -1,0 +1,327 @@
+// agdds_play: replays an MCAP recording of agdds_record onto DDS. Each selected channel gets a
+// writer of the recorder's opaque type (type name only, tools/recorder/opaque_type.hpp) with the
+// "<qos_class>.writer" profile named in the channel metadata, and each message's serialized CDR
+// (encapsulation included, as recorded) is written unchanged at its recorded log time, scaled by
+// --rate.
+//
+//   agdds_play run.mcap [--rate 2] [--include 'ag/bench/*'] [--exclude ...] [--start-offset 1.5]
+//                       [--loop] [--start-paused] [--wait-readers-s 5]
+//
+// Prints a progress line per second and a summary with the replay timing error: the p50/p99/max
+// of |actual - scheduled| time at which write() was called. SIGINT/SIGTERM stop cleanly.
+// With --start-paused, commands are read from stdin, one per line: "s" or " " (or an empty line)
+// sends the next message, "p" pauses/resumes, "q" quits.
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <spdlog/spdlog.h>
+
+#include "agdds/dds/cli.hpp"
+#include "agdds/dds/node.hpp"
+#include "agdds/dds/shutdown.hpp"
+#include "agdds/dds/topics.hpp"
+#include "agdds/mcap/reader.hpp"
+#include "opaque_type.hpp"
+#include "topic_filter.hpp"
+
+// Inside namespace agdds so that `dds::` means agdds::dds (Fast DDS declares a global ::dds).
+namespace agdds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+
+struct PlayChannel {
+  std::string topic, type_name, qos_class;
+  size_t max_size = 0;
+  uint64_t count = 0;
+  fdds::DataWriter* writer = nullptr;
+};
+
+struct Item {
+  uint16_t channel;
+  uint64_t log_time_ns;
+  recorder::SerializedSample sample;
+};
+
+// The QoS class of a channel: the recorder's metadata, else the catalogue entry of its topic.
+std::string qos_class_of(const mcap::Channel& ch) {
+  auto it = ch.metadata.find("qos_class");
+  if (it != ch.metadata.end() && !it->second.empty()) return it->second;
+  for (const dds::TopicInfo& t : dds::topics::all())
+    if (t.name == ch.topic) return t.qos;
+  return "";
+}
+
+std::string type_name_of(const mcap::Reader& r, const mcap::Channel& ch) {
+  auto it = ch.metadata.find("type_name");
+  if (it != ch.metadata.end() && !it->second.empty()) return it->second;
+  auto s = r.schemas().find(ch.schema_id);
+  return s != r.schemas().end() ? s->second.name : "";
+}
+
+// Interactive control (only with --start-paused): a thread polls stdin for command lines.
+struct Control {
+  std::atomic<bool> paused{false};
+  std::atomic<int> steps{0};
+  std::atomic<bool> done{false};
+  std::thread thread;
+
+  void start() {
+    thread = std::thread([this] {
+      std::string line;
+      while (!done && !dds::shutdown_requested()) {
+        pollfd p{STDIN_FILENO, POLLIN, 0};
+        if (::poll(&p, 1, 100) <= 0) continue;
+        char c;
+        const ssize_t n = ::read(STDIN_FILENO, &c, 1);
+        if (n <= 0) return;  // stdin closed: keep the current state
+        if (c != '\n') {
+          line += c;
+          continue;
+        }
+        const std::string cmd = line;
+        line.clear();
+        if (cmd.empty() || cmd == " " || cmd == "s" || cmd == "space") {
+          if (paused) ++steps;  // a step only means something while paused
+        } else if (cmd == "p") {
+          paused = !paused;
+          std::printf("%s\n", paused ? "paused" : "playing");
+        } else if (cmd == "q") {
+          dds::request_shutdown();
+        } else {
+          std::printf("commands: s (or space, or empty line) = step, p = pause/resume, q = quit\n");
+        }
+      }
+    });
+  }
+  ~Control() {
+    done = true;
+    if (thread.joinable()) thread.join();
+  }
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+// Sleeps until `target`; returns false early when shutdown is requested or playback gets paused.
+// Coarse waits on the shutdown condition, then short sleeps, then a yielding spin for the last 200 us.
+bool sleep_until(Clock::time_point target, const Control& control) {
+  using namespace std::chrono;
+  for (;;) {
+    if (dds::shutdown_requested() || control.paused) return false;
+    const auto left = target - Clock::now();
+    if (left <= nanoseconds(0)) return true;
+    if (left > milliseconds(3))
+      dds::wait_for_shutdown(std::min(duration_cast<milliseconds>(left) - milliseconds(2), milliseconds(50)));
+    else if (left > microseconds(200))
+      std::this_thread::sleep_for(left - microseconds(150));
+    else
+      std::this_thread::yield();
+  }
+}
+
+int run(int argc, char** argv) {
+  dds::install_shutdown_signals();
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  CLI::App app("Replay an MCAP recording (agdds_record) onto DDS with its original timing");
+  dds::DdsOptions dds_options;
+  dds::add_dds_cli_options(app, dds_options);
+  std::string path;
+  std::vector<std::string> include, exclude;
+  double rate = 1.0, start_offset_s = 0.0, wait_readers_s = 5.0;
+  bool loop = false, start_paused = false;
+  app.add_option("file", path, "MCAP file to play")->required()->check(CLI::ExistingFile);
+  app.add_option("--rate", rate, "playback speed factor (2 = twice as fast)")->check(CLI::Range(1e-3, 1e3));
+  app.add_option("--include", include, "glob of topics to play (repeatable; default: all)")->allow_extra_args(false);
+  app.add_option("--exclude", exclude, "glob of topics not to play (repeatable)")->allow_extra_args(false);
+  app.add_option("--start-offset", start_offset_s, "skip the first S seconds of the recording")->check(CLI::NonNegativeNumber);
+  app.add_flag("--loop", loop, "start again from the offset at the end, until SIGINT");
+  app.add_flag("--start-paused", start_paused, "start paused; read s/space (step), p (pause/resume), q from stdin");
+  app.add_option("--wait-readers-s", wait_readers_s,
+                 "wait up to this long for every played topic to have a matched reader")->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+  dds::setup_logging("agdds_play", dds_options.log_level);
+
+  const mcap::Reader file(path);
+  if (!file.has_summary()) spdlog::warn("player: {} has no summary ({}); playing what it holds", path, file.recovery_note());
+
+  // Selected channels, then their messages in log-time order (file order within equal times).
+  std::map<uint16_t, PlayChannel> channels;
+  for (const auto& [id, ch] : file.channels()) {
+    if (!recorder::topic_selected(ch.topic, include, exclude)) continue;
+    if (ch.message_encoding != "cdr") {
+      spdlog::warn("player: skipping {}: message encoding '{}' is not cdr", ch.topic, ch.message_encoding);
+      continue;
+    }
+    PlayChannel pc{ch.topic, type_name_of(file, ch), qos_class_of(ch)};
+    if (pc.type_name.empty() || pc.qos_class.empty()) {
+      spdlog::warn("player: skipping {}: no type name or QoS class in the recording or the catalogue", ch.topic);
+      continue;
+    }
+    channels[id] = pc;
+  }
+  std::vector<Item> items;
+  uint64_t file_start_ns = UINT64_MAX;
+  file.for_each_message([&](const mcap::Message& m) {
+    file_start_ns = std::min(file_start_ns, m.log_time_ns);
+    auto it = channels.find(m.channel_id);
+    if (it == channels.end()) return;
+    if (m.data.size() < 4) {
+      spdlog::warn("player: skipping a {}-byte message on {} (no CDR encapsulation)", m.data.size(), it->second.topic);
+      return;
+    }
+    items.push_back({m.channel_id, m.log_time_ns, {m.data}});
+  });
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.log_time_ns < b.log_time_ns; });
+  const uint64_t offset_ns = static_cast<uint64_t>(start_offset_s * 1e9);
+  const uint64_t base_ns = file_start_ns == UINT64_MAX ? 0 : file_start_ns + offset_ns;
+  items.erase(items.begin(), std::lower_bound(items.begin(), items.end(), base_ns,
+                                              [](const Item& a, uint64_t t) { return a.log_time_ns < t; }));
+  for (const Item& it : items) {
+    PlayChannel& c = channels[it.channel];
+    c.max_size = std::max(c.max_size, it.sample.bytes.size());
+    ++c.count;
+  }
+  for (auto it = channels.begin(); it != channels.end();)
+    it = it->second.count ? std::next(it) : channels.erase(it);  // no writer for a channel with nothing to send
+  if (items.empty()) {
+    std::printf("summary: nothing to play (no message of a selected topic after the start offset)\n");
+    return 0;
+  }
+
+  dds::Node node("agdds_play", dds_options);
+  for (auto& [id, c] : channels) {
+    fdds::DataWriterQos qos;
+    const std::string profile = c.qos_class + ".writer";
+    if (node.publisher()->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("no DDS profile '" + profile + "' for topic " + c.topic);
+    // The opaque type has no fixed size: payloads are sized per sample.
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    const uint32_t initial = static_cast<uint32_t>(c.max_size);
+    fdds::Topic* t = node.topic_by_type(c.topic, [&] { return fdds::TypeSupport(new recorder::OpaqueType(c.type_name, initial)); });
+    c.writer = node.publisher()->create_datawriter(t, qos);
+    if (!c.writer) throw std::runtime_error("cannot create a writer for " + c.topic);
+    spdlog::info("player: {} ({}, {}): {} messages", c.topic, c.type_name, profile, c.count);
+  }
+
+  // Wait for readers (every played topic matched at least once, or the timeout).
+  const auto wait_end = Clock::now() + std::chrono::milliseconds(static_cast<int64_t>(wait_readers_s * 1000));
+  auto unmatched = [&] {
+    std::vector<std::string> out;
+    for (auto& [id, c] : channels) {
+      fdds::PublicationMatchedStatus s;
+      c.writer->get_publication_matched_status(s);
+      if (s.current_count < 1) out.push_back(c.topic);
+    }
+    return out;
+  };
+  while (!unmatched().empty() && Clock::now() < wait_end && !dds::wait_for_shutdown(std::chrono::milliseconds(20))) {
+  }
+  for (const std::string& t : unmatched()) spdlog::warn("player: {} has no matched reader; playing anyway", t);
+
+  Control control;
+  if (start_paused) {
+    control.paused = true;
+    control.start();
+    std::printf("paused: s (or space, or empty line) + Enter steps, p resumes/pauses, q quits\n");
+  }
+
+  const double span_s = static_cast<double>(items.back().log_time_ns - base_ns) * 1e-9;
+  std::printf("playing %zu messages on %zu topics, %.3f s of recording from offset %.3f s, rate %g%s\n", items.size(),
+              channels.size(), span_s, start_offset_s, rate, loop ? ", looping" : "");
+  auto scheduled_offset = [&](const Item& it) {
+    return std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(it.log_time_ns - base_ns) / rate));
+  };
+  std::vector<double> errors_ms;
+  errors_ms.reserve(items.size());
+  uint64_t sent = 0, failed = 0, stepped = 0;
+  const auto play_start = Clock::now();
+  auto next_progress = play_start + std::chrono::seconds(1);
+  int iteration = 0;
+  bool stopped = false;
+  while (!stopped) {
+    Clock::time_point t0 = Clock::now();
+    for (size_t i = 0; i < items.size() && !stopped;) {
+      const Item& item = items[i];
+      bool timed = true;
+      if (control.paused) {
+        while (control.paused && control.steps == 0 && !dds::shutdown_requested())
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (dds::shutdown_requested()) break;
+        if (control.steps > 0) {
+          --control.steps;
+          timed = false;  // a stepped message goes now, and does not count in the timing error
+          ++stepped;
+        }
+        t0 = Clock::now() - scheduled_offset(item);  // resume the timeline from this message
+      }
+      const Clock::time_point target = t0 + scheduled_offset(item);
+      if (timed && !sleep_until(target, control)) {
+        if (dds::shutdown_requested()) break;
+        continue;  // paused while waiting: handle it above
+      }
+      const Clock::time_point now = Clock::now();
+      if (!channels[item.channel].writer->write(const_cast<recorder::SerializedSample*>(&item.sample))) {
+        ++failed;
+        spdlog::warn("player: write on {} failed", channels[item.channel].topic);
+      }
+      if (timed) errors_ms.push_back(std::chrono::duration<double, std::milli>(now - target).count());
+      ++sent;
+      ++i;
+      if (now >= next_progress || (i == items.size() && !loop)) {
+        next_progress = now + std::chrono::seconds(1);
+        std::printf("progress: %zu/%zu sent%s, elapsed %.2f s\n", i, items.size(),
+                    loop ? (", loop " + std::to_string(iteration + 1)).c_str() : "",
+                    std::chrono::duration<double>(now - play_start).count());
+      }
+    }
+    stopped = stopped || dds::shutdown_requested() || !loop;
+    ++iteration;
+  }
+  const double elapsed = std::chrono::duration<double>(Clock::now() - play_start).count();
+  // Reliable readers get what was written before the writers go away.
+  for (auto& [id, c] : channels) c.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  for (double& e : errors_ms) e = std::abs(e);
+  double max_err = errors_ms.empty() ? 0.0 : *std::max_element(errors_ms.begin(), errors_ms.end());
+  std::printf("summary: sent %llu messages (%zu per pass, %d pass%s, %llu failed, %llu stepped) in %.3f s%s; "
+              "timing error |actual - scheduled| p50 %.3f ms p99 %.3f ms max %.3f ms over %zu timed messages\n",
+              static_cast<unsigned long long>(sent), items.size(), iteration, iteration == 1 ? "" : "es",
+              static_cast<unsigned long long>(failed), static_cast<unsigned long long>(stepped), elapsed,
+              dds::shutdown_requested() ? " (stopped by signal)" : "", percentile(errors_ms, 0.5),
+              percentile(errors_ms, 0.99), max_err, errors_ms.size());
+  for (auto& [id, c] : channels) node.publisher()->delete_datawriter(c.writer);
+  return failed ? 1 : 0;
+}
+
+}  // namespace
+}  // namespace agdds
+
+int main(int argc, char** argv) {
+  try {
+    return agdds::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "agdds_play: %s\n", e.what());
+    return 1;
+  }
+}
