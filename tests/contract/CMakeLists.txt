@@ -46,3 +46,8 @@ agdds_contract_test(NAME contract_recorder SOURCES test_recorder.cpp LIBS agdds_
 # The player (tools/player) replaying files of our MCAP writer and of a live agdds_record run.
 agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap SERVICES agdds_play agdds_record
                     SERIAL TIMEOUT 300)
+
+# The main job in small: launcher + arm_sim_service + orchestrator, as separate processes.
+agdds_contract_test(NAME contract_launcher_episode SOURCES test_launcher_episode.cpp
+                    LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service orchestrator
+                    TIMEOUT 400)

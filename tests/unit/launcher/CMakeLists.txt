@@ -1,0 +1,1 @@
+agdds_unit_test(NAME test_launch_spec SOURCES test_launch_spec.cpp LIBS agdds_launch_spec)

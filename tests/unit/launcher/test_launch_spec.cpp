@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "launch_spec.hpp"
+
+namespace agdds::launch {
+namespace {
+
+std::string write_spec(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(LaunchSpec, ParsesServicesArgumentsTimeoutsAndTheJob) {
+  const auto spec = load_launch_spec(write_spec("ok.yaml", R"(
+name: demo
+services:
+  - name: arm_sim
+    executable: arm_sim_service
+    args: ["--width", "160"]
+    ready_timeout_s: 12
+  - executable: other
+job:
+  executable: orchestrator
+  args: ["--out", "${RUN_DIR}/x"]
+)"));
+  EXPECT_EQ(spec.name, "demo");
+  ASSERT_EQ(spec.services.size(), 2u);
+  EXPECT_EQ(spec.services[0].name, "arm_sim");
+  EXPECT_EQ(spec.services[0].args, (std::vector<std::string>{"--width", "160"}));
+  EXPECT_DOUBLE_EQ(spec.services[0].ready_timeout_s, 12.0);
+  EXPECT_EQ(spec.services[1].name, "other") << "the name defaults to the executable";
+  ASSERT_TRUE(spec.has_job);
+  EXPECT_EQ(spec.job.executable, "orchestrator");
+}
+
+TEST(LaunchSpec, ErrorsNameTheFileAndTheProblem) {
+  const auto no_exe = write_spec("no_exe.yaml", "services:\n  - name: a\n");
+  try {
+    load_launch_spec(no_exe);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no_exe.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("executable"), std::string::npos) << e.what();
+  }
+  const auto twice = write_spec("twice.yaml", "services:\n  - {name: a, executable: x}\n  - {name: a, executable: y}\n");
+  EXPECT_THROW(load_launch_spec(twice), std::runtime_error);
+  EXPECT_THROW(load_launch_spec(write_spec("empty.yaml", "name: nothing\n")), std::runtime_error);
+  EXPECT_THROW(load_launch_spec(write_spec("bad.yaml", "services: [\n")), std::runtime_error);
+  EXPECT_THROW(load_launch_spec("/nonexistent/spec.yaml"), std::runtime_error);
+}
+
+TEST(LaunchSpec, ExpandsKnownVariablesAndRejectsUnknownOnes) {
+  const std::vector<std::pair<std::string, std::string>> vars{{"RUN_DIR", "/tmp/r"}, {"BIN_DIR", "/b"}};
+  EXPECT_EQ(expand("${RUN_DIR}/episode", vars), "/tmp/r/episode");
+  EXPECT_EQ(expand("a${BIN_DIR}b${RUN_DIR}", vars), "a/bb/tmp/r");
+  EXPECT_EQ(expand("plain", vars), "plain");
+  EXPECT_THROW(expand("${NOPE}", vars), std::runtime_error);
+  EXPECT_THROW(expand("${RUN_DIR", vars), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace agdds::launch
