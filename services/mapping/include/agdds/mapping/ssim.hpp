@@ -1,0 +1,47 @@
+#pragma once
+// Structural similarity (SSIM, Wang et al. 2004) of two images as used by the 3DGS training loss:
+// Gaussian window (11 x 11, sigma 1.5 px, separable, zero padding at the border like a padded
+// convolution), C1 = 0.01^2, C2 = 0.03^2 for values in [0, 1], mean over every pixel and channel.
+// Also gives the exact gradient of that mean with respect to the first image, written by hand.
+
+#include <vector>
+
+namespace agdds::mapping {
+
+struct SsimSettings {
+  int window_size_px = 11;  ///< odd, >= 1
+  double sigma_px = 1.5;    ///< > 0
+  double c1 = 0.01 * 0.01;  ///< > 0
+  double c2 = 0.03 * 0.03;  ///< > 0
+};
+
+/// Holds the window and the work buffers (they keep their capacity, so repeated calls at one image
+/// size do not allocate). Not thread-safe.
+class Ssim {
+ public:
+  /// Precondition (throws std::invalid_argument): settings as documented on SsimSettings.
+  explicit Ssim(const SsimSettings& settings = {});
+
+  /// Mean SSIM of x against y, both width x height with `channels` interleaved values per pixel
+  /// (pixel (col, row), channel c at index (row * width + col) * channels + c). When dssim_dx is
+  /// not null it receives d(mean SSIM)/dx, same layout (width * height * channels values).
+  /// Preconditions (throw std::invalid_argument): width, height, channels >= 1; x and y non-null.
+  /// Scalar is float or double; the arithmetic is double either way.
+  template <typename Scalar>
+  double compute(const Scalar* x, const float* y, int width, int height, int channels, double* dssim_dx);
+
+  /// The normalised 1D window (window_size_px taps, sums to 1).
+  const std::vector<double>& window() const { return window_; }
+
+ private:
+  // Separable window with zero padding; in and out must differ.
+  void blur(const double* in, double* out);
+
+  SsimSettings settings_;
+  std::vector<double> window_;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<double> tmp_, x_, y_, xx_, yy_, xy_, mu_x_, mu_y_, p_xx_, p_yy_, p_xy_;
+};
+
+}  // namespace agdds::mapping

@@ -1,0 +1,113 @@
+#include "agdds/mapping/training_loss.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace agdds::mapping {
+namespace {
+
+constexpr double kBceClamp = 1e-6;
+
+bool finite_non_negative(double w) { return std::isfinite(w) && w >= 0.0; }
+
+template <typename Scalar>
+void check_channel(const std::vector<Scalar>& v, std::size_t expected, const char* name) {
+  if (v.size() != expected)
+    throw std::invalid_argument(std::string("TrainingLoss: rendered ") + name + " has " + std::to_string(v.size()) +
+                                " values, expected " + std::to_string(expected));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(static_cast<double>(v[i])))
+      throw std::invalid_argument(std::string("TrainingLoss: rendered ") + name + " value " + std::to_string(i) +
+                                  " is not finite");
+}
+
+double sign(double d) { return d > 0.0 ? 1.0 : (d < 0.0 ? -1.0 : 0.0); }
+
+}  // namespace
+
+TrainingLoss::TrainingLoss(const LossWeights& weights, const SsimSettings& ssim) : weights_(weights), ssim_(ssim) {
+  if (!finite_non_negative(weights.rgb_l1) || !finite_non_negative(weights.rgb_dssim) ||
+      !finite_non_negative(weights.depth_l1) || !finite_non_negative(weights.target_bce))
+    throw std::invalid_argument("TrainingLoss: every weight must be finite and >= 0");
+}
+
+template <typename Scalar>
+LossTerms TrainingLoss::evaluate(const splat::RenderImagesT<Scalar>& rendered, const TrainingFrame& observed,
+                                 splat::RenderImagesT<Scalar>& dL) {
+  const std::string why = observed.validate();
+  if (!why.empty()) throw std::invalid_argument("TrainingLoss: observed frame: " + why);
+  const int w = observed.camera.width, h = observed.camera.height;
+  if (rendered.width != w || rendered.height != h)
+    throw std::invalid_argument("TrainingLoss: rendered is " + std::to_string(rendered.width) + " x " +
+                                std::to_string(rendered.height) + ", observed " + std::to_string(w) + " x " +
+                                std::to_string(h));
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  check_channel(rendered.rgb, 3 * n, "rgb");
+  check_channel(rendered.depth_m, n, "depth_m");
+  check_channel(rendered.target, n, "target");
+
+  dL.width = w;
+  dL.height = h;
+  dL.rgb.resize(3 * n);
+  dL.depth_m.resize(n);
+  dL.target.resize(n);
+  dL.alpha.clear();
+
+  LossTerms t;
+  // RGB: L1 and SSIM.
+  const double inv_rgb = 1.0 / static_cast<double>(3 * n);
+  double l1 = 0.0;
+  dssim_.resize(3 * n);
+  t.ssim = ssim_.compute(rendered.rgb.data(), observed.rgb.data(), w, h, 3, weights_.rgb_dssim > 0.0 ? dssim_.data() : nullptr);
+  for (std::size_t i = 0; i < 3 * n; ++i) {
+    const double d = static_cast<double>(rendered.rgb[i]) - static_cast<double>(observed.rgb[i]);
+    l1 += std::abs(d);
+    const double g_ssim = weights_.rgb_dssim > 0.0 ? -weights_.rgb_dssim * dssim_[i] : 0.0;
+    dL.rgb[i] = static_cast<Scalar>(weights_.rgb_l1 * inv_rgb * sign(d) + g_ssim);
+  }
+  t.rgb_l1 = l1 * inv_rgb;
+
+  // Depth: L1 over valid pixels.
+  int valid = 0;
+  for (std::size_t i = 0; i < n; ++i) valid += is_valid_depth(observed.depth_m[i]) ? 1 : 0;
+  t.valid_depth_pixels = valid;
+  const double inv_valid = valid > 0 ? 1.0 / valid : 0.0;
+  double dl1 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_valid_depth(observed.depth_m[i])) {
+      dL.depth_m[i] = Scalar(0);
+      continue;
+    }
+    const double d = static_cast<double>(rendered.depth_m[i]) - static_cast<double>(observed.depth_m[i]);
+    dl1 += std::abs(d);
+    dL.depth_m[i] = static_cast<Scalar>(weights_.depth_l1 * inv_valid * sign(d));
+  }
+  t.depth_l1_m = dl1 * inv_valid;
+
+  // Target: BCE against the mask.
+  const double inv_n = 1.0 / static_cast<double>(n);
+  double bce = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double p_raw = static_cast<double>(rendered.target[i]);
+    const double p = std::min(std::max(p_raw, kBceClamp), 1.0 - kBceClamp);
+    const double m = static_cast<double>(observed.target_mask[i]);
+    bce -= m * std::log(p) + (1.0 - m) * std::log(1.0 - p);
+    const bool clamped = p_raw < kBceClamp || p_raw > 1.0 - kBceClamp;
+    dL.target[i] = clamped ? Scalar(0) : static_cast<Scalar>(weights_.target_bce * inv_n * (p - m) / (p * (1.0 - p)));
+  }
+  t.target_bce = bce * inv_n;
+
+  t.total = weights_.rgb_l1 * t.rgb_l1 + weights_.rgb_dssim * (1.0 - t.ssim) + weights_.depth_l1 * t.depth_l1_m +
+            weights_.target_bce * t.target_bce;
+  return t;
+}
+
+template LossTerms TrainingLoss::evaluate<float>(const splat::RenderImagesT<float>&, const TrainingFrame&,
+                                                 splat::RenderImagesT<float>&);
+template LossTerms TrainingLoss::evaluate<double>(const splat::RenderImagesT<double>&, const TrainingFrame&,
+                                                  splat::RenderImagesT<double>&);
+
+}  // namespace agdds::mapping

@@ -1,0 +1,4 @@
+agdds_unit_test(NAME test_mapping
+  SOURCES test_training_loss.cpp test_adam.cpp test_voxel_hash.cpp test_rgbd_initialization.cpp
+  LIBS agdds_mapping
+  TIMEOUT 120)
