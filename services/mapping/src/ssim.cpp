@@ -1,5 +1,6 @@
 #include "agdds/mapping/ssim.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
@@ -28,10 +29,21 @@ void Ssim::blur(const double* in, double* out) {
   const int w = width_, h = height_, half = settings_.window_size_px / 2;
   const double* g = window_.data() + half;  // g[k] for k in [-half, half]
   double* t = tmp_.data();
+  // Horizontal pass: the interior columns with the full window (tap-outer loops, which vectorise),
+  // then the border columns with the window cut at the image edge (zero padding).
+  const int c_lo = std::min(half, w), c_hi = std::max(c_lo, w - half);
   for (int r = 0; r < h; ++r) {
-    const double* row = in + static_cast<std::ptrdiff_t>(r) * w;
-    double* trow = t + static_cast<std::ptrdiff_t>(r) * w;
+    const double* __restrict row = in + static_cast<std::ptrdiff_t>(r) * w;
+    double* __restrict trow = t + static_cast<std::ptrdiff_t>(r) * w;
+    for (int c = c_lo; c < c_hi; ++c) trow[c] = 0.0;
+    for (int k = -half; k <= half; ++k) {
+      const double gk = g[k];
+      const double* __restrict src = row + k;
+      for (int c = c_lo; c < c_hi; ++c) trow[c] += gk * src[c];
+    }
     for (int c = 0; c < w; ++c) {
+      if (c == c_lo) c = c_hi;
+      if (c >= w) break;
       const int k0 = c - half < 0 ? -c : -half;
       const int k1 = c + half >= w ? w - 1 - c : half;
       double s = 0.0;
@@ -42,11 +54,11 @@ void Ssim::blur(const double* in, double* out) {
   for (int r = 0; r < h; ++r) {
     const int k0 = r - half < 0 ? -r : -half;
     const int k1 = r + half >= h ? h - 1 - r : half;
-    double* orow = out + static_cast<std::ptrdiff_t>(r) * w;
+    double* __restrict orow = out + static_cast<std::ptrdiff_t>(r) * w;
     for (int c = 0; c < w; ++c) orow[c] = 0.0;
     for (int k = k0; k <= k1; ++k) {
       const double gk = g[k];
-      const double* trow = t + static_cast<std::ptrdiff_t>(r + k) * w;
+      const double* __restrict trow = t + static_cast<std::ptrdiff_t>(r + k) * w;
       for (int c = 0; c < w; ++c) orow[c] += gk * trow[c];
     }
   }
