@@ -1,0 +1,1 @@
+agdds_unit_test(NAME test_episode_views SOURCES test_episode_views.cpp LIBS agdds_episode_views)
