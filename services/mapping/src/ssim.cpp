@@ -23,22 +23,34 @@ Ssim::Ssim(const SsimSettings& settings) : settings_(settings) {
     sum += w;
   }
   for (double& w : window_) w /= sum;
+  float_.window.assign(window_.begin(), window_.end());
+  double_.window = window_;
 }
 
-void Ssim::blur(const double* in, double* out) {
+template <>
+Ssim::Buffers<float>& Ssim::buffers<float>() {
+  return float_;
+}
+template <>
+Ssim::Buffers<double>& Ssim::buffers<double>() {
+  return double_;
+}
+
+template <typename T>
+void Ssim::blur(Buffers<T>& b, const T* in, T* out) {
   const int w = width_, h = height_, half = settings_.window_size_px / 2;
-  const double* g = window_.data() + half;  // g[k] for k in [-half, half]
-  double* t = tmp_.data();
+  const T* g = b.window.data() + half;  // g[k] for k in [-half, half]
+  T* t = b.tmp.data();
   // Horizontal pass: the interior columns with the full window (tap-outer loops, which vectorise),
   // then the border columns with the window cut at the image edge (zero padding).
   const int c_lo = std::min(half, w), c_hi = std::max(c_lo, w - half);
   for (int r = 0; r < h; ++r) {
-    const double* __restrict row = in + static_cast<std::ptrdiff_t>(r) * w;
-    double* __restrict trow = t + static_cast<std::ptrdiff_t>(r) * w;
-    for (int c = c_lo; c < c_hi; ++c) trow[c] = 0.0;
+    const T* __restrict row = in + static_cast<std::ptrdiff_t>(r) * w;
+    T* __restrict trow = t + static_cast<std::ptrdiff_t>(r) * w;
+    for (int c = c_lo; c < c_hi; ++c) trow[c] = T(0);
     for (int k = -half; k <= half; ++k) {
-      const double gk = g[k];
-      const double* __restrict src = row + k;
+      const T gk = g[k];
+      const T* __restrict src = row + k;
       for (int c = c_lo; c < c_hi; ++c) trow[c] += gk * src[c];
     }
     for (int c = 0; c < w; ++c) {
@@ -46,7 +58,7 @@ void Ssim::blur(const double* in, double* out) {
       if (c >= w) break;
       const int k0 = c - half < 0 ? -c : -half;
       const int k1 = c + half >= w ? w - 1 - c : half;
-      double s = 0.0;
+      T s = 0;
       for (int k = k0; k <= k1; ++k) s += g[k] * row[c + k];
       trow[c] = s;
     }
@@ -54,18 +66,20 @@ void Ssim::blur(const double* in, double* out) {
   for (int r = 0; r < h; ++r) {
     const int k0 = r - half < 0 ? -r : -half;
     const int k1 = r + half >= h ? h - 1 - r : half;
-    double* __restrict orow = out + static_cast<std::ptrdiff_t>(r) * w;
-    for (int c = 0; c < w; ++c) orow[c] = 0.0;
+    T* __restrict orow = out + static_cast<std::ptrdiff_t>(r) * w;
+    for (int c = 0; c < w; ++c) orow[c] = T(0);
     for (int k = k0; k <= k1; ++k) {
-      const double gk = g[k];
-      const double* __restrict trow = t + static_cast<std::ptrdiff_t>(r + k) * w;
+      const T gk = g[k];
+      const T* __restrict trow = t + static_cast<std::ptrdiff_t>(r + k) * w;
       for (int c = 0; c < w; ++c) orow[c] += gk * trow[c];
     }
   }
 }
 
 template <typename Scalar>
-double Ssim::compute(const Scalar* x, const float* y, int width, int height, int channels, double* dssim_dx) {
+double Ssim::compute(const Scalar* x, const float* y, int width, int height, int channels,
+                     typename std::remove_cv<Scalar>::type* dssim_dx) {
+  using T = Scalar;
   if (width < 1 || height < 1 || channels < 1)
     throw std::invalid_argument("Ssim::compute: width, height and channels must be >= 1, got " +
                                 std::to_string(width) + " x " + std::to_string(height) + " x " +
@@ -73,55 +87,58 @@ double Ssim::compute(const Scalar* x, const float* y, int width, int height, int
   if (x == nullptr || y == nullptr) throw std::invalid_argument("Ssim::compute: null image");
   width_ = width;
   height_ = height;
+  Buffers<T>& b = buffers<T>();
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  for (auto* v : {&tmp_, &x_, &y_, &xx_, &yy_, &xy_, &mu_x_, &mu_y_, &p_xx_, &p_yy_, &p_xy_}) v->resize(n);
-  const double c1 = settings_.c1, c2 = settings_.c2;
-  const double inv_count = 1.0 / (static_cast<double>(n) * channels);
+  for (auto* v : {&b.tmp, &b.x, &b.y, &b.xx, &b.yy, &b.xy, &b.mu_x, &b.mu_y, &b.p_xx, &b.p_yy, &b.p_xy}) v->resize(n);
+  const T c1 = static_cast<T>(settings_.c1), c2 = static_cast<T>(settings_.c2);
+  const T inv_count = static_cast<T>(1.0 / (static_cast<double>(n) * channels));
   double ssim_sum = 0.0;
   for (int ch = 0; ch < channels; ++ch) {
     for (std::size_t i = 0; i < n; ++i) {
-      const double xv = static_cast<double>(x[i * channels + ch]);
-      const double yv = static_cast<double>(y[i * channels + ch]);
-      x_[i] = xv;
-      y_[i] = yv;
-      xx_[i] = xv * xv;
-      yy_[i] = yv * yv;
-      xy_[i] = xv * yv;
+      const T xv = x[i * channels + ch];
+      const T yv = static_cast<T>(y[i * channels + ch]);
+      b.x[i] = xv;
+      b.y[i] = yv;
+      b.xx[i] = xv * xv;
+      b.yy[i] = yv * yv;
+      b.xy[i] = xv * yv;
     }
-    blur(x_.data(), mu_x_.data());
-    blur(y_.data(), mu_y_.data());
-    blur(xx_.data(), p_xx_.data());
-    blur(yy_.data(), p_yy_.data());
-    blur(xy_.data(), p_xy_.data());
+    blur(b, b.x.data(), b.mu_x.data());
+    blur(b, b.y.data(), b.mu_y.data());
+    blur(b, b.xx.data(), b.p_xx.data());
+    blur(b, b.yy.data(), b.p_yy.data());
+    blur(b, b.xy.data(), b.p_xy.data());
+    double channel_sum = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double mx = mu_x_[i], my = mu_y_[i];
-      const double a1 = 2.0 * mx * my + c1;
-      const double a2 = 2.0 * (p_xy_[i] - mx * my) + c2;
-      const double b1 = mx * mx + my * my + c1;
-      const double b2 = (p_xx_[i] - mx * mx) + (p_yy_[i] - my * my) + c2;
-      const double s = a1 * a2 / (b1 * b2);
-      ssim_sum += s;
+      const T mx = b.mu_x[i], my = b.mu_y[i];
+      const T a1 = T(2) * mx * my + c1;
+      const T a2 = T(2) * (b.p_xy[i] - mx * my) + c2;
+      const T b1 = mx * mx + my * my + c1;
+      const T b2 = (b.p_xx[i] - mx * mx) + (b.p_yy[i] - my * my) + c2;
+      const T s = a1 * a2 / (b1 * b2);
+      channel_sum += static_cast<double>(s);
       if (dssim_dx != nullptr) {
         // Per-pixel partials of S(mu_x, E[x^2], E[xy]) (mu_y, E[y^2] do not depend on x), scaled
         // by 1/count; reuse the product buffers, which are not needed any more for this channel.
-        xx_[i] = inv_count * s * (2.0 * my / a1 - 2.0 * mx / b1 - 2.0 * my / a2 + 2.0 * mx / b2);  // dS/dmu_x
-        yy_[i] = inv_count * (-s / b2);                                                             // dS/dE[x^2]
-        xy_[i] = inv_count * (2.0 * s / a2);                                                        // dS/dE[xy]
+        b.xx[i] = inv_count * s * (T(2) * my / a1 - T(2) * mx / b1 - T(2) * my / a2 + T(2) * mx / b2);  // dS/dmu_x
+        b.yy[i] = inv_count * (-s / b2);                                                                // dS/dE[x^2]
+        b.xy[i] = inv_count * (T(2) * s / a2);                                                          // dS/dE[xy]
       }
     }
+    ssim_sum += channel_sum;
     if (dssim_dx != nullptr) {
       // The zero-padded symmetric window is a symmetric linear operator, so its transpose is itself.
-      blur(xx_.data(), mu_x_.data());
-      blur(yy_.data(), p_xx_.data());
-      blur(xy_.data(), p_xy_.data());
+      blur(b, b.xx.data(), b.mu_x.data());
+      blur(b, b.yy.data(), b.p_xx.data());
+      blur(b, b.xy.data(), b.p_xy.data());
       for (std::size_t i = 0; i < n; ++i)
-        dssim_dx[i * channels + ch] = mu_x_[i] + 2.0 * x_[i] * p_xx_[i] + y_[i] * p_xy_[i];
+        dssim_dx[i * channels + ch] = b.mu_x[i] + T(2) * b.x[i] * b.p_xx[i] + b.y[i] * b.p_xy[i];
     }
   }
-  return ssim_sum * inv_count;
+  return ssim_sum / (static_cast<double>(n) * channels);
 }
 
-template double Ssim::compute<float>(const float*, const float*, int, int, int, double*);
+template double Ssim::compute<float>(const float*, const float*, int, int, int, float*);
 template double Ssim::compute<double>(const double*, const float*, int, int, int, double*);
 
 }  // namespace agdds::mapping

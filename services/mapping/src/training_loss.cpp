@@ -34,6 +34,15 @@ TrainingLoss::TrainingLoss(const LossWeights& weights, const SsimSettings& ssim)
     throw std::invalid_argument("TrainingLoss: every weight must be finite and >= 0");
 }
 
+template <>
+std::vector<float>& TrainingLoss::dssim<float>() {
+  return dssim_float_;
+}
+template <>
+std::vector<double>& TrainingLoss::dssim<double>() {
+  return dssim_double_;
+}
+
 template <typename Scalar>
 LossTerms TrainingLoss::evaluate(const splat::RenderImagesT<Scalar>& rendered, const TrainingFrame& observed,
                                  splat::RenderImagesT<Scalar>& dL) {
@@ -60,12 +69,14 @@ LossTerms TrainingLoss::evaluate(const splat::RenderImagesT<Scalar>& rendered, c
   // RGB: L1 and SSIM.
   const double inv_rgb = 1.0 / static_cast<double>(3 * n);
   double l1 = 0.0;
-  dssim_.resize(3 * n);
-  t.ssim = ssim_.compute(rendered.rgb.data(), observed.rgb.data(), w, h, 3, weights_.rgb_dssim > 0.0 ? dssim_.data() : nullptr);
+  std::vector<Scalar>& dssim_dx = dssim<Scalar>();
+  dssim_dx.resize(3 * n);
+  t.ssim = ssim_.compute(rendered.rgb.data(), observed.rgb.data(), w, h, 3,
+                         weights_.rgb_dssim > 0.0 ? dssim_dx.data() : nullptr);
   for (std::size_t i = 0; i < 3 * n; ++i) {
     const double d = static_cast<double>(rendered.rgb[i]) - static_cast<double>(observed.rgb[i]);
     l1 += std::abs(d);
-    const double g_ssim = weights_.rgb_dssim > 0.0 ? -weights_.rgb_dssim * dssim_[i] : 0.0;
+    const double g_ssim = weights_.rgb_dssim > 0.0 ? -weights_.rgb_dssim * static_cast<double>(dssim_dx[i]) : 0.0;
     dL.rgb[i] = static_cast<Scalar>(weights_.rgb_l1 * inv_rgb * sign(d) + g_ssim);
   }
   t.rgb_l1 = l1 * inv_rgb;

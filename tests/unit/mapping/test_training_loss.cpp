@@ -68,9 +68,12 @@ TEST(Ssim, WindowIsNormalisedGaussian) {
 TEST(Ssim, IdenticalImagesGiveOneAndZeroGradient) {
   const TrainingFrame f = random_frame(23, 17, 1);
   Ssim ssim;
-  std::vector<double> g(f.rgb.size());
+  std::vector<float> g(f.rgb.size());  // the float (training) path
   EXPECT_NEAR(ssim.compute(f.rgb.data(), f.rgb.data(), 23, 17, 3, g.data()), 1.0, 1e-12);
-  for (double v : g) EXPECT_NEAR(v, 0.0, 1e-12);  // a maximum
+  for (float v : g) EXPECT_NEAR(v, 0.0f, 1e-7f);  // a maximum
+  std::vector<double> xd(f.rgb.begin(), f.rgb.end()), gd(f.rgb.size());
+  EXPECT_NEAR(ssim.compute(xd.data(), f.rgb.data(), 23, 17, 3, gd.data()), 1.0, 1e-12);
+  for (double v : gd) EXPECT_NEAR(v, 0.0, 1e-12);
 }
 
 TEST(Ssim, DifferentImagesGiveLessThanOne) {

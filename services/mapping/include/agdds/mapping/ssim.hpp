@@ -4,6 +4,7 @@
 // convolution), C1 = 0.01^2, C2 = 0.03^2 for values in [0, 1], mean over every pixel and channel.
 // Also gives the exact gradient of that mean with respect to the first image, written by hand.
 
+#include <type_traits>
 #include <vector>
 
 namespace agdds::mapping {
@@ -26,22 +27,33 @@ class Ssim {
   /// (pixel (col, row), channel c at index (row * width + col) * channels + c). When dssim_dx is
   /// not null it receives d(mean SSIM)/dx, same layout (width * height * channels values).
   /// Preconditions (throw std::invalid_argument): width, height, channels >= 1; x and y non-null.
-  /// Scalar is float or double; the arithmetic is double either way.
+  /// Scalar is float or double and is also the type of the arithmetic (float for speed in
+  /// training, double for finite-difference tests); the mean is accumulated in double.
+  /// (dssim_dx is a non-deduced parameter, so a literal nullptr works.)
   template <typename Scalar>
-  double compute(const Scalar* x, const float* y, int width, int height, int channels, double* dssim_dx);
+  double compute(const Scalar* x, const float* y, int width, int height, int channels,
+                 typename std::remove_cv<Scalar>::type* dssim_dx);
 
   /// The normalised 1D window (window_size_px taps, sums to 1).
   const std::vector<double>& window() const { return window_; }
 
  private:
+  template <typename T>
+  struct Buffers {
+    std::vector<T> window, tmp, x, y, xx, yy, xy, mu_x, mu_y, p_xx, p_yy, p_xy;
+  };
+  template <typename T>
+  Buffers<T>& buffers();
   // Separable window with zero padding; in and out must differ.
-  void blur(const double* in, double* out);
+  template <typename T>
+  void blur(Buffers<T>& b, const T* in, T* out);
 
   SsimSettings settings_;
   std::vector<double> window_;
   int width_ = 0;
   int height_ = 0;
-  std::vector<double> tmp_, x_, y_, xx_, yy_, xy_, mu_x_, mu_y_, p_xx_, p_yy_, p_xy_;
+  Buffers<float> float_;
+  Buffers<double> double_;
 };
 
 }  // namespace agdds::mapping

@@ -51,7 +51,10 @@ class TrainingLoss {
  private:
   LossWeights weights_;
   Ssim ssim_;
-  std::vector<double> dssim_;
+  std::vector<float> dssim_float_;
+  std::vector<double> dssim_double_;
+  template <typename Scalar>
+  std::vector<Scalar>& dssim();
 };
 
 }  // namespace agdds::mapping
