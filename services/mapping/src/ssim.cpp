@@ -8,7 +8,9 @@
 
 namespace agdds::mapping {
 
-Ssim::Ssim(const SsimSettings& settings) : settings_(settings) {
+Ssim::Ssim(const SsimSettings& settings, int thread_count)
+    : settings_(settings), pool_(thread_count >= 1 ? thread_count : throw std::invalid_argument(
+                                                                      "Ssim: thread_count must be >= 1")) {
   if (settings.window_size_px < 1 || settings.window_size_px % 2 == 0)
     throw std::invalid_argument("Ssim: window_size_px must be odd and >= 1, got " +
                                 std::to_string(settings.window_size_px));
@@ -23,16 +25,18 @@ Ssim::Ssim(const SsimSettings& settings) : settings_(settings) {
     sum += w;
   }
   for (double& w : window_) w /= sum;
-  float_.window.assign(window_.begin(), window_.end());
-  double_.window = window_;
+  float_.resize(static_cast<std::size_t>(thread_count));
+  double_.resize(static_cast<std::size_t>(thread_count));
+  for (Buffers<float>& b : float_) b.window.assign(window_.begin(), window_.end());
+  for (Buffers<double>& b : double_) b.window = window_;
 }
 
 template <>
-Ssim::Buffers<float>& Ssim::buffers<float>() {
+std::vector<Ssim::Buffers<float>>& Ssim::buffers<float>() {
   return float_;
 }
 template <>
-Ssim::Buffers<double>& Ssim::buffers<double>() {
+std::vector<Ssim::Buffers<double>>& Ssim::buffers<double>() {
   return double_;
 }
 
@@ -87,13 +91,17 @@ double Ssim::compute(const Scalar* x, const float* y, int width, int height, int
   if (x == nullptr || y == nullptr) throw std::invalid_argument("Ssim::compute: null image");
   width_ = width;
   height_ = height;
-  Buffers<T>& b = buffers<T>();
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  for (auto* v : {&b.tmp, &b.x, &b.y, &b.xx, &b.yy, &b.xy, &b.mu_x, &b.mu_y, &b.p_xx, &b.p_yy, &b.p_xy}) v->resize(n);
+  std::vector<Buffers<T>>& per_thread = buffers<T>();
+  for (Buffers<T>& b : per_thread)
+    for (auto* v : {&b.tmp, &b.x, &b.y, &b.xx, &b.yy, &b.xy, &b.mu_x, &b.mu_y, &b.p_xx, &b.p_yy, &b.p_xy}) v->resize(n);
+  channel_sums_.assign(static_cast<std::size_t>(channels), 0.0);
   const T c1 = static_cast<T>(settings_.c1), c2 = static_cast<T>(settings_.c2);
   const T inv_count = static_cast<T>(1.0 / (static_cast<double>(n) * channels));
-  double ssim_sum = 0.0;
-  for (int ch = 0; ch < channels; ++ch) {
+  // One task per channel, each on its thread's buffers; every result has one writer, and the
+  // channel sums are added in channel order, so any thread count gives the same bits.
+  pool_.parallel_for(channels, [&](int ch, int thread) {
+    Buffers<T>& b = per_thread[static_cast<std::size_t>(thread)];
     for (std::size_t i = 0; i < n; ++i) {
       const T xv = x[i * channels + ch];
       const T yv = static_cast<T>(y[i * channels + ch]);
@@ -125,7 +133,7 @@ double Ssim::compute(const Scalar* x, const float* y, int width, int height, int
         b.xy[i] = inv_count * (T(2) * s / a2);                                                          // dS/dE[xy]
       }
     }
-    ssim_sum += channel_sum;
+    channel_sums_[static_cast<std::size_t>(ch)] = channel_sum;
     if (dssim_dx != nullptr) {
       // The zero-padded symmetric window is a symmetric linear operator, so its transpose is itself.
       blur(b, b.xx.data(), b.mu_x.data());
@@ -134,7 +142,9 @@ double Ssim::compute(const Scalar* x, const float* y, int width, int height, int
       for (std::size_t i = 0; i < n; ++i)
         dssim_dx[i * channels + ch] = b.mu_x[i] + T(2) * b.x[i] * b.p_xx[i] + b.y[i] * b.p_xy[i];
     }
-  }
+  });
+  double ssim_sum = 0.0;
+  for (double v : channel_sums_) ssim_sum += v;
   return ssim_sum / (static_cast<double>(n) * channels);
 }
 

@@ -28,7 +28,8 @@ double sign(double d) { return d > 0.0 ? 1.0 : (d < 0.0 ? -1.0 : 0.0); }
 
 }  // namespace
 
-TrainingLoss::TrainingLoss(const LossWeights& weights, const SsimSettings& ssim) : weights_(weights), ssim_(ssim) {
+TrainingLoss::TrainingLoss(const LossWeights& weights, const SsimSettings& ssim, int thread_count)
+    : weights_(weights), ssim_(ssim, thread_count) {
   if (!finite_non_negative(weights.rgb_l1) || !finite_non_negative(weights.rgb_dssim) ||
       !finite_non_negative(weights.depth_l1) || !finite_non_negative(weights.target_bce))
     throw std::invalid_argument("TrainingLoss: every weight must be finite and >= 0");

@@ -228,6 +228,32 @@ TEST(TrainingLoss, FloatAgreesWithDouble) {
   for (std::size_t i = 0; i < dd.rgb.size(); ++i) EXPECT_NEAR(dd.rgb[i], df.rgb[i], 1e-6 * (1 + std::abs(dd.rgb[i])));
 }
 
+TEST(TrainingLoss, AnyThreadCountGivesTheSameBits) {
+  const TrainingFrame obs = random_frame(37, 29, 41);
+  const splat::RenderImagesT<double> rd = random_render(obs, 42);
+  splat::RenderImagesT<float> rf;
+  rf.resize_zero(37, 29);
+  for (std::size_t i = 0; i < rd.rgb.size(); ++i) rf.rgb[i] = static_cast<float>(rd.rgb[i]);
+  for (std::size_t i = 0; i < rd.depth_m.size(); ++i) {
+    rf.depth_m[i] = static_cast<float>(rd.depth_m[i]);
+    rf.target[i] = static_cast<float>(rd.target[i]);
+  }
+  TrainingLoss one(LossWeights{}, SsimSettings{}, 1);
+  splat::RenderImagesT<float> d1;
+  const double l1 = one.evaluate(rf, obs, d1).total;
+  for (int threads : {2, 3}) {
+    TrainingLoss many(LossWeights{}, SsimSettings{}, threads);
+    splat::RenderImagesT<float> dn;
+    for (int repeat = 0; repeat < 2; ++repeat) {  // a reused workspace carries nothing over
+      EXPECT_EQ(many.evaluate(rf, obs, dn).total, l1) << threads;
+      EXPECT_EQ(dn.rgb, d1.rgb) << threads;
+      EXPECT_EQ(dn.depth_m, d1.depth_m);
+      EXPECT_EQ(dn.target, d1.target);
+    }
+  }
+  EXPECT_THROW(TrainingLoss(LossWeights{}, SsimSettings{}, 0), std::invalid_argument);
+}
+
 TEST(TrainingLoss, InvalidInputThrows) {
   const TrainingFrame obs = random_frame(8, 8, 31);
   TrainingLoss loss;

@@ -7,6 +7,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "agdds/splat/thread_pool.hpp"
+
 namespace agdds::mapping {
 
 struct SsimSettings {
@@ -16,12 +18,14 @@ struct SsimSettings {
   double c2 = 0.03 * 0.03;  ///< > 0
 };
 
-/// Holds the window and the work buffers (they keep their capacity, so repeated calls at one image
-/// size do not allocate). Not thread-safe.
+/// Holds the window, a thread pool and per-thread work buffers (they keep their capacity, so
+/// repeated calls at one image size do not allocate). Channels run in parallel, one per task; the
+/// result is bitwise the same for any thread count. Not thread-safe.
 class Ssim {
  public:
-  /// Precondition (throws std::invalid_argument): settings as documented on SsimSettings.
-  explicit Ssim(const SsimSettings& settings = {});
+  /// Preconditions (throw std::invalid_argument): settings as documented on SsimSettings,
+  /// thread_count >= 1 (the calling thread is one of them).
+  explicit Ssim(const SsimSettings& settings = {}, int thread_count = 1);
 
   /// Mean SSIM of x against y, both width x height with `channels` interleaved values per pixel
   /// (pixel (col, row), channel c at index (row * width + col) * channels + c). When dssim_dx is
@@ -43,7 +47,7 @@ class Ssim {
     std::vector<T> window, tmp, x, y, xx, yy, xy, mu_x, mu_y, p_xx, p_yy, p_xy;
   };
   template <typename T>
-  Buffers<T>& buffers();
+  std::vector<Buffers<T>>& buffers();
   // Separable window with zero padding; in and out must differ.
   template <typename T>
   void blur(Buffers<T>& b, const T* in, T* out);
@@ -52,8 +56,10 @@ class Ssim {
   std::vector<double> window_;
   int width_ = 0;
   int height_ = 0;
-  Buffers<float> float_;
-  Buffers<double> double_;
+  splat::ThreadPool pool_;
+  std::vector<Buffers<float>> float_;    // one per thread
+  std::vector<Buffers<double>> double_;  // one per thread
+  std::vector<double> channel_sums_;
 };
 
 }  // namespace agdds::mapping

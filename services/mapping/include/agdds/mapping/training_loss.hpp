@@ -34,8 +34,9 @@ struct LossTerms {
 /// Holds the SSIM workspace, so repeated calls at one image size do not allocate. Not thread-safe.
 class TrainingLoss {
  public:
-  /// Precondition (throws std::invalid_argument): weights finite and >= 0, ssim settings valid.
-  explicit TrainingLoss(const LossWeights& weights = {}, const SsimSettings& ssim = {});
+  /// Precondition (throws std::invalid_argument): weights finite and >= 0, ssim settings valid,
+  /// thread_count >= 1 (threads of the SSIM, one colour channel each; same bits for any count).
+  explicit TrainingLoss(const LossWeights& weights = {}, const SsimSettings& ssim = {}, int thread_count = 1);
 
   /// Evaluates L for `rendered` (rgb, depth_m and target channels of a SplatRenderer render; alpha
   /// is not used) against `observed`, and overwrites `dL_drendered` with dL/d(rgb, depth_m, target)
