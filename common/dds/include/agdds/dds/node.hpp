@@ -2,6 +2,7 @@
 // A Node is the one DomainParticipant of a process, created from our XML profile, with one
 // publisher and one subscriber and the topics its readers and writers use.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
