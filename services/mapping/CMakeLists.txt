@@ -7,6 +7,7 @@ add_library(agdds_mapping
   src/training_loss.cpp
   src/adam.cpp
   src/voxel_hash.cpp
-  src/rgbd_initialization.cpp)
+  src/rgbd_initialization.cpp
+  src/map_trainer.cpp)
 target_include_directories(agdds_mapping PUBLIC include PRIVATE src)
 target_link_libraries(agdds_mapping PUBLIC agdds_splat agdds_camera agdds_geometry Eigen3::Eigen)

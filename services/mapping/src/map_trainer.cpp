@@ -1,0 +1,191 @@
+#include "agdds/mapping/map_trainer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace agdds::mapping {
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+// Uniform integer in [0, n) (n >= 1); modulo bias is negligible for frame counts.
+std::size_t uniform_below(std::uint64_t& state, std::size_t n) {
+  return static_cast<std::size_t>(splitmix64(state) % static_cast<std::uint64_t>(n));
+}
+
+bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+std::string MapTrainerSettings::validate() const {
+  if (const std::string a = adam.validate(); !a.empty()) return "adam: " + a;
+  for (double w : {loss.rgb_l1, loss.rgb_dssim, loss.depth_l1, loss.target_bce})
+    if (!finite_nonneg(w)) return "loss weights must be finite and >= 0";
+  if (thread_count < 1) return "thread_count must be >= 1";
+  if (refine_every < 1) return "refine_every must be >= 1";
+  if (!(prune_opacity >= 0.0 && prune_opacity < 1.0)) return "prune_opacity must be in [0, 1)";
+  if (!finite_nonneg(densify_grad_threshold)) return "densify_grad_threshold must be finite and >= 0";
+  if (!(densify_top_fraction >= 0.0 && densify_top_fraction <= 1.0)) return "densify_top_fraction must be in [0, 1]";
+  if (!finite_nonneg(clone_offset_sigmas)) return "clone_offset_sigmas must be finite and >= 0";
+  if (max_gaussians < 0) return "max_gaussians must be >= 0";
+  return {};
+}
+
+MapTrainer::MapTrainer(splat::GaussianMap initial_map, const MapTrainerSettings& settings)
+    : settings_(settings),
+      map_(std::move(initial_map)),
+      adam_((settings.validate().empty() ? settings.adam : throw std::invalid_argument(
+                                                                 "MapTrainer: " + settings.validate())),
+            map_.size()),
+      renderer_(splat::RenderSettings{settings.thread_count}),
+      loss_(settings.loss, SsimSettings{}, settings.thread_count),
+      rng_state_(settings.seed) {
+  if (const std::string m = map_.validate(); !m.empty()) throw std::invalid_argument("MapTrainer: initial map: " + m);
+  const std::size_t n = static_cast<std::size_t>(map_.size());
+  grad_norm_sum_.assign(n, 0.0);
+  grad_count_.assign(n, 0);
+  grad_dir_sum_.assign(3 * n, 0.0);
+}
+
+void MapTrainer::add_frame(TrainingFrame frame) {
+  if (const std::string e = frame.validate(); !e.empty()) throw std::invalid_argument("MapTrainer::add_frame: " + e);
+  frames_.push_back(std::move(frame));
+}
+
+int MapTrainer::next_frame_index() {
+  if (order_pos_ >= order_.size()) {
+    order_.resize(frames_.size());
+    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
+    for (std::size_t i = order_.size(); i > 1; --i) std::swap(order_[i - 1], order_[uniform_below(rng_state_, i)]);
+    order_pos_ = 0;
+  }
+  return order_[order_pos_++];
+}
+
+LossTerms MapTrainer::train(int steps, const ProgressCallback& progress) {
+  if (steps < 0) throw std::invalid_argument("MapTrainer::train: steps must be >= 0");
+  LossTerms last;
+  if (steps == 0) return last;
+  if (frames_.empty()) throw std::logic_error("MapTrainer::train: no frames added");
+  for (int s = 0; s < steps; ++s) {
+    const TrainingFrame& frame = frames_[static_cast<std::size_t>(next_frame_index())];
+    renderer_.render(map_, frame.camera, frame.world_T_camera, rendered_);
+    last = loss_.evaluate(rendered_, frame, dL_);
+    renderer_.backward(map_, dL_, grad_);
+    for (int i = 0; i < map_.size(); ++i) {
+      const double gx = grad_.means(i, 0), gy = grad_.means(i, 1), gz = grad_.means(i, 2);
+      const double norm = std::sqrt(gx * gx + gy * gy + gz * gz);
+      if (norm > 0.0) {
+        grad_norm_sum_[static_cast<std::size_t>(i)] += norm;
+        ++grad_count_[static_cast<std::size_t>(i)];
+        grad_dir_sum_[3 * static_cast<std::size_t>(i)] += gx;
+        grad_dir_sum_[3 * static_cast<std::size_t>(i) + 1] += gy;
+        grad_dir_sum_[3 * static_cast<std::size_t>(i) + 2] += gz;
+      }
+    }
+    adam_.step(map_, grad_);
+    const int done = step_;
+    ++step_;
+    if (step_ % settings_.refine_every == 0) refine();
+    if (progress) progress(done, last.total, map_.size());
+  }
+  return last;
+}
+
+RefineStats MapTrainer::refine() {
+  const int n = map_.size();
+  RefineStats stats;
+  std::vector<int> survivors;
+  survivors.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double opacity = 1.0 / (1.0 + std::exp(-static_cast<double>(map_.opacity_logits[i])));
+    if (opacity < settings_.prune_opacity)
+      ++stats.pruned;
+    else
+      survivors.push_back(i);
+  }
+
+  // Candidates for duplication: survivors above the threshold, largest mean norm first.
+  std::vector<std::pair<double, int>> candidates;
+  for (int i : survivors) {
+    const int c = grad_count_[static_cast<std::size_t>(i)];
+    if (c == 0) continue;
+    const double mean_norm = grad_norm_sum_[static_cast<std::size_t>(i)] / c;
+    if (mean_norm > settings_.densify_grad_threshold) candidates.emplace_back(mean_norm, i);
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  std::size_t budget = static_cast<std::size_t>(
+      std::floor(settings_.densify_top_fraction * static_cast<double>(survivors.size())));
+  const std::size_t room = static_cast<std::size_t>(std::max(0, settings_.max_gaussians - static_cast<int>(survivors.size())));
+  budget = std::min({budget, room, candidates.size()});
+  std::vector<int> clones;
+  clones.reserve(budget);
+  for (std::size_t k = 0; k < budget; ++k) clones.push_back(candidates[k].second);
+  std::sort(clones.begin(), clones.end());  // appended in row order
+  stats.duplicated = static_cast<int>(clones.size());
+
+  const int m = static_cast<int>(survivors.size() + clones.size());
+  splat::GaussianMap next;
+  next.resize(m);
+  std::vector<int> source_row(static_cast<std::size_t>(m), -1);
+  auto copy_row = [&](int dst, int src) {
+    next.means.row(dst) = map_.means.row(src);
+    next.log_scales[dst] = map_.log_scales[src];
+    next.opacity_logits[dst] = map_.opacity_logits[src];
+    next.colors.row(dst) = map_.colors.row(src);
+    next.target_logits[dst] = map_.target_logits[src];
+  };
+  for (std::size_t r = 0; r < survivors.size(); ++r) {
+    copy_row(static_cast<int>(r), survivors[r]);
+    source_row[r] = survivors[r];
+  }
+  for (std::size_t k = 0; k < clones.size(); ++k) {
+    const int dst = static_cast<int>(survivors.size() + k);
+    const int src = clones[k];
+    copy_row(dst, src);
+    const std::size_t s3 = 3 * static_cast<std::size_t>(src);
+    const double dx = grad_dir_sum_[s3], dy = grad_dir_sum_[s3 + 1], dz = grad_dir_sum_[s3 + 2];
+    const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (len > 0.0) {
+      const double step = settings_.clone_offset_sigmas * std::exp(static_cast<double>(map_.log_scales[src])) / len;
+      next.means(dst, 0) = static_cast<float>(map_.means(src, 0) - step * dx);
+      next.means(dst, 1) = static_cast<float>(map_.means(src, 1) - step * dy);
+      next.means(dst, 2) = static_cast<float>(map_.means(src, 2) - step * dz);
+    }
+  }
+  map_ = std::move(next);
+  adam_.remap_rows(source_row);
+
+  const std::size_t sz = static_cast<std::size_t>(m);
+  grad_norm_sum_.assign(sz, 0.0);
+  grad_count_.assign(sz, 0);
+  grad_dir_sum_.assign(3 * sz, 0.0);
+  totals_.pruned += stats.pruned;
+  totals_.duplicated += stats.duplicated;
+  return stats;
+}
+
+double rgb_psnr(const std::vector<float>& rendered, const std::vector<float>& observed) {
+  if (rendered.empty() || rendered.size() != observed.size())
+    throw std::invalid_argument("rgb_psnr: images must have the same, non-zero size");
+  double se = 0.0;
+  for (std::size_t i = 0; i < rendered.size(); ++i) {
+    const double d = static_cast<double>(rendered[i]) - static_cast<double>(observed[i]);
+    se += d * d;
+  }
+  const double mse = se / static_cast<double>(rendered.size());
+  if (mse == 0.0) return std::numeric_limits<double>::infinity();
+  return -10.0 * std::log10(mse);
+}
+
+}  // namespace agdds::mapping

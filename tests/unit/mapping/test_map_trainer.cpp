@@ -1,0 +1,275 @@
+// MapTrainer: a ground-truth map of 36 Gaussians is rendered into two training views and one
+// held-out view (48 x 48); training a grey RGB-D initialisation on the two training views lowers
+// the loss and raises the held-out PSNR, with refinement running; a run is bitwise reproducible
+// for a seed; refinement prunes a transparent Gaussian and keeps the survivors' Adam moments.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <utility>
+#include <stdexcept>
+#include <vector>
+
+#include "agdds/mapping/map_trainer.hpp"
+#include "agdds/mapping/rgbd_initialization.hpp"
+#include "agdds/splat/splat_renderer.hpp"
+
+namespace agdds::mapping {
+namespace {
+
+constexpr int kSize = 48;
+
+// 6 x 6 Gaussians on a gently curved surface around z = 0, sigma 6 cm, opacity 0.95, colours and
+// target membership varying over the grid.
+splat::GaussianMap ground_truth() {
+  splat::GaussianMap m;
+  m.resize(36);
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) {
+      const int i = r * 6 + c;
+      const double x = -0.3 + 0.12 * c, y = -0.3 + 0.12 * r;
+      m.means(i, 0) = static_cast<float>(x);
+      m.means(i, 1) = static_cast<float>(y);
+      m.means(i, 2) = static_cast<float>(0.05 * std::sin(4.0 * x) * std::cos(3.0 * y));
+      m.log_scales[i] = static_cast<float>(std::log(0.06));
+      m.opacity_logits[i] = static_cast<float>(std::log(0.95 / 0.05));
+      const double rgb[3] = {0.15 + 0.7 * c / 5.0, 0.85 - 0.7 * r / 5.0, (r + c) % 2 ? 0.2 : 0.8};
+      for (int k = 0; k < 3; ++k) m.colors(i, k) = static_cast<float>((rgb[k] - 0.5) / splat::kShC0);
+      m.target_logits[i] = c < 3 ? 4.0f : -4.0f;
+    }
+  }
+  return m;
+}
+
+// A 48 x 48 camera (fx = 48) 1 m above the surface looking straight down, shifted by (dx, dy).
+TrainingFrame view_of(const splat::GaussianMap& map, double dx, double dy) {
+  camera::PinholeCamera cam;
+  cam.width = cam.height = kSize;
+  cam.fx = cam.fy = kSize;
+  cam.cx = cam.cy = kSize / 2.0;
+  geometry::Pose pose = geometry::Pose::Identity();
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d::UnitX();
+  R.col(1) = -Eigen::Vector3d::UnitY();
+  R.col(2) = -Eigen::Vector3d::UnitZ();
+  pose.linear() = R;
+  pose.translation() = Eigen::Vector3d(dx, dy, 1.0);
+  splat::SplatRenderer renderer(splat::RenderSettings{1});
+  splat::RenderImages img;
+  renderer.render(map, cam, pose, img);
+  TrainingFrame f = TrainingFrame::blank(cam, pose);
+  for (int p = 0; p < img.pixel_count(); ++p) {
+    const std::size_t i = static_cast<std::size_t>(p);
+    for (int k = 0; k < 3; ++k) f.rgb[3 * i + k] = std::clamp(img.rgb[3 * i + k], 0.0f, 1.0f);
+    f.depth_m[i] = img.alpha[i] > 0.5f ? img.depth_m[i] : 0.0f;
+    f.target_mask[i] = std::clamp(img.target[i], 0.0f, 1.0f);
+  }
+  EXPECT_TRUE(f.validate().empty()) << f.validate();
+  return f;
+}
+
+struct Scene {
+  std::vector<TrainingFrame> train;
+  TrainingFrame held_out;
+};
+
+Scene make_scene() {
+  const splat::GaussianMap gt = ground_truth();
+  return {{view_of(gt, -0.12, 0.0), view_of(gt, 0.12, 0.05)}, view_of(gt, 0.0, -0.06)};
+}
+
+// RGB-D initialisation from the training views on a 5 cm grid, then made grey and undecided.
+splat::GaussianMap grey_initialisation(const Scene& scene) {
+  RgbdInitSettings s;
+  s.voxel_size_m = 0.05;
+  splat::GaussianMap m = initialize_from_rgbd(scene.train, s);
+  m.colors.setZero();
+  m.target_logits.setZero();
+  return m;
+}
+
+MapTrainerSettings test_settings() {
+  MapTrainerSettings s;
+  s.adam.scene_extent_m = 0.5;
+  s.adam.means_decay_steps = 300;
+  s.adam.colors_lr = 1e-2;  // faster than the reference 2.5e-3 so 300 steps fit the colours
+  s.refine_every = 100;
+  s.densify_grad_threshold = 0.0;  // every visible Gaussian qualifies; the top fraction bounds it
+  s.densify_top_fraction = 0.05;
+  s.seed = 7;
+  return s;
+}
+
+double held_out_psnr(const splat::GaussianMap& map, const TrainingFrame& f) {
+  splat::SplatRenderer renderer(splat::RenderSettings{1});
+  splat::RenderImages img;
+  renderer.render(map, f.camera, f.world_T_camera, img);
+  return rgb_psnr(img.rgb, f.rgb);
+}
+
+bool bitwise_equal(const splat::GaussianMap& a, const splat::GaussianMap& b) {
+  return a.size() == b.size() && a.means == b.means && a.log_scales == b.log_scales &&
+         a.opacity_logits == b.opacity_logits && a.colors == b.colors && a.target_logits == b.target_logits;
+}
+
+TEST(MapTrainer, TrainingRaisesHeldOutPsnrAndLowersTheLoss) {
+  const Scene scene = make_scene();
+  const splat::GaussianMap init = grey_initialisation(scene);
+  ASSERT_GT(init.size(), 20);
+  const double psnr_before = held_out_psnr(init, scene.held_out);
+  MapTrainer trainer(init, test_settings());
+  for (const TrainingFrame& f : scene.train) trainer.add_frame(f);
+  std::vector<double> losses;
+  int calls = 0;
+  int last_count = 0;
+  trainer.train(300, [&](int step, double loss, int n) {
+    EXPECT_EQ(step, calls);
+    ++calls;
+    losses.push_back(loss);
+    last_count = n;
+  });
+  ASSERT_EQ(calls, 300);
+  EXPECT_EQ(trainer.step_count(), 300);
+  EXPECT_EQ(last_count, trainer.map().size());
+  EXPECT_EQ(trainer.optimizer().size(), trainer.map().size());
+  EXPECT_TRUE(trainer.map().validate().empty());
+  // Three refinements ran and duplicated Gaussians.
+  EXPECT_GT(trainer.refine_totals().duplicated, 0);
+  EXPECT_EQ(trainer.map().size(), init.size() - trainer.refine_totals().pruned + trainer.refine_totals().duplicated);
+  // Loss: mean of the first two steps (one per view) against the mean of the last two.
+  const double first = 0.5 * (losses[0] + losses[1]);
+  const double last = 0.5 * (losses[298] + losses[299]);
+  EXPECT_LT(last, 0.6 * first) << "first " << first << " last " << last;
+  const double psnr_after = held_out_psnr(trainer.map(), scene.held_out);
+  EXPECT_GT(psnr_after, psnr_before + 10.0) << "before " << psnr_before << " dB, after " << psnr_after << " dB";
+  std::printf("[ info ] held-out PSNR %.2f -> %.2f dB, loss %.4f -> %.4f, %d -> %d Gaussians (pruned %d, duplicated %d)\n",
+              psnr_before, psnr_after, first, last, init.size(), trainer.map().size(), trainer.refine_totals().pruned,
+              trainer.refine_totals().duplicated);
+}
+
+TEST(MapTrainer, SameFramesAndSeedGiveBitwiseTheSameMap) {
+  const Scene scene = make_scene();
+  const splat::GaussianMap init = grey_initialisation(scene);
+  MapTrainerSettings s = test_settings();
+  s.refine_every = 40;
+  auto run = [&](std::uint64_t seed) {
+    MapTrainerSettings ss = s;
+    ss.seed = seed;
+    MapTrainer t(init, ss);
+    t.add_frame(scene.train[0]);
+    t.add_frame(scene.train[1]);
+    t.add_frame(scene.held_out);  // three frames so the seeded order matters
+    std::vector<double> losses;
+    t.train(100, [&](int, double loss, int) { losses.push_back(loss); });
+    return std::make_pair(t.map(), losses);
+  };
+  const auto a = run(3), b = run(3), c = run(4);
+  EXPECT_TRUE(bitwise_equal(a.first, b.first));
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_GT(a.first.size(), init.size());  // duplication ran
+  // Another seed visits the frames in another order (the first epoch's losses differ).
+  EXPECT_NE(a.second, c.second);
+}
+
+TEST(MapTrainer, RefinementPrunesATransparentGaussianAndKeepsTheSurvivorsMoments) {
+  const Scene scene = make_scene();
+  splat::GaussianMap map = ground_truth();
+  // Row 10 made transparent (opacity ~ 3.4e-4 < 0.005).
+  map.opacity_logits[10] = -8.0f;
+  MapTrainerSettings s = test_settings();
+  s.refine_every = 1000;           // refine by hand below
+  s.densify_top_fraction = 0.0;    // pruning only
+  MapTrainer trainer(map, s);
+  for (const TrainingFrame& f : scene.train) trainer.add_frame(f);
+  trainer.train(5);
+  const splat::GaussianMap before = trainer.map();
+  const auto m_before = trainer.optimizer().means_moments();
+  ASSERT_LT(1.0 / (1.0 + std::exp(-before.opacity_logits[10])), 0.005);
+  const RefineStats st = trainer.refine();
+  EXPECT_EQ(st.pruned, 1);
+  EXPECT_EQ(st.duplicated, 0);
+  const splat::GaussianMap& after = trainer.map();
+  ASSERT_EQ(after.size(), 35);
+  ASSERT_EQ(trainer.optimizer().size(), 35);
+  const auto& m_after = trainer.optimizer().means_moments();
+  for (int r = 0; r < 35; ++r) {
+    const int src = r < 10 ? r : r + 1;
+    EXPECT_EQ(after.means.row(r), before.means.row(src)) << r;
+    EXPECT_EQ(after.opacity_logits[r], before.opacity_logits[src]) << r;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(m_after.m[3 * r + k], m_before.m[3 * src + k]) << r;
+      EXPECT_EQ(m_after.v[3 * r + k], m_before.v[3 * src + k]) << r;
+    }
+  }
+  // Training goes on with the smaller map.
+  trainer.train(3);
+  EXPECT_EQ(trainer.optimizer().step_count(), 8);
+
+  // The same through train(): the refinement after step 5 prunes it.
+  s.refine_every = 5;
+  MapTrainer scheduled(map, s);
+  for (const TrainingFrame& f : scene.train) scheduled.add_frame(f);
+  std::vector<int> counts;
+  scheduled.train(6, [&](int, double, int n) { counts.push_back(n); });
+  EXPECT_EQ(counts, (std::vector<int>{36, 36, 36, 36, 35, 35}));
+  EXPECT_EQ(scheduled.refine_totals().pruned, 1);
+  for (int r = 0; r < scheduled.map().size(); ++r) EXPECT_GT(scheduled.map().opacity_logits[r], -7.0f) << r;
+}
+
+TEST(MapTrainer, DuplicationAppendsOffsetClonesWithZeroMoments) {
+  const Scene scene = make_scene();
+  splat::GaussianMap map = ground_truth();
+  map.colors.setZero();
+  MapTrainerSettings s = test_settings();
+  s.refine_every = 1000;
+  s.densify_top_fraction = 0.1;  // floor(0.1 x 36) = 3 clones
+  s.clone_offset_sigmas = 0.5;
+  MapTrainer trainer(map, s);
+  trainer.add_frame(scene.train[0]);
+  trainer.train(4);
+  const splat::GaussianMap before = trainer.map();
+  const RefineStats st = trainer.refine();
+  EXPECT_EQ(st.pruned, 0);
+  ASSERT_EQ(st.duplicated, 3);
+  const splat::GaussianMap& after = trainer.map();
+  ASSERT_EQ(after.size(), 39);
+  const auto& mm = trainer.optimizer().means_moments();
+  for (int r = 36; r < 39; ++r) {
+    // Each clone is some original's copy moved by half a sigma.
+    int src = -1;
+    for (int i = 0; i < 36; ++i)
+      if (after.colors.row(r) == before.colors.row(i) && after.log_scales[r] == before.log_scales[i] &&
+          std::abs((after.means.row(r) - before.means.row(i)).norm() - 0.5 * std::exp(before.log_scales[i])) < 1e-5)
+        src = i;
+    EXPECT_GE(src, 0) << r;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(mm.m[3 * r + k], 0.0f);
+      EXPECT_EQ(mm.v[3 * r + k], 0.0f);
+    }
+  }
+}
+
+TEST(MapTrainer, InvalidUseThrows) {
+  MapTrainerSettings s;
+  s.refine_every = 0;
+  EXPECT_THROW(MapTrainer(ground_truth(), s), std::invalid_argument);
+  s = MapTrainerSettings{};
+  s.prune_opacity = 1.0;
+  EXPECT_THROW(MapTrainer(ground_truth(), s), std::invalid_argument);
+  splat::GaussianMap bad = ground_truth();
+  bad.means(0, 0) = std::nanf("");
+  EXPECT_THROW(MapTrainer(bad, MapTrainerSettings{}), std::invalid_argument);
+  MapTrainer t(ground_truth());
+  EXPECT_THROW(t.train(1), std::logic_error);
+  EXPECT_NO_THROW(t.train(0));
+  TrainingFrame f = make_scene().train[0];
+  f.rgb.pop_back();
+  EXPECT_THROW(t.add_frame(f), std::invalid_argument);
+  EXPECT_THROW(rgb_psnr({}, {}), std::invalid_argument);
+  EXPECT_TRUE(std::isinf(rgb_psnr({0.5f, 0.5f, 0.5f}, {0.5f, 0.5f, 0.5f})));
+}
+
+}  // namespace
+}  // namespace agdds::mapping
