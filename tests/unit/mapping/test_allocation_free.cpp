@@ -13,19 +13,8 @@
 #include "agdds/mapping/adam.hpp"
 #include "agdds/mapping/training_loss.hpp"
 #include "agdds/splat/splat_renderer.hpp"
+#include "agdds/testing/allocation_counter.hpp"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace agdds::mapping {
 namespace {
@@ -60,35 +49,39 @@ TEST(AllocationFree, LossAndAdamInRepeatedTrainingStepsDoNotAllocate) {
   splat::RenderImages img, dL;
   splat::GaussianGradient grad;
   long by_stage[4] = {0, 0, 0, 0};
+  const agdds::testing::AllocationCounter* counter = nullptr;  // null while warming up
+  auto allocations = [&] { return counter ? counter->count() : 0L; };
   auto step = [&] {
-    long before = g_allocations.load();
+    long before = allocations();
     renderer.render(map, frame.camera, frame.world_T_camera, img);
-    by_stage[0] += g_allocations.load() - before;
-    before = g_allocations.load();
+    by_stage[0] += allocations() - before;
+    before = allocations();
     const double total = loss.evaluate(img, frame, dL).total;
-    by_stage[1] += g_allocations.load() - before;
-    before = g_allocations.load();
+    by_stage[1] += allocations() - before;
+    before = allocations();
     renderer.backward(map, dL, grad);
-    by_stage[2] += g_allocations.load() - before;
-    before = g_allocations.load();
+    by_stage[2] += allocations() - before;
+    before = allocations();
     adam.step(map, grad);
-    by_stage[3] += g_allocations.load() - before;
+    by_stage[3] += allocations() - before;
     return total;
   };
   step();  // warm-up sizes every buffer
 
   // The counter sees allocations (a direct call is never elided, unlike a new-expression).
-  g_allocations = 0;
-  g_counting = true;
-  ::operator delete(::operator new(16));
-  g_counting = false;
-  ASSERT_EQ(g_allocations.load(), 1);
+  {
+    agdds::testing::AllocationCounter probe;
+    ::operator delete(::operator new(16));
+    ASSERT_EQ(probe.count(), 1);
+  }
 
-  g_allocations = 0;
-  g_counting = true;
   double total = 0;
-  for (int s = 0; s < 5; ++s) total += step();
-  g_counting = false;
+  {
+    agdds::testing::AllocationCounter counting;
+    counter = &counting;
+    for (int s = 0; s < 5; ++s) total += step();
+    counter = nullptr;
+  }
   EXPECT_EQ(by_stage[1], 0) << "loss";
   EXPECT_EQ(by_stage[3], 0) << "adam";
   RecordProperty("renderer_allocations", static_cast<int>(by_stage[0] + by_stage[2]));

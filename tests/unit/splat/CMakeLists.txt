@@ -1,4 +1,4 @@
 agdds_unit_test(NAME test_splat
   SOURCES test_thread_pool.cpp test_forward_render.cpp test_gradients.cpp test_thread_count.cpp
           test_fisher_diagonal.cpp test_allocation_free.cpp
-  LIBS agdds_splat)
+  LIBS agdds_splat agdds_test_allocation_counter)
