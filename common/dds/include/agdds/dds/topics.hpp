@@ -61,7 +61,7 @@ AGDDS_PUBSUB_TYPE(BenchSample)
 AGDDS_PUBSUB_TYPE(BenchEcho)
 #undef AGDDS_PUBSUB_TYPE
 
-/// A topic of type T with the QoS class `qos` ("request", "event", "state", "status", "large").
+/// A topic of type T with the QoS class `qos` ("request", "reply", "event", "state", "status", "large").
 template <class T>
 struct TopicSpec {
   std::string name;
@@ -81,15 +81,15 @@ namespace topics {
 // clang-format off
 inline TopicSpec<msg::ServiceStatus> service_status() { return {TOPIC_SERVICE_STATUS, "status"}; }
 inline TopicSpec<msg::ServiceCommandRequest> service_command_request() { return {TOPIC_SERVICE_COMMAND_REQUEST, "request"}; }
-inline TopicSpec<msg::ServiceCommandReply> service_command_reply() { return {TOPIC_SERVICE_COMMAND_REPLY, "event"}; }
+inline TopicSpec<msg::ServiceCommandReply> service_command_reply() { return {TOPIC_SERVICE_COMMAND_REPLY, "reply"}; }
 
 inline TopicSpec<msg::SceneResetRequest> scene_reset_request() { return {TOPIC_SCENE_RESET_REQUEST, "request"}; }
-inline TopicSpec<msg::SceneDescription> scene_reset_reply() { return {TOPIC_SCENE_RESET_REPLY, "event"}; }
+inline TopicSpec<msg::SceneDescription> scene_reset_reply() { return {TOPIC_SCENE_RESET_REPLY, "reply"}; }
 inline TopicSpec<msg::CameraMoveRequest> camera_move_request() { return {TOPIC_CAMERA_MOVE_REQUEST, "request"}; }
-inline TopicSpec<msg::CameraMoveReply> camera_move_reply() { return {TOPIC_CAMERA_MOVE_REPLY, "event"}; }
+inline TopicSpec<msg::CameraMoveReply> camera_move_reply() { return {TOPIC_CAMERA_MOVE_REPLY, "reply"}; }
 inline TopicSpec<msg::RgbdFrame> rgbd_frames() { return {TOPIC_RGBD_FRAMES, "large"}; }
 inline TopicSpec<msg::GraspExecuteRequest> grasp_execute_request() { return {TOPIC_GRASP_EXECUTE_REQUEST, "request"}; }
-inline TopicSpec<msg::GraspOutcome> grasp_execute_reply() { return {TOPIC_GRASP_EXECUTE_REPLY, "event"}; }
+inline TopicSpec<msg::GraspOutcome> grasp_execute_reply() { return {TOPIC_GRASP_EXECUTE_REPLY, "reply"}; }
 
 inline TopicSpec<msg::GaussianMap> gaussian_map() { return {TOPIC_GAUSSIAN_MAP, "state"}; }
 inline TopicSpec<msg::FisherDiagonal> fisher_diagonal() { return {TOPIC_FISHER_DIAGONAL, "state"}; }
@@ -97,11 +97,11 @@ inline TopicSpec<msg::MappingProgress> mapping_progress() { return {TOPIC_MAPPIN
 inline TopicSpec<msg::FrameStatus> frame_status() { return {TOPIC_FRAME_STATUS, "event"}; }
 
 inline TopicSpec<msg::GraspSampleRequest> grasp_sample_request() { return {TOPIC_GRASP_SAMPLE_REQUEST, "request"}; }
-inline TopicSpec<msg::GraspSet> grasp_sample_reply() { return {TOPIC_GRASP_SET, "event"}; }
+inline TopicSpec<msg::GraspSet> grasp_sample_reply() { return {TOPIC_GRASP_SET, "reply"}; }
 inline TopicSpec<msg::EntropyGradient> entropy_gradient() { return {TOPIC_ENTROPY_GRADIENT, "event"}; }
 
 inline TopicSpec<msg::ViewSelectRequest> view_select_request() { return {TOPIC_VIEW_SELECT_REQUEST, "request"}; }
-inline TopicSpec<msg::ViewSelectReply> view_select_reply() { return {TOPIC_VIEW_SELECT_REPLY, "event"}; }
+inline TopicSpec<msg::ViewSelectReply> view_select_reply() { return {TOPIC_VIEW_SELECT_REPLY, "reply"}; }
 
 inline TopicSpec<msg::EpisodeCommand> episode_command() { return {TOPIC_EPISODE_COMMAND, "request"}; }
 inline TopicSpec<msg::EpisodeProgress> episode_progress() { return {TOPIC_EPISODE_PROGRESS, "event"}; }
