@@ -16,6 +16,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Warnings for our own code; generated and third-party code is compiled without -Werror.
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
+# ccache when the machine has it (developer machines; CI builds without it).
+find_program(AGDDS_CCACHE ccache)
+if(AGDDS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${AGDDS_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AgddsHelpers)
 

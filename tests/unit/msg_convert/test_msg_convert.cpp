@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "agdds/msg_convert/convert.hpp"
+#include "agdds/msg_convert/map_convert.hpp"
 #include "agdds/msg_convert/validate.hpp"
 
 namespace agdds::msg_convert {
@@ -65,3 +67,46 @@ TEST(Validate, RejectsWrongSizesZeroIntrinsicsAndBadPoses) {
 
 }  // namespace
 }  // namespace agdds::msg_convert
+
+namespace agdds {
+
+TEST(MapConvert, RoundTripKeepsEveryParameterInRowOrder) {
+  splat::GaussianMap map;
+  map.resize(3);
+  for (int i = 0; i < 3; ++i) {
+    map.means.row(i) << 0.1f * i, 0.2f * i + 1, -0.3f * i;
+    map.log_scales(i) = -4.0f - i;
+    map.opacity_logits(i) = 0.5f * i;
+    map.colors.row(i) << 1.0f + i, 2.0f + i, 3.0f + i;
+    map.target_logits(i) = -1.0f + i;
+  }
+  msg::GaussianMap m;
+  msg_convert::fill_map_arrays(map, m);
+  ASSERT_EQ(m.num_gaussians(), 3u);
+  ASSERT_EQ(m.means().size(), 9u);
+  EXPECT_FLOAT_EQ(m.means()[3], 0.1f);  // x of row 1
+  EXPECT_FLOAT_EQ(m.means()[4], 1.2f);  // y of row 1
+  EXPECT_FLOAT_EQ(m.colors()[8], 5.0f);  // b of row 2
+  EXPECT_EQ(msg_convert::validate_gaussian_map(m), "");
+  const splat::GaussianMap back = msg_convert::to_splat_map(m);
+  EXPECT_EQ(back.means, map.means);
+  EXPECT_EQ(back.log_scales, map.log_scales);
+  EXPECT_EQ(back.opacity_logits, map.opacity_logits);
+  EXPECT_EQ(back.colors, map.colors);
+  EXPECT_EQ(back.target_logits, map.target_logits);
+}
+
+TEST(MapConvert, RejectsWrongSizesAndNonFiniteValuesWithTheReason) {
+  splat::GaussianMap map;
+  map.set_zero(2);
+  msg::GaussianMap m;
+  msg_convert::fill_map_arrays(map, m);
+  m.colors().pop_back();
+  EXPECT_EQ(msg_convert::validate_gaussian_map(m), "colors has 5 values, expected 6");
+  EXPECT_THROW(msg_convert::to_splat_map(m), std::invalid_argument);
+  msg_convert::fill_map_arrays(map, m);
+  m.log_scales()[1] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(msg_convert::validate_gaussian_map(m), "log_scales[1] = nan is not finite");
+}
+
+}  // namespace agdds
