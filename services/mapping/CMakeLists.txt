@@ -8,6 +8,7 @@ add_library(agdds_mapping
   src/adam.cpp
   src/voxel_hash.cpp
   src/rgbd_initialization.cpp
-  src/map_trainer.cpp)
+  src/map_trainer.cpp
+  src/mapping_session.cpp)
 target_include_directories(agdds_mapping PUBLIC include PRIVATE src)
 target_link_libraries(agdds_mapping PUBLIC agdds_splat agdds_camera agdds_geometry Eigen3::Eigen)

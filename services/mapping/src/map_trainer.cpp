@@ -70,6 +70,20 @@ int MapTrainer::next_frame_index() {
   return order_[order_pos_++];
 }
 
+const TrainingFrame& MapTrainer::with_ignored_pixels_as_rendered(const TrainingFrame& frame) {
+  if (frame.ignore_mask.empty()) return frame;
+  // An ignored pixel "observes" what the map renders there (clamped to the valid range), so its
+  // L1 and BCE terms are zero and SSIM windows see no difference there; depth has no return.
+  scratch_frame_ = frame;  // reuses the buffers' capacity after the first step
+  auto clamp01 = [](float v) { return std::min(1.0f, std::max(0.0f, v)); };
+  for (std::size_t i = 0; i < frame.ignore_mask.size(); ++i) {
+    if (frame.ignore_mask[i] == 0) continue;
+    for (std::size_t k = 0; k < 3; ++k) scratch_frame_.rgb[3 * i + k] = clamp01(rendered_.rgb[3 * i + k]);
+    scratch_frame_.target_mask[i] = clamp01(rendered_.target[i]);
+  }
+  return scratch_frame_;
+}
+
 LossTerms MapTrainer::train(int steps, const ProgressCallback& progress) {
   if (steps < 0) throw std::invalid_argument("MapTrainer::train: steps must be >= 0");
   LossTerms last;
@@ -78,7 +92,7 @@ LossTerms MapTrainer::train(int steps, const ProgressCallback& progress) {
   for (int s = 0; s < steps; ++s) {
     const TrainingFrame& frame = frames_[static_cast<std::size_t>(next_frame_index())];
     renderer_.render(map_, frame.camera, frame.world_T_camera, rendered_);
-    last = loss_.evaluate(rendered_, frame, dL_);
+    last = loss_.evaluate(rendered_, with_ignored_pixels_as_rendered(frame), dL_);
     renderer_.backward(map_, dL_, grad_);
     for (int i = 0; i < map_.size(); ++i) {
       const double gx = grad_.means(i, 0), gy = grad_.means(i, 1), gz = grad_.means(i, 2);
@@ -173,6 +187,27 @@ RefineStats MapTrainer::refine() {
   totals_.pruned += stats.pruned;
   totals_.duplicated += stats.duplicated;
   return stats;
+}
+
+void MapTrainer::add_gaussians(const splat::GaussianMap& extra) {
+  if (const std::string e = extra.validate(); !e.empty()) throw std::invalid_argument("MapTrainer::add_gaussians: " + e);
+  if (extra.size() == 0) return;
+  const int n = map_.size(), m = n + extra.size();
+  splat::GaussianMap next;
+  next.resize(m);
+  next.means << map_.means, extra.means;
+  next.log_scales << map_.log_scales, extra.log_scales;
+  next.opacity_logits << map_.opacity_logits, extra.opacity_logits;
+  next.colors << map_.colors, extra.colors;
+  next.target_logits << map_.target_logits, extra.target_logits;
+  std::vector<int> source_row(static_cast<std::size_t>(m), -1);
+  for (int i = 0; i < n; ++i) source_row[static_cast<std::size_t>(i)] = i;
+  map_ = std::move(next);
+  adam_.remap_rows(source_row);
+  const std::size_t sz = static_cast<std::size_t>(m);
+  grad_norm_sum_.resize(sz, 0.0);
+  grad_count_.resize(sz, 0);
+  grad_dir_sum_.resize(3 * sz, 0.0);
 }
 
 double rgb_psnr(const std::vector<float>& rendered, const std::vector<float>& observed) {

@@ -6,7 +6,8 @@
 //   p -= (lr / (1 - b1^t)) * m / (sqrt(v) / sqrt(1 - b2^t) + eps)
 // with t the number of steps taken (shared by all groups, kept across densification like 3DGS).
 // The means' learning rate decays log-linearly from its initial to its final value over
-// means_decay_steps steps and stays there.
+// means_decay_steps steps and stays there; restart_means_schedule() starts that decay again (the
+// mapping service does so for each new view, whose new Gaussians need the larger steps).
 
 #include <string>
 #include <vector>
@@ -57,7 +58,10 @@ class GaussianAdam {
   /// Steps taken so far (t of the bias correction).
   int step_count() const { return step_count_; }
   /// The means learning rate the next step() will use.
-  double next_means_learning_rate() const { return means_learning_rate(settings_, step_count_); }
+  double next_means_learning_rate() const { return means_learning_rate(settings_, step_count_ - schedule_start_); }
+  /// The means learning rate decays from its initial value again, starting with the next step.
+  /// The bias correction keeps its step count.
+  void restart_means_schedule() { schedule_start_ = step_count_; }
   const AdamSettings& settings() const { return settings_; }
 
   /// First/second moments of one group, flattened row-major (for tests and checkpoints).
@@ -70,6 +74,7 @@ class GaussianAdam {
  private:
   AdamSettings settings_;
   int step_count_ = 0;
+  int schedule_start_ = 0;  ///< step count at the last restart_means_schedule()
   Moments means_, log_scales_, opacity_logits_, colors_, target_logits_;
 };
 

@@ -13,6 +13,7 @@
 //     view-space gradient, no opacity reset).
 // Survivors keep their order and their Adam moments, clones are appended after them with zero
 // moments (GaussianAdam::remap_rows); the gradient statistics restart after each refinement.
+// Pixels a frame marks as ignored count as observing exactly what the map renders there.
 // Frame order: the frames are visited in epochs, each epoch a permutation of all frames drawn from
 // a SplitMix64 stream seeded with `seed` (own Fisher-Yates, so the order does not depend on the
 // standard library). Same frames (added in the same order), settings and seed give bitwise the
@@ -77,6 +78,14 @@ class MapTrainer {
   /// One refinement now (prune + duplicate as above), with the statistics gathered so far.
   RefineStats refine();
 
+  /// Appends `extra` Gaussians after the current ones (zero Adam moments, empty gradient
+  /// statistics), e.g. for parts of a new view the map does not explain yet. Precondition
+  /// (throws std::invalid_argument): extra.validate() is empty.
+  void add_gaussians(const splat::GaussianMap& extra);
+
+  /// Restarts the means learning-rate decay (GaussianAdam::restart_means_schedule).
+  void restart_means_schedule() { adam_.restart_means_schedule(); }
+
   const splat::GaussianMap& map() const { return map_; }
   const GaussianAdam& optimizer() const { return adam_; }
   const std::vector<TrainingFrame>& frames() const { return frames_; }
@@ -88,6 +97,8 @@ class MapTrainer {
 
  private:
   int next_frame_index();
+  /// `frame`, or a copy in scratch_frame_ whose ignored pixels hold the last render's values.
+  const TrainingFrame& with_ignored_pixels_as_rendered(const TrainingFrame& frame);
 
   MapTrainerSettings settings_;
   splat::GaussianMap map_;
@@ -108,6 +119,7 @@ class MapTrainer {
   std::vector<double> grad_dir_sum_;  ///< 3 per Gaussian: summed dL/d mean
 
   splat::RenderImages rendered_, dL_;
+  TrainingFrame scratch_frame_;
   splat::GaussianGradient grad_;
 };
 
