@@ -9,6 +9,7 @@ add_library(agdds_mcap
   src/byte_codec.cpp
   src/compression.cpp
   src/writer.cpp
-  src/reader.cpp)
+  src/reader.cpp
+  src/recording_files.cpp)
 target_include_directories(agdds_mcap PUBLIC include)
 target_link_libraries(agdds_mcap PRIVATE PkgConfig::AGDDS_ZSTD PkgConfig::AGDDS_LZ4)

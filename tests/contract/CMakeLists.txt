@@ -43,6 +43,10 @@ agdds_contract_test(NAME contract_arm_sim SOURCES test_arm_sim.cpp LIBS agdds_ms
 # MCAP reader and, where npm is available, with @mcap/core (installed into the build tree).
 agdds_contract_test(NAME contract_recorder SOURCES test_recorder.cpp LIBS agdds_mcap SERVICES dds_bench agdds_record
                     SERIAL TIMEOUT 300)
+# agdds_record's split parts (by size, by duration; read by @mcap/core where npm exists, replayed
+# as a directory by agdds_play) and a full disk (a tmpfs in a private mount namespace).
+agdds_contract_test(NAME contract_recorder_files SOURCES test_recorder_files.cpp LIBS agdds_mcap nlohmann_json::nlohmann_json
+                    SERVICES agdds_record agdds_play SERIAL TIMEOUT 120)
 # The player (tools/player) replaying files of our MCAP writer and of a live agdds_record run.
 agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap SERVICES agdds_play agdds_record
                     SERIAL TIMEOUT 300)

@@ -1,27 +1,83 @@
-// agdds_mcap_info FILE...: duration, start/end, message count and per-topic type, count, rate and
-// size of MCAP recordings (like `ros2 bag info`). Files without a summary (a killed recorder)
-// are scanned up to their last complete chunk, and say so. Exit code 1 on unreadable files.
+// agdds_mcap_info FILE|DIR...: duration, start/end, message count and per-topic type, count, rate
+// and size of a recording (like `ros2 bag info`). Several files, or a directory (its *.mcap by
+// name), are one recording: the parts of a split recording. Files without a summary (a killed
+// recorder) are scanned up to their last complete chunk, and say so.
+//
+//   agdds_mcap_info run_0000.mcap run_0001.mcap     one summary over both parts
+//   agdds_mcap_info --separate a.mcap b.mcap         one summary per file
+//   agdds_mcap_info run/ --export out/ [--include 'ag/camera/*']
+//       RgbdFrame messages to PNG (colour, depth colour map, mask), GaussianMap messages to .ply
+//
+// Exit code 1 on unreadable files or a failed export, 2 on bad arguments.
 
 #include <cstdio>
-#include <cstring>
 
+#include <CLI/CLI.hpp>
+
+#include "agdds/mcap/recording_files.hpp"
+#include "recording_export.hpp"
 #include "recording_summary.hpp"
 
-int main(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::fprintf(stderr, "usage: agdds_mcap_info FILE.mcap [FILE.mcap ...]\n");
-    return argc < 2 ? 2 : 0;
+namespace agdds {
+namespace {
+
+int run(int argc, char** argv) {
+  CLI::App app("Summarise an MCAP recording and export its images (PNG) and maps (3DGS .ply)");
+  std::vector<std::string> inputs, include, exclude;
+  std::string export_dir;
+  bool separate = false;
+  app.add_option("files", inputs, "MCAP files or directories of one recording")->required();
+  app.add_flag("--separate", separate, "summarise each file on its own instead of as one recording");
+  app.add_option("--export", export_dir, "write RgbdFrame messages as PNG and GaussianMap messages as .ply into DIR");
+  app.add_option("--include", include, "with --export: glob of topics to export (repeatable; default: all)");
+  app.add_option("--exclude", exclude, "with --export: glob of topics not to export (repeatable)");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<std::string> files;
+  try {
+    files = mcap::recording_files(inputs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "agdds_mcap_info: %s\n", e.what());
+    return 2;
   }
   int rc = 0;
-  for (int i = 1; i < argc; ++i) {
+  std::vector<mcap_info::RecordingSummary> parts;
+  for (const std::string& f : files) {
     try {
-      agdds::mcap::Reader reader(argv[i]);
-      std::fputs(agdds::mcap_info::format_summary(agdds::mcap_info::summarize(reader, argv[i])).c_str(), stdout);
+      const mcap::Reader reader(f);
+      parts.push_back(mcap_info::summarize(reader, f));
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "agdds_mcap_info: %s: %s\n", argv[i], e.what());
+      std::fprintf(stderr, "agdds_mcap_info: %s: %s\n", f.c_str(), e.what());
       rc = 1;
     }
-    if (i + 1 < argc) std::fputs("\n", stdout);
+  }
+  if (separate) {
+    for (size_t i = 0; i < parts.size(); ++i)
+      std::printf("%s%s", i ? "\n" : "", mcap_info::format_summary(parts[i]).c_str());
+  } else if (!parts.empty()) {
+    std::fputs(mcap_info::format_summary(mcap_info::merge(parts)).c_str(), stdout);
+  }
+  if (!export_dir.empty()) {
+    if (rc != 0) {
+      std::fprintf(stderr, "agdds_mcap_info: not exporting: a file of the recording is unreadable\n");
+      return rc;
+    }
+    try {
+      const mcap_info::ExportResult r = mcap_info::export_recording(files, {export_dir, include, exclude});
+      for (const std::string& why : r.skipped) std::fprintf(stderr, "agdds_mcap_info: skipped %s\n", why.c_str());
+      std::printf("Export:            %llu frames (3 PNGs each), %llu maps (.ply), %zu skipped, into %s\n",
+                  static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.maps), r.skipped.size(),
+                  export_dir.c_str());
+      if (!r.skipped.empty()) rc = 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "agdds_mcap_info: export failed: %s\n", e.what());
+      return 1;
+    }
   }
   return rc;
 }
+
+}  // namespace
+}  // namespace agdds
+
+int main(int argc, char** argv) { return agdds::run(argc, argv); }

@@ -9,10 +9,10 @@ namespace agdds::mcap_info {
 
 RecordingSummary summarize(const mcap::Reader& reader, const std::string& path) {
   RecordingSummary s;
-  s.path = path;
+  s.paths = {path};
   s.file_bytes = reader.file_size();
   s.has_summary = reader.has_summary();
-  s.recovery_note = reader.recovery_note();
+  if (!reader.recovery_note().empty()) s.recovery_note = path + ": " + reader.recovery_note();
   s.chunks = reader.chunk_indexes().size();
   for (const mcap::ChunkIndex& c : reader.chunk_indexes()) {
     const std::string name = c.compression.empty() ? "none" : c.compression;
@@ -48,6 +48,41 @@ RecordingSummary summarize(const mcap::Reader& reader, const std::string& path) 
   return s;
 }
 
+RecordingSummary merge(const std::vector<RecordingSummary>& parts) {
+  if (parts.size() == 1) return parts.front();
+  RecordingSummary s;
+  s.has_summary = true;
+  std::map<std::string, TopicSummary> topics;
+  bool first = true;
+  for (const RecordingSummary& p : parts) {
+    s.paths.insert(s.paths.end(), p.paths.begin(), p.paths.end());
+    s.file_bytes += p.file_bytes;
+    s.has_summary = s.has_summary && p.has_summary;
+    if (!p.recovery_note.empty()) s.recovery_note += (s.recovery_note.empty() ? "" : "\n") + p.recovery_note;
+    s.compression = s.compression.empty() || s.compression == p.compression ? p.compression : "mixed";
+    s.chunks += p.chunks;
+    s.messages += p.messages;
+    if (p.messages) {
+      s.start_ns = first ? p.start_ns : std::min(s.start_ns, p.start_ns);
+      s.end_ns = first ? p.end_ns : std::max(s.end_ns, p.end_ns);
+      first = false;
+    }
+    for (const TopicSummary& t : p.topics) {
+      auto [it, inserted] = topics.emplace(t.topic, t);
+      if (inserted) continue;
+      it->second.messages += t.messages;
+      it->second.bytes += t.bytes;
+      if (it->second.type_name != t.type_name) it->second.type_name += " / " + t.type_name;  // shows the conflict
+    }
+  }
+  const double duration_s = 1e-9 * static_cast<double>(s.end_ns - s.start_ns);
+  for (auto& [name, t] : topics) {
+    t.rate_hz = duration_s > 0 ? static_cast<double>(t.messages) / duration_s : 0;
+    s.topics.push_back(t);
+  }
+  return s;
+}
+
 namespace {
 std::string time_text(uint64_t ns) {
   const std::time_t t = static_cast<std::time_t>(ns / 1000000000ull);
@@ -73,11 +108,20 @@ std::string format_summary(const RecordingSummary& s) {
     std::snprintf(line, sizeof(line), fmt, args...);
     out += line;
   };
-  add("Files:             %s\n", s.path.c_str());
+  for (size_t i = 0; i < s.paths.size(); ++i) add("%s%s\n", i == 0 ? "Files:             " : "                   ", s.paths[i].c_str());
   add("Bag size:          %s\n", bytes_text(s.file_bytes).c_str());
-  add("Storage id:        mcap (%s, %lu chunks, compression %s)\n", s.has_summary ? "with summary" : "NO SUMMARY",
+  add("Storage id:        mcap (%s, %lu chunks, compression %s)\n",
+      s.has_summary ? (s.paths.size() > 1 ? "all with summary" : "with summary")
+                    : (s.paths.size() > 1 ? "SOME WITHOUT SUMMARY" : "NO SUMMARY"),
       static_cast<unsigned long>(s.chunks), s.compression.c_str());
-  if (!s.recovery_note.empty()) add("Recovery:          %s\n", s.recovery_note.c_str());
+  if (!s.recovery_note.empty()) {
+    size_t start = 0;
+    for (bool first = true; start <= s.recovery_note.size(); first = false) {
+      const size_t end = std::min(s.recovery_note.find('\n', start), s.recovery_note.size());
+      add("%s%s\n", first ? "Recovery:          " : "                   ", s.recovery_note.substr(start, end - start).c_str());
+      start = end + 1;
+    }
+  }
   add("Duration:          %.3f s\n", s.messages ? 1e-9 * static_cast<double>(s.end_ns - s.start_ns) : 0.0);
   if (s.messages) {
     add("Start:             %s\n", time_text(s.start_ns).c_str());

@@ -21,10 +21,10 @@ struct TopicSummary {
 };
 
 struct RecordingSummary {
-  std::string path;
+  std::vector<std::string> paths;  ///< the files of the recording, in order
   uint64_t file_bytes = 0;
-  bool has_summary = false;
-  std::string recovery_note;
+  bool has_summary = false;     ///< every file has one
+  std::string recovery_note;    ///< per file without summary: "<path>: <note>", one a line
   std::string compression;      ///< of the chunks, "none", or "mixed"
   uint64_t chunks = 0;
   uint64_t messages = 0;
@@ -34,6 +34,10 @@ struct RecordingSummary {
 
 /// Summarises `reader` (reads every message to sum sizes). Throws mcap::McapError on corrupt data.
 RecordingSummary summarize(const mcap::Reader& reader, const std::string& path);
+
+/// One recording made of several files (the parts of a split recording): topics merged by name,
+/// counts and bytes summed, start/end over all files, rates over the whole duration.
+RecordingSummary merge(const std::vector<RecordingSummary>& parts);
 
 /// The human-readable report.
 std::string format_summary(const RecordingSummary& s);

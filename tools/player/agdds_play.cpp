@@ -2,9 +2,10 @@
 // writer of the recorder's opaque type (type name only, tools/recorder/opaque_type.hpp) with the
 // "<qos_class>.writer" profile named in the channel metadata, and each message's serialized CDR
 // (encapsulation included, as recorded) is written unchanged at its recorded log time, scaled by
-// --rate.
+// --rate. Several files, or a directory (its *.mcap by name), play as one recording: the parts
+// of a split recording, merged by log time, channels matched by topic.
 //
-//   agdds_play run.mcap [--rate 2] [--include 'ag/bench/*'] [--exclude ...] [--start-offset 1.5]
+//   agdds_play run.mcap [more.mcap ... | DIR] [--rate 2] [--include 'ag/bench/*'] [--exclude ...] [--start-offset 1.5]
 //                       [--loop] [--start-paused] [--wait-readers-s 5]
 //
 // Prints a progress line per second and a summary with the replay timing error: the p50/p99/max
@@ -36,6 +37,7 @@
 #include "agdds/dds/shutdown.hpp"
 #include "agdds/dds/topics.hpp"
 #include "agdds/mcap/reader.hpp"
+#include "agdds/mcap/recording_files.hpp"
 #include "opaque_type.hpp"
 #include "topic_filter.hpp"
 
@@ -55,7 +57,7 @@ struct PlayChannel {
 };
 
 struct Item {
-  uint16_t channel;
+  size_t channel;  ///< index into the played channels
   uint64_t log_time_ns;
   recorder::SerializedSample sample;
 };
@@ -147,11 +149,13 @@ int run(int argc, char** argv) {
   CLI::App app("Replay an MCAP recording (agdds_record) onto DDS with its original timing");
   dds::DdsOptions dds_options;
   dds::add_dds_cli_options(app, dds_options);
-  std::string path;
+  std::vector<std::string> paths;
   std::vector<std::string> include, exclude;
   double rate = 1.0, start_offset_s = 0.0, wait_readers_s = 5.0;
   bool loop = false, start_paused = false;
-  app.add_option("file", path, "MCAP file to play")->required()->check(CLI::ExistingFile);
+  app.add_option("files", paths, "MCAP files or directories of one recording (the parts of a split recording)")
+      ->required()
+      ->check(CLI::ExistingPath);
   app.add_option("--rate", rate, "playback speed factor (2 = twice as fast)")->check(CLI::Range(1e-3, 1e3));
   app.add_option("--include", include, "glob of topics to play (repeatable; default: all)")->allow_extra_args(false);
   app.add_option("--exclude", exclude, "glob of topics not to play (repeatable)")->allow_extra_args(false);
@@ -163,36 +167,49 @@ int run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   dds::setup_logging("agdds_play", dds_options.log_level);
 
-  const mcap::Reader file(path);
-  if (!file.has_summary()) spdlog::warn("player: {} has no summary ({}); playing what it holds", path, file.recovery_note());
-
-  // Selected channels, then their messages in log-time order (file order within equal times).
-  std::map<uint16_t, PlayChannel> channels;
-  for (const auto& [id, ch] : file.channels()) {
-    if (!recorder::topic_selected(ch.topic, include, exclude)) continue;
-    if (ch.message_encoding != "cdr") {
-      spdlog::warn("player: skipping {}: message encoding '{}' is not cdr", ch.topic, ch.message_encoding);
-      continue;
-    }
-    PlayChannel pc{ch.topic, type_name_of(file, ch), qos_class_of(ch)};
-    if (pc.type_name.empty() || pc.qos_class.empty()) {
-      spdlog::warn("player: skipping {}: no type name or QoS class in the recording or the catalogue", ch.topic);
-      continue;
-    }
-    channels[id] = pc;
-  }
+  // Selected channels (by topic, across all files), then their messages in log-time order (file
+  // order within equal times).
+  std::vector<PlayChannel> channels;
+  std::map<std::string, size_t> channel_of_topic;
   std::vector<Item> items;
   uint64_t file_start_ns = UINT64_MAX;
-  file.for_each_message([&](const mcap::Message& m) {
-    file_start_ns = std::min(file_start_ns, m.log_time_ns);
-    auto it = channels.find(m.channel_id);
-    if (it == channels.end()) return;
-    if (m.data.size() < 4) {
-      spdlog::warn("player: skipping a {}-byte message on {} (no CDR encapsulation)", m.data.size(), it->second.topic);
-      return;
+  for (const std::string& path : mcap::recording_files(paths)) {
+    const mcap::Reader file(path);
+    if (!file.has_summary()) spdlog::warn("player: {} has no summary ({}); playing what it holds", path, file.recovery_note());
+    std::map<uint16_t, size_t> played;  // this file's channel id -> index in `channels`
+    for (const auto& [id, ch] : file.channels()) {
+      if (!recorder::topic_selected(ch.topic, include, exclude)) continue;
+      if (ch.message_encoding != "cdr") {
+        spdlog::warn("player: skipping {} in {}: message encoding '{}' is not cdr", ch.topic, path, ch.message_encoding);
+        continue;
+      }
+      PlayChannel pc{ch.topic, type_name_of(file, ch), qos_class_of(ch)};
+      if (pc.type_name.empty() || pc.qos_class.empty()) {
+        spdlog::warn("player: skipping {}: no type name or QoS class in the recording or the catalogue", ch.topic);
+        continue;
+      }
+      auto known = channel_of_topic.find(ch.topic);
+      if (known == channel_of_topic.end()) {
+        known = channel_of_topic.emplace(ch.topic, channels.size()).first;
+        channels.push_back(pc);
+      } else if (channels[known->second].type_name != pc.type_name || channels[known->second].qos_class != pc.qos_class) {
+        throw std::runtime_error("topic " + ch.topic + " has type " + pc.type_name + " (" + pc.qos_class + ") in " + path +
+                                 " but " + channels[known->second].type_name + " (" + channels[known->second].qos_class +
+                                 ") in an earlier file");
+      }
+      played[id] = known->second;
     }
-    items.push_back({m.channel_id, m.log_time_ns, {m.data}});
-  });
+    file.for_each_message([&](const mcap::Message& m) {
+      file_start_ns = std::min(file_start_ns, m.log_time_ns);
+      auto it = played.find(m.channel_id);
+      if (it == played.end()) return;
+      if (m.data.size() < 4) {
+        spdlog::warn("player: skipping a {}-byte message on {} (no CDR encapsulation)", m.data.size(), channels[it->second].topic);
+        return;
+      }
+      items.push_back({it->second, m.log_time_ns, {m.data}});
+    });
+  }
   std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.log_time_ns < b.log_time_ns; });
   const uint64_t offset_ns = static_cast<uint64_t>(start_offset_s * 1e9);
   const uint64_t base_ns = file_start_ns == UINT64_MAX ? 0 : file_start_ns + offset_ns;
@@ -203,15 +220,16 @@ int run(int argc, char** argv) {
     c.max_size = std::max(c.max_size, it.sample.bytes.size());
     ++c.count;
   }
-  for (auto it = channels.begin(); it != channels.end();)
-    it = it->second.count ? std::next(it) : channels.erase(it);  // no writer for a channel with nothing to send
+  size_t channels_with_messages = 0;
+  for (const PlayChannel& c : channels) channels_with_messages += c.count ? 1 : 0;
   if (items.empty()) {
     std::printf("summary: nothing to play (no message of a selected topic after the start offset)\n");
     return 0;
   }
 
   dds::Node node("agdds_play", dds_options);
-  for (auto& [id, c] : channels) {
+  for (PlayChannel& c : channels) {
+    if (!c.count) continue;  // no writer for a channel with nothing to send
     fdds::DataWriterQos qos;
     const std::string profile = c.qos_class + ".writer";
     if (node.publisher()->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
@@ -229,7 +247,8 @@ int run(int argc, char** argv) {
   const auto wait_end = Clock::now() + std::chrono::milliseconds(static_cast<int64_t>(wait_readers_s * 1000));
   auto unmatched = [&] {
     std::vector<std::string> out;
-    for (auto& [id, c] : channels) {
+    for (const PlayChannel& c : channels) {
+      if (!c.writer) continue;
       fdds::PublicationMatchedStatus s;
       c.writer->get_publication_matched_status(s);
       if (s.current_count < 1) out.push_back(c.topic);
@@ -249,7 +268,7 @@ int run(int argc, char** argv) {
 
   const double span_s = static_cast<double>(items.back().log_time_ns - base_ns) * 1e-9;
   std::printf("playing %zu messages on %zu topics, %.3f s of recording from offset %.3f s, rate %g%s\n", items.size(),
-              channels.size(), span_s, start_offset_s, rate, loop ? ", looping" : "");
+              channels_with_messages, span_s, start_offset_s, rate, loop ? ", looping" : "");
   auto scheduled_offset = [&](const Item& it) {
     return std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(it.log_time_ns - base_ns) / rate));
   };
@@ -301,7 +320,8 @@ int run(int argc, char** argv) {
   }
   const double elapsed = std::chrono::duration<double>(Clock::now() - play_start).count();
   // Reliable readers get what was written before the writers go away.
-  for (auto& [id, c] : channels) c.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  for (PlayChannel& c : channels)
+    if (c.writer) c.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
   for (double& e : errors_ms) e = std::abs(e);
   double max_err = errors_ms.empty() ? 0.0 : *std::max_element(errors_ms.begin(), errors_ms.end());
   std::printf("summary: sent %llu messages (%zu per pass, %d pass%s, %llu failed, %llu stepped) in %.3f s%s; "
@@ -310,7 +330,8 @@ int run(int argc, char** argv) {
               static_cast<unsigned long long>(failed), static_cast<unsigned long long>(stepped), elapsed,
               dds::shutdown_requested() ? " (stopped by signal)" : "", percentile(errors_ms, 0.5),
               percentile(errors_ms, 0.99), max_err, errors_ms.size());
-  for (auto& [id, c] : channels) node.publisher()->delete_datawriter(c.writer);
+  for (PlayChannel& c : channels)
+    if (c.writer) node.publisher()->delete_datawriter(c.writer);
   return failed ? 1 : 0;
 }
 

@@ -2,9 +2,14 @@
 // types (the serialized CDR is stored as received, "cdr" encoding, IDL text as "omgidl" schema).
 //
 //   agdds_record -o run.mcap [--include 'camera/*'] [--exclude 'bench/*'] [--compression zstd]
+//                [--split-size-mb 1024] [--split-duration-s 600]
 //
+// With a split limit the recording is a series of complete files run_0000.mcap, run_0001.mcap, ...
+// next to run.mcap (agdds_mcap_info and agdds_play take them, or their directory, as one recording).
 // SIGINT/SIGTERM close the file with its summary. Each chunk is written out when full or after
 // --flush-interval-s, so a killed recorder leaves a file readable up to its last complete chunk.
+
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -29,6 +34,16 @@ std::string default_output() {
   return buf;
 }
 
+// CPU time and peak memory of this process, for the benchmark figures in docs/recording.md.
+void log_resource_use() {
+  rusage u{};
+  if (::getrusage(RUSAGE_SELF, &u) != 0) return;
+  const double user_s = static_cast<double>(u.ru_utime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec);
+  const double sys_s = static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
+  spdlog::info("recorder: resource use: cpu user {:.3f} s, sys {:.3f} s, peak RSS {:.1f} MiB", user_s, sys_s,
+               static_cast<double>(u.ru_maxrss) / 1024.0);
+}
+
 int run(int argc, char** argv) {
   dds::install_shutdown_signals();
   CLI::App app("Record DDS topics of the catalogue into an MCAP file");
@@ -38,7 +53,7 @@ int run(int argc, char** argv) {
   options.output_path = default_output();
   std::vector<std::string> include, exclude;
   std::string compression = "none";
-  double chunk_mb = 4.0, flush_interval_s = 1.0;
+  double chunk_mb = 4.0, flush_interval_s = 1.0, split_mb = 0.0, split_s = 0.0;
   bool list = false;
   app.add_option("-o,--output", options.output_path, "MCAP file to write (replaced if it exists)");
   app.add_option("--include", include, "glob of topics to record (repeatable; default: all)");
@@ -46,11 +61,21 @@ int run(int argc, char** argv) {
   app.add_option("--compression", compression, "chunk compression")->check(CLI::IsMember({"none", "zstd", "lz4"}));
   app.add_option("--chunk-size-mb", chunk_mb, "close a chunk once it holds this much")->check(CLI::Range(0.01, 1024.0));
   app.add_option("--flush-interval-s", flush_interval_s, "write a chunk out at least this often")->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--split-size-mb", split_mb, "start a new file once one holds this much (0: never)")
+      ->check(CLI::Range(0.0, 1048576.0));
+  app.add_option("--split-duration-s", split_s, "start a new file once one spans this long (0: never)")
+      ->check(CLI::Range(0.0, 1e7));
   app.add_flag("--list", list, "print the topics that would be recorded and exit");
   CLI11_PARSE(app, argc, argv);
   dds::setup_logging("agdds_record", dds_options.log_level);
   options.compression = mcap::parse_compression(compression);
   options.chunk_size_bytes = static_cast<uint64_t>(chunk_mb * 1048576.0);
+  options.split_size_bytes = static_cast<uint64_t>(split_mb * 1048576.0);
+  options.split_duration_ns = static_cast<uint64_t>(split_s * 1e9);
+  if (split_mb > 0 && split_mb < 0.1) {
+    std::fprintf(stderr, "agdds_record: --split-size-mb %g is below the smallest part, 0.1 MB\n", split_mb);
+    return 2;
+  }
 
   std::vector<dds::TopicInfo> topics;
   for (const dds::TopicInfo& t : dds::topics::all())
@@ -67,24 +92,30 @@ int run(int argc, char** argv) {
   dds::Node node("agdds_record", dds_options);
   recorder::TopicRecorder rec(node, topics, options);
   spdlog::info("recorder: recording {} topics on domain {} into {} ({})", topics.size(), node.domain_id(),
-               options.output_path, compression);
+               rec.files().front(), compression);
   const auto flush_age = std::chrono::milliseconds(static_cast<int64_t>(flush_interval_s * 1000));
   while (!dds::wait_for_shutdown(std::chrono::milliseconds(50))) {
     rec.flush_if_older_than(flush_age);
     if (!rec.error().empty()) break;
   }
   const std::string error = rec.error();
+  std::string close_error;
   try {
     rec.stop();
   } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
+    close_error = e.what();
+  }
+  log_resource_use();
+  const std::vector<std::string> files = rec.files();
+  if (!error.empty() || !close_error.empty()) {
+    if (!close_error.empty() && close_error != error) spdlog::error("{}", close_error);
+    spdlog::error("recorder: stopped on a write error ({}); {} holds the data up to its last complete chunk "
+                  "({} messages were taken before it)", error.empty() ? close_error : error, files.back(), rec.messages());
     return 1;
   }
-  if (!error.empty()) {
-    spdlog::error("recorder: stopped on a write error; {} holds the data up to it", options.output_path);
-    return 1;
-  }
-  spdlog::info("recorder: closed {}: {} messages, {} bytes", options.output_path, rec.messages(), rec.file_bytes());
+  spdlog::info("recorder: closed {}{}: {} messages, {} bytes", files.back(),
+               files.size() > 1 ? " (last of " + std::to_string(files.size()) + " parts)" : std::string(), rec.messages(),
+               rec.file_bytes());
   return 0;
 }
 

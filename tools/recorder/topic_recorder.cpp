@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <spdlog/spdlog.h>
 
+#include "agdds/mcap/recording_files.hpp"
 #include "idl_schema.hpp"
 #include "opaque_type.hpp"
 
@@ -73,16 +74,9 @@ class TopicRecorder::Tap : public fdds::DataReaderListener {
 };
 
 TopicRecorder::TopicRecorder(dds::Node& node, const std::vector<dds::TopicInfo>& topics, const RecorderOptions& options)
-    : node_(node) {
-  mcap::WriterOptions wo;
-  wo.profile = "";  // no well-known MCAP profile fits DDS CDR (ros2 is for ROS 2 types)
-  wo.library = "agdds_record";
-  wo.compression = options.compression;
-  wo.chunk_size_bytes = options.chunk_size_bytes;
-  writer_ = std::make_unique<mcap::Writer>(options.output_path, wo);
-
+    : node_(node), options_(options) {
   std::map<std::string, uint16_t> schema_ids;
-  std::vector<std::pair<uint16_t, fdds::DataReaderQos>> channels;
+  std::vector<fdds::DataReaderQos> reader_qos;
   for (const dds::TopicInfo& t : topics) {
     fdds::DataReaderQos qos;
     const std::string profile = t.qos + ".reader";
@@ -92,14 +86,39 @@ TopicRecorder::TopicRecorder(dds::Node& node, const std::vector<dds::TopicInfo>&
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
     if (!schema_ids.count(t.type_name)) {
       const std::string idl = idl_schema_for(t.type_name);
-      schema_ids[t.type_name] = writer_->add_schema(t.type_name, "omgidl", std::vector<uint8_t>(idl.begin(), idl.end()));
+      schemas_.push_back({t.type_name, std::vector<uint8_t>(idl.begin(), idl.end())});
+      schema_ids[t.type_name] = static_cast<uint16_t>(schemas_.size());  // the writer numbers schemas 1, 2, ...
     }
-    channels.emplace_back(writer_->add_channel(schema_ids[t.type_name], t.name, "cdr", qos_metadata(t, qos)), qos);
+    channels_.push_back({schema_ids[t.type_name], t.name, qos_metadata(t, qos)});
+    reader_qos.push_back(qos);
   }
-  writer_->flush_chunk();
+  open_part();
   // Subscribe only once every channel exists: samples may arrive as soon as a reader is created.
   for (size_t i = 0; i < topics.size(); ++i)
-    taps_.push_back(std::make_unique<Tap>(*this, topics[i], channels[i].first, channels[i].second));
+    taps_.push_back(std::make_unique<Tap>(*this, topics[i], static_cast<uint16_t>(i), reader_qos[i]));
+}
+
+void TopicRecorder::open_part() {
+  mcap::WriterOptions wo;
+  wo.profile = "";  // no well-known MCAP profile fits DDS CDR (ros2 is for ROS 2 types)
+  wo.library = "agdds_record";
+  wo.compression = options_.compression;
+  wo.chunk_size_bytes = options_.chunk_size_bytes;
+  const bool split = options_.split_size_bytes > 0 || options_.split_duration_ns > 0;
+  const std::string path =
+      split ? mcap::split_part_path(options_.output_path, static_cast<uint32_t>(files_.size())) : options_.output_path;
+  writer_ = std::make_unique<mcap::Writer>(path, wo);
+  files_.push_back(path);
+  for (const SchemaRecord& s : schemas_) writer_->add_schema(s.name, "omgidl", s.idl);
+  for (const ChannelRecord& c : channels_) writer_->add_channel(c.schema_id, c.topic, "cdr", c.metadata);
+  writer_->flush_chunk();
+}
+
+bool TopicRecorder::part_full(uint64_t log_time_ns) const {
+  if (writer_->message_count() == 0) return false;  // a part holds at least one message
+  if (options_.split_size_bytes > 0 && writer_->file_bytes() + writer_->pending_chunk_bytes() >= options_.split_size_bytes)
+    return true;
+  return options_.split_duration_ns > 0 && log_time_ns >= part_first_log_ns_ + options_.split_duration_ns;
 }
 
 TopicRecorder::~TopicRecorder() {
@@ -115,6 +134,16 @@ void TopicRecorder::on_sample(uint16_t channel, uint32_t sequence, uint64_t publ
   std::lock_guard<std::mutex> lock(mutex_);
   if (!error_.empty() || !writer_) return;
   try {
+    if (part_full(log_time_ns)) {
+      const std::string closed = writer_->path();
+      const uint64_t closed_messages = writer_->message_count();
+      writer_->close();
+      closed_parts_bytes_ += writer_->file_bytes();
+      chunk_open_ = false;
+      open_part();
+      spdlog::info("recorder: closed part {} ({} messages); recording into {}", closed, closed_messages, writer_->path());
+    }
+    if (writer_->message_count() == 0) part_first_log_ns_ = log_time_ns;
     if (!chunk_open_) {
       chunk_open_ = true;
       chunk_opened_ = std::chrono::steady_clock::now();
@@ -155,7 +184,12 @@ std::string TopicRecorder::error() const {
 
 uint64_t TopicRecorder::file_bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return writer_->file_bytes();
+  return closed_parts_bytes_ + writer_->file_bytes();
+}
+
+std::vector<std::string> TopicRecorder::files() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return files_;
 }
 
 }  // namespace agdds::recorder

@@ -2,3 +2,14 @@ agdds_unit_test(NAME test_mcap
   SOURCES test_crc32.cpp test_writer_reader.cpp
   LIBS agdds_mcap
   LABELS mcap)
+
+# agdds_mcap_info as a process: summaries over several files, PNG and .ply export (PNGs read back
+# with OpenCV, which is found here because its targets are local to common/image_io).
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+agdds_unit_test(NAME test_mcap_export
+  SOURCES test_export.cpp
+  LIBS agdds_mcap agdds_msgs agdds_splat opencv_core opencv_imgcodecs
+  LABELS mcap)
+target_include_directories(test_mcap_export PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(test_mcap_export PRIVATE AGDDS_BIN_AGDDS_MCAP_INFO="$<TARGET_FILE:agdds_mcap_info>")
+add_dependencies(test_mcap_export agdds_mcap_info)

@@ -55,6 +55,9 @@ class Writer {
   uint64_t message_count() const { return stats_.message_count; }
   /// Bytes written to the file so far (not counting the open chunk).
   uint64_t file_bytes() const { return offset_; }
+  /// Uncompressed bytes of the records in the open chunk.
+  uint64_t pending_chunk_bytes() const { return chunk_records_.size(); }
+  const std::string& path() const { return path_; }
 
  private:
   void put(const uint8_t* data, size_t size);

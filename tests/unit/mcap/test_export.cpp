@@ -1,0 +1,247 @@
+// agdds_mcap_info as a process on files of our MCAP writer: one summary over the parts of a
+// recording (several files or their directory), and --export of RgbdFrame messages to PNG
+// (pixels read back with OpenCV) and of GaussianMap messages to a 3DGS .ply (read back with
+// splat::read_3dgs_ply). A frame that fails validation is skipped with its reason.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "agdds/mcap/writer.hpp"
+#include "agdds/msg/cameraPubSubTypes.h"
+#include "agdds/msg/mapPubSubTypes.h"
+#include "agdds/splat/ply_io.hpp"
+
+namespace agdds {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kW = 8, kH = 6;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("agdds_mcap_export_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+template <class PubSubType, class T>
+std::vector<uint8_t> serialize(T& msg) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&msg)());
+  EXPECT_TRUE(type.serialize(&msg, &payload));
+  return std::vector<uint8_t>(payload.data, payload.data + payload.length);
+}
+
+msg::RgbdFrame make_frame(uint32_t view_id) {
+  msg::RgbdFrame f;
+  f.view_id(view_id);
+  f.intrinsics().width(kW);
+  f.intrinsics().height(kH);
+  f.intrinsics().fx(10);
+  f.intrinsics().fy(10);
+  f.intrinsics().cx(4);
+  f.intrinsics().cy(3);
+  f.intrinsics().near_m(0.1);
+  f.intrinsics().far_m(5);
+  f.camera_pose().orientation().w(1);
+  f.rgb().resize(kW * kH * 3);
+  f.depth_m().resize(kW * kH);
+  f.target_mask().resize(kW * kH);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const int i = y * kW + x;
+      f.rgb()[3 * i + 0] = static_cast<uint8_t>(30 * x);
+      f.rgb()[3 * i + 1] = static_cast<uint8_t>(40 * y);
+      f.rgb()[3 * i + 2] = static_cast<uint8_t>(100 + view_id);
+      f.depth_m()[i] = 0.5f + 0.1f * static_cast<float>(x);
+      f.target_mask()[i] = x >= 4 ? 1 : 0;
+    }
+  f.depth_m()[0] = 0.f;  // no return
+  return f;
+}
+
+msg::GaussianMap make_map() {
+  msg::GaussianMap m;
+  m.map_version(7);
+  m.num_gaussians(2);
+  m.means({0.1f, 0.2f, 0.3f, -1.f, -2.f, -3.f});
+  m.log_scales({-4.f, -3.5f});
+  m.opacity_logits({1.5f, -0.5f});
+  m.colors({0.25f, -0.25f, 1.f, 2.f, 0.f, -1.f});
+  m.target_logits({3.f, -3.f});
+  return m;
+}
+
+struct Recording {
+  uint16_t frames, map, other;
+};
+
+// A file of our writer with the channels agdds_record would write for these types.
+Recording add_channels(mcap::Writer& w) {
+  const uint16_t cam = w.add_schema("agdds::msg::RgbdFrame", "omgidl", {'x'});
+  const uint16_t map = w.add_schema("agdds::msg::GaussianMap", "omgidl", {'x'});
+  const uint16_t ping = w.add_schema("agdds::msg::BenchSample", "omgidl", {'x'});
+  return {w.add_channel(cam, "ag/camera/frames", "cdr", {{"type_name", "agdds::msg::RgbdFrame"}, {"qos_class", "large"}}),
+          w.add_channel(map, "ag/mapping/map", "cdr", {{"type_name", "agdds::msg::GaussianMap"}, {"qos_class", "state"}}),
+          w.add_channel(ping, "ag/bench/ping", "cdr", {{"type_name", "agdds::msg::BenchSample"}, {"qos_class", "large"}})};
+}
+
+int run_info(const std::string& args, const fs::path& dir, std::string* out) {
+  const std::string cmd = std::string(AGDDS_BIN_AGDDS_MCAP_INFO) + " " + args + " > '" + (dir / "out.txt").string() +
+                          "' 2> '" + (dir / "err.txt").string() + "'";
+  const int rc = std::system(cmd.c_str());
+  *out = read_text(dir / "out.txt") + read_text(dir / "err.txt");
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// Two parts: frames 0 and 1 and a bench message in the first, an invalid frame, the map and
+// frame 2 in the second. The export numbers a topic's messages over the whole recording.
+TEST(McapExport, FramesToPngAndMapsToPlyAcrossParts) {
+  const fs::path dir = temp_dir("export");
+  const fs::path rec = dir / "rec";
+  fs::create_directories(rec);
+  uint64_t t = 1'700'000'000'000'000'000ull;
+  auto next_t = [&t] { return t += 1000000; };  // log time; publish time is the previous t
+  {
+    mcap::Writer w((rec / "run_0000.mcap").string());
+    const Recording ch = add_channels(w);
+    for (uint32_t v : {0u, 1u}) {
+      msg::RgbdFrame f = make_frame(v);
+      const auto bytes = serialize<msg::RgbdFramePubSubType>(f);
+      w.write(ch.frames, v, next_t(), t, bytes.data(), bytes.size());
+    }
+    const uint8_t junk[8] = {0, 1, 0, 0, 1, 2, 3, 4};
+    w.write(ch.other, 0, next_t(), t, junk, sizeof(junk));
+    w.close();
+  }
+  {
+    mcap::Writer w((rec / "run_0001.mcap").string());
+    const Recording ch = add_channels(w);
+    msg::RgbdFrame bad = make_frame(9);
+    bad.depth_m().resize(3);
+    auto bytes = serialize<msg::RgbdFramePubSubType>(bad);
+    w.write(ch.frames, 2, next_t(), t, bytes.data(), bytes.size());
+    msg::GaussianMap m = make_map();
+    bytes = serialize<msg::GaussianMapPubSubType>(m);
+    w.write(ch.map, 0, next_t(), t, bytes.data(), bytes.size());
+    msg::RgbdFrame f = make_frame(2);
+    bytes = serialize<msg::RgbdFramePubSubType>(f);
+    w.write(ch.frames, 3, next_t(), t, bytes.data(), bytes.size());
+    w.close();
+  }
+  const fs::path out_dir = dir / "out";
+  std::string out;
+  EXPECT_EQ(run_info("'" + rec.string() + "' --export '" + out_dir.string() + "'", dir, &out), 1)
+      << "a skipped message makes the exit code 1; output:\n" << out;
+  EXPECT_NE(out.find("3 frames (3 PNGs each), 1 maps (.ply), 1 skipped"), std::string::npos) << out;
+  EXPECT_NE(out.find("ag/camera/frames message 2"), std::string::npos) << out;
+  EXPECT_NE(out.find("depth_m has 3 values"), std::string::npos) << out;
+  EXPECT_NE(out.find("Messages:          6"), std::string::npos) << "one summary over both parts:\n" << out;
+  EXPECT_NE(out.find("Topic: ag/camera/frames | Type: agdds::msg::RgbdFrame | Count: 4"), std::string::npos) << out;
+
+  const fs::path frames = out_dir / "ag_camera_frames";
+  for (const std::string stem : {"frame_00000_view0", "frame_00001_view1", "frame_00003_view2"}) {
+    const cv::Mat rgb = cv::imread((frames / (stem + "_rgb.png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(rgb.empty()) << stem;
+    EXPECT_EQ(rgb.cols, kW);
+    EXPECT_EQ(rgb.rows, kH);
+    const uint8_t view = static_cast<uint8_t>(stem.back() - '0');
+    const cv::Vec3b px = rgb.at<cv::Vec3b>(5, 7);  // row 5, column 7, stored BGR
+    EXPECT_EQ(px[2], 30 * 7);
+    EXPECT_EQ(px[1], 40 * 5);
+    EXPECT_EQ(px[0], 100 + view);
+
+    const cv::Mat depth = cv::imread((frames / (stem + "_depth.png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(depth.cols, kW);
+    ASSERT_EQ(depth.rows, kH);
+    EXPECT_EQ(depth.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0)) << "no return is black";
+    EXPECT_NE(depth.at<cv::Vec3b>(1, 0), cv::Vec3b(0, 0, 0));
+    EXPECT_NE(depth.at<cv::Vec3b>(1, 1), depth.at<cv::Vec3b>(1, 7)) << "near and far get different colours";
+    EXPECT_EQ(depth.at<cv::Vec3b>(1, 3), depth.at<cv::Vec3b>(4, 3)) << "same depth, same colour";
+
+    const cv::Mat mask = cv::imread((frames / (stem + "_mask.png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(mask.cols, kW);
+    ASSERT_EQ(mask.rows, kH);
+    for (int x = 0; x < kW; ++x)
+      EXPECT_EQ(mask.at<cv::Vec3b>(2, x), x >= 4 ? cv::Vec3b(255, 255, 255) : cv::Vec3b(0, 0, 0)) << x;
+  }
+  EXPECT_FALSE(fs::exists(frames / "frame_00002_view9_rgb.png")) << "the invalid frame is not exported";
+
+  const fs::path ply = out_dir / "ag_mapping_map" / "map_00000_v7.ply";
+  const std::string text = read_text(ply);
+  EXPECT_EQ(text.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_NE(text.find("element vertex 2\n"), std::string::npos);
+  EXPECT_NE(text.find("property float f_dc_0\n"), std::string::npos);
+  EXPECT_NE(text.find("property float rot_3\nproperty float target_logit\nend_header\n"), std::string::npos);
+  const splat::GaussianMap m = splat::read_3dgs_ply(ply.string());
+  ASSERT_EQ(m.size(), 2);
+  EXPECT_EQ(m.means(1, 2), -3.f);
+  EXPECT_EQ(m.log_scales(1), -3.5f);
+  EXPECT_EQ(m.opacity_logits(0), 1.5f);
+  EXPECT_EQ(m.colors(0, 1), -0.25f);
+  EXPECT_EQ(m.target_logits(1), -3.f);
+
+  // --include limits the export to matching topics.
+  const fs::path only_maps = dir / "only_maps";
+  EXPECT_EQ(run_info("'" + rec.string() + "' --export '" + only_maps.string() + "' --include 'ag/mapping/*'", dir, &out), 0)
+      << out;
+  EXPECT_TRUE(fs::exists(only_maps / "ag_mapping_map" / "map_00000_v7.ply"));
+  EXPECT_FALSE(fs::exists(only_maps / "ag_camera_frames"));
+}
+
+TEST(McapInfo, SeveralFilesAreOneRecordingAndBadArgumentsAreReported) {
+  const fs::path dir = temp_dir("info");
+  for (int part = 0; part < 3; ++part) {
+    mcap::Writer w((dir / ("run_000" + std::to_string(part) + ".mcap")).string());
+    const Recording ch = add_channels(w);
+    for (uint32_t i = 0; i < 10; ++i) {
+      const uint8_t payload[16] = {};
+      w.write(ch.other, 10 * part + i, 1'000'000'000ull * (part * 10 + i + 1), 0, payload, sizeof(payload));
+    }
+    w.close();
+  }
+  std::string out;
+  ASSERT_EQ(run_info("'" + (dir / "run_0000.mcap").string() + "' '" + (dir / "run_0001.mcap").string() + "' '" +
+                         (dir / "run_0002.mcap").string() + "'",
+                     dir, &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("Duration:          29.000 s"), std::string::npos) << out;
+  EXPECT_NE(out.find("Messages:          30"), std::string::npos) << out;
+  EXPECT_NE(out.find("Count: 30 | Rate: 1.03 Hz | Size: 480 B"), std::string::npos) << out;
+  EXPECT_NE(out.find("run_0002.mcap"), std::string::npos) << out;
+  EXPECT_NE(out.find("all with summary"), std::string::npos) << out;
+
+  ASSERT_EQ(run_info("--separate '" + dir.string() + "'", dir, &out), 0) << out;
+  size_t summaries = 0;
+  for (size_t p = out.find("Messages:          10"); p != std::string::npos; p = out.find("Messages:          10", p + 1))
+    ++summaries;
+  EXPECT_EQ(summaries, 3u) << out;
+
+  EXPECT_EQ(run_info("'" + (dir / "nope.mcap").string() + "'", dir, &out), 2);
+  EXPECT_NE(out.find("no such file or directory"), std::string::npos) << out;
+  const fs::path empty = temp_dir("empty");
+  EXPECT_EQ(run_info("'" + empty.string() + "'", dir, &out), 2);
+  EXPECT_NE(out.find("holds no .mcap file"), std::string::npos) << out;
+  std::ofstream(dir / "not.mcap") << "hello";
+  EXPECT_EQ(run_info("'" + (dir / "not.mcap").string() + "'", dir, &out), 1);
+  EXPECT_NE(out.find("not.mcap"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace agdds
