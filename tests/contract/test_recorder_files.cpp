@@ -284,13 +284,15 @@ TEST_F(RecorderFilesContract, PlayerReplaysTheDirectoryOfPartsAsOneRecording) {
 // A recorder in its own mount namespace writing onto a 3 MiB tmpfs. The namespace is gone with
 // the shell, so the shell copies the file out next to the test's other files before it exits.
 TEST_F(RecorderFilesContract, FullDiskStopsWithAClearErrorAndLeavesAReadableFile) {
-  if (std::system("unshare -m true > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "unshare -m is not permitted here (needs root or CAP_SYS_ADMIN): no private tmpfs to fill";
   testing::DomainLease domain;
   const std::string dir = testing::make_temp_dir("recorder_full_disk");
   const std::string mnt = dir + "/tmpfs", out = dir + "/out";
   fs::create_directories(mnt);
   fs::create_directories(out);
+  const std::string probe = "unshare -m --propagation private sh -c \"mount -t tmpfs -o size=1m agdds_probe '" + mnt +
+                            "'\" > /dev/null 2>&1";
+  if (std::system(probe.c_str()) != 0)
+    GTEST_SKIP() << "unshare -m + mount tmpfs is not permitted here (needs root or CAP_SYS_ADMIN): no private tmpfs to fill";
   const std::string script = "mount -t tmpfs -o size=3m agdds_full_disk '" + mnt + "' || exit 97; '" +
                              AGDDS_BIN_AGDDS_RECORD + "' --domain " + std::to_string(domain.id()) + " -o '" + mnt +
                              "/full.mcap' --include ag/bench/ping --chunk-size-mb 0.25; rc=$?; cp '" + mnt +
