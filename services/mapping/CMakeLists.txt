@@ -12,3 +12,4 @@ add_library(agdds_mapping
   src/mapping_session.cpp)
 target_include_directories(agdds_mapping PUBLIC include PRIVATE src)
 target_link_libraries(agdds_mapping PUBLIC agdds_splat agdds_camera agdds_geometry Eigen3::Eigen)
+add_subdirectory(service)

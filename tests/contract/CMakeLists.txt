@@ -55,3 +55,6 @@ agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap
 agdds_contract_test(NAME contract_launcher_episode SOURCES test_launcher_episode.cpp
                     LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service orchestrator
                     TIMEOUT 400)
+
+# mapping_service fed with frames rendered by the arm_sim library (tests/contract/mapping).
+add_subdirectory(mapping)

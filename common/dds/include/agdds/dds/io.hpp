@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
@@ -147,6 +148,14 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
         return std::nullopt;
       }
     }
+  }
+
+  /// Every queued sample, oldest first, without waiting.
+  std::vector<T> take_all() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<T> out(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
+    queue_.clear();
+    return out;
   }
 
   size_t queued() {

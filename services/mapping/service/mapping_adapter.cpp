@@ -1,0 +1,282 @@
+#include "mapping_adapter.hpp"
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "agdds/dds/time.hpp"
+#include "agdds/msg_convert/map_convert.hpp"
+#include "map_pictures.hpp"
+
+namespace agdds::mapping {
+namespace {
+
+std::string scene_key(const msg::SceneDescription& s) {
+  return s.reply().client_id().to_string() + "/" + std::to_string(s.reply().request_id()) + "/" + s.episode_id().to_string();
+}
+
+msg::Header world_header() {
+  msg::Header h;
+  h.stamp(dds::now_stamp());
+  h.frame_id("world");
+  return h;
+}
+
+}  // namespace
+
+MappingAdapter::MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfig config)
+    : runtime_(runtime),
+      config_((config.session.validate().empty() ? std::move(config)
+                                                 : throw std::invalid_argument("mapping: " + config.session.validate()))),
+      map_writer_(runtime.node(), dds::topics::gaussian_map()),
+      fisher_writer_(runtime.node(), dds::topics::fisher_diagonal()),
+      progress_writer_(runtime.node(), dds::topics::mapping_progress()),
+      status_writer_(runtime.node(), dds::topics::frame_status()) {
+  if (!config_.export_dir.empty()) std::filesystem::create_directories(config_.export_dir);
+  worker_ = std::thread([this] { worker_loop(); });
+  scene_reader_ = std::make_unique<dds::Reader<msg::SceneDescription>>(
+      runtime.node(), dds::topics::scene_reset_reply(), [this](const msg::SceneDescription& s) { on_scene(s); });
+  frame_reader_ = std::make_unique<dds::Reader<msg::RgbdFrame>>(
+      runtime.node(), dds::topics::rgbd_frames(), [this](const msg::RgbdFrame& f) { on_frame(f); });
+  runtime.set_describe([this] { return describe(); });
+}
+
+MappingAdapter::~MappingAdapter() {
+  frame_reader_.reset();
+  scene_reader_.reset();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+    cancel_ = true;
+  }
+  cv_.notify_all();
+  worker_.join();
+}
+
+std::string MappingAdapter::describe() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const MappingSettings& s = config_.session;
+  return nlohmann::json{{"service", "mapping"},
+                        {"episode_id", episode_id_},
+                        {"accepted_views", accepted_views_.size()},
+                        {"queued_views", queue_.size()},
+                        {"trained_views", trained_views_},
+                        {"map_version", latest_version_},
+                        {"num_gaussians", latest_gaussians_},
+                        {"settings",
+                         {{"min_views", s.min_views},
+                          {"steps_per_view", s.steps_per_view},
+                          {"downsample", config_.conversion.downsample},
+                          {"threads", s.trainer.thread_count},
+                          {"voxel_size_m", s.init.voxel_size_m},
+                          {"seed", s.trainer.seed}}}}
+      .dump();
+}
+
+void MappingAdapter::on_scene(const msg::SceneDescription& scene) {
+  if (scene.reply().status() != msg::STATUS_OK || scene.episode_id().size() == 0) return;  // no scene was made
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string key = scene_key(scene);
+    if (key == last_scene_key_) return;
+    last_scene_key_ = key;
+    episode_id_ = scene.episode_id().to_string();
+    ++episode_generation_;
+    accepted_views_.clear();
+    first_width_ = first_height_ = 0;
+    queue_.clear();
+    cancel_ = true;  // a run of the previous episode stops at its next progress point
+  }
+  spdlog::info("mapping: new episode '{}' (scene seed {}, {} objects): map reset", scene.episode_id().to_string(), scene.seed(),
+               scene.objects().size());
+  cv_.notify_all();
+}
+
+void MappingAdapter::publish_frame_status(const std::string& episode_id, std::uint32_t view_id,
+                                          const std::string& rejection) {
+  msg::FrameStatus st;
+  st.header(world_header());
+  st.episode_id(episode_id.substr(0, 64));
+  st.view_id(view_id);
+  st.accepted(rejection.empty());
+  st.reason(rejection.substr(0, 256));
+  status_writer_.write(st);
+  if (!rejection.empty()) {
+    spdlog::warn("mapping: frame {} of episode '{}' rejected: {}", view_id, episode_id, rejection);
+    runtime_.status().record_error("frame " + std::to_string(view_id) + " rejected: " + rejection);
+  }
+}
+
+void MappingAdapter::on_frame(const msg::RgbdFrame& m) {
+  const std::string frame_episode = m.episode_id().to_string();
+  std::string rejection;
+  std::optional<QueuedView> view;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const std::string current = episode_id_;
+    lock.unlock();  // conversion runs without the lock
+    if (current.empty()) {
+      rejection = "no scene yet: frames are accepted after arm_sim described a scene";
+    } else if (frame_episode != current) {
+      rejection = "unknown episode '" + frame_episode + "' (current episode: '" + current + "')";
+    } else {
+      auto converted = to_training_frame(m, config_.conversion);
+      if (auto* why = std::get_if<std::string>(&converted)) {
+        rejection = *why;
+      } else {
+        view = QueuedView{0, m.view_id(), std::get<TrainingFrame>(std::move(converted))};
+      }
+    }
+    lock.lock();
+    if (view && frame_episode != episode_id_) {
+      rejection = "unknown episode '" + frame_episode + "' (the episode changed while the frame was converted)";
+      view.reset();
+    }
+    if (view) {
+      const TrainingFrame& f = view->frame;
+      if (accepted_views_.count(m.view_id())) {
+        rejection = "view " + std::to_string(m.view_id()) + " of this episode was already received";
+      } else if (first_width_ != 0 && (f.camera.width != first_width_ || f.camera.height != first_height_)) {
+        rejection = "frame is " + std::to_string(f.camera.width) + "x" + std::to_string(f.camera.height) +
+                    " after downsampling, the episode's first view was " + std::to_string(first_width_) + "x" +
+                    std::to_string(first_height_);
+      } else if (std::none_of(f.depth_m.begin(), f.depth_m.end(), is_valid_depth)) {
+        rejection = "frame has no depth return outside the robot's own pixels";
+      } else {
+        if (first_width_ == 0) {
+          first_width_ = f.camera.width;
+          first_height_ = f.camera.height;
+        }
+        accepted_views_.insert(m.view_id());
+        view->episode_generation = episode_generation_;
+        queue_.push_back(std::move(*view));
+      }
+    }
+  }
+  publish_frame_status(frame_episode, m.view_id(), rejection);
+  if (rejection.empty()) {
+    spdlog::info("mapping: accepted view {} of episode '{}'", m.view_id(), frame_episode);
+    cv_.notify_all();
+  }
+}
+
+void MappingAdapter::worker_loop() {
+  std::unique_ptr<MappingSession> session;
+  std::uint64_t session_generation = 0;
+  std::string session_episode;
+  for (;;) {
+    std::vector<QueuedView> batch;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, [&] { return stopping_ || !queue_.empty() || episode_generation_ != session_generation; });
+      if (stopping_) return;
+      if (episode_generation_ != session_generation) {
+        session_generation = episode_generation_;
+        session_episode = episode_id_;
+        session = std::make_unique<MappingSession>(session_episode, config_.session);
+        cancel_ = false;
+        latest_version_ = 0;
+        latest_gaussians_ = 0;
+        trained_views_ = 0;
+      }
+      while (!queue_.empty()) {
+        if (queue_.front().episode_generation == session_generation) batch.push_back(std::move(queue_.front()));
+        queue_.pop_front();
+      }
+    }
+    for (QueuedView& v : batch) {
+      const std::string why = session->add_view(v.view_id, std::move(v.frame));
+      // The adapter checked what the session checks, so this is a bug if it happens: say so.
+      if (!why.empty()) publish_frame_status(session_episode, v.view_id, "internal: " + why);
+    }
+    if (!session->ready_to_train()) continue;
+
+    runtime_.status().set_state(msg::SERVICE_BUSY);
+    const std::uint64_t producing = (session->latest() ? session->latest()->version : 0) + 1;
+    std::optional<MapVersion> version;
+    try {
+      version = session->train(
+          [&](int step, int total, double loss, int n) {
+            msg::MappingProgress p;
+            p.header(world_header());
+            p.episode_id(session_episode);
+            p.map_version(producing);
+            p.step(static_cast<std::uint32_t>(step));
+            p.total_steps(static_cast<std::uint32_t>(total));
+            p.loss(static_cast<float>(loss));
+            p.num_gaussians(static_cast<std::uint32_t>(n));
+            progress_writer_.write(p);
+            if (step % 250 == 0 || step == total)
+              spdlog::info("mapping: episode '{}' map v{}: step {}/{} loss {:.4f} Gaussians {}", session_episode,
+                           producing, step, total, loss, n);
+          },
+          &cancel_);
+    } catch (const std::exception& e) {
+      spdlog::error("mapping: training of episode '{}' failed: {}", session_episode, e.what());
+      runtime_.status().record_error(std::string("training failed: ") + e.what());
+      session = std::make_unique<MappingSession>(session_episode, config_.session);  // start over cleanly
+    }
+    runtime_.status().set_state(msg::SERVICE_READY);
+    if (!version) {
+      spdlog::info("mapping: training run of episode '{}' cancelled (new scene)", session_episode);
+      continue;
+    }
+    // The picture first, so a reader that sees version N finds its picture on disk.
+    if (!config_.export_dir.empty()) export_version(*version, *session);
+    publish_version(*version, session_episode);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      latest_version_ = version->version;
+      latest_gaussians_ = version->map.size();
+      trained_views_ = static_cast<int>(version->view_ids.size());
+    }
+  }
+}
+
+void MappingAdapter::publish_version(const MapVersion& v, const std::string& episode_id) {
+  msg::GaussianMap m;
+  m.header(world_header());
+  m.episode_id(episode_id);
+  m.map_version(v.version);
+  m.view_ids(v.view_ids);
+  m.training_steps(static_cast<std::uint32_t>(v.total_steps));
+  m.final_loss(static_cast<float>(v.final_loss));
+  msg_convert::fill_map_arrays(v.map, m);
+  msg::FisherDiagonal f;
+  f.header(m.header());
+  f.episode_id(episode_id);
+  f.map_version(v.version);
+  f.num_gaussians(static_cast<std::uint32_t>(v.map.size()));
+  f.view_ids(v.view_ids);
+  f.h_means().resize(static_cast<std::size_t>(3 * v.h_d.size()));
+  for (Eigen::Index i = 0; i < v.h_d.means.size(); ++i) f.h_means()[static_cast<std::size_t>(i)] = static_cast<float>(v.h_d.means.data()[i]);
+  // Fisher first: a reader that sees map version N can then rely on H_D of version N being there.
+  fisher_writer_.write(f);
+  map_writer_.write(m);
+  spdlog::info("mapping: published map v{} of episode '{}': {} Gaussians, {} views, {} steps, loss {:.4f}, "
+               "{} seeded, {} pruned, {} duplicated so far",
+               v.version, episode_id, v.map.size(), v.view_ids.size(), v.total_steps, v.final_loss, v.seeded_gaussians,
+               v.refine_totals.pruned, v.refine_totals.duplicated);
+}
+
+void MappingAdapter::export_version(const MapVersion& v, const MappingSession& session) {
+  try {
+    splat::SplatRenderer renderer(splat::RenderSettings{config_.session.trainer.thread_count});
+    splat::RenderImages img;
+    std::vector<image_io::RgbImage> rows;
+    for (std::size_t i = 0; i < session.frames().size(); ++i) {
+      const TrainingFrame& f = session.frames()[i];
+      renderer.render(v.map, f.camera, f.world_T_camera, img);
+      rows.push_back(camera_vs_map_row(f, img, "view " + std::to_string(session.view_ids()[i])));
+    }
+    const std::string base = config_.export_dir + "/" + session.episode_id() + "_map_v" + std::to_string(v.version);
+    image_io::write_png(base + ".png", image_io::vstack(rows));
+    spdlog::info("mapping: wrote {}.png", base);
+  } catch (const std::exception& e) {
+    spdlog::error("mapping: export of map v{} failed: {}", v.version, e.what());
+    runtime_.status().record_error(std::string("export failed: ") + e.what());
+  }
+}
+
+}  // namespace agdds::mapping

@@ -1,0 +1,85 @@
+#pragma once
+// DDS adapter of the mapping service. In: scene descriptions (arm_sim's scene-reset replies, which
+// open an episode) and RGB-D frames. Out: a FrameStatus for every frame (accepted, or rejected with
+// the reason), MappingProgress while training, and per training run a GaussianMap and its
+// FisherDiagonal H_D with the same map_version.
+//
+// Threads: DDS listener threads only check and convert frames (about a millisecond) and queue them;
+// one worker thread owns the MappingSession and trains. Frames arriving during a run are queued
+// and trained on together in the next run. A new scene cancels a run of the previous episode at
+// its next progress point and drops that episode's map.
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "agdds/dds/io.hpp"
+#include "agdds/dds/service_runtime.hpp"
+#include "agdds/mapping/mapping_session.hpp"
+#include "frame_conversion.hpp"
+
+namespace agdds::mapping {
+
+struct MappingServiceConfig {
+  MappingSettings session;
+  FrameConversionSettings conversion;
+  std::string export_dir;  ///< non-empty: PNGs (and .ply) of every map version are written here
+};
+
+class MappingAdapter {
+ public:
+  MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfig config);
+  ~MappingAdapter();  ///< cancels a running training run and joins the worker
+
+  /// DESCRIBE's JSON: settings, current episode, views, latest version.
+  std::string describe() const;
+
+ private:
+  struct QueuedView {
+    std::uint64_t episode_generation;
+    std::uint32_t view_id;
+    TrainingFrame frame;
+  };
+
+  void on_scene(const msg::SceneDescription& scene);
+  void on_frame(const msg::RgbdFrame& frame);
+  void publish_frame_status(const std::string& episode_id, std::uint32_t view_id, const std::string& rejection);
+  void worker_loop();
+  void publish_version(const MapVersion& v, const std::string& episode_id);
+  void export_version(const MapVersion& v, const MappingSession& session);
+
+  dds::ServiceRuntime& runtime_;
+  const MappingServiceConfig config_;
+  dds::Writer<msg::GaussianMap> map_writer_;
+  dds::Writer<msg::FisherDiagonal> fisher_writer_;
+  dds::Writer<msg::MappingProgress> progress_writer_;
+  dds::Writer<msg::FrameStatus> status_writer_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stopping_ = false;
+  std::string episode_id_;                 ///< "" until a scene was described
+  std::uint64_t episode_generation_ = 0;   ///< +1 per scene; the worker compares it with its session's
+  std::string last_scene_key_;             ///< client/request of the last scene reply taken
+  std::set<std::uint32_t> accepted_views_; ///< of the current episode
+  int first_width_ = 0, first_height_ = 0; ///< training size of the episode's first view
+  std::deque<QueuedView> queue_;
+  std::atomic<bool> cancel_{false};
+  // Latest state for DESCRIBE (written by the worker).
+  std::uint64_t latest_version_ = 0;
+  int latest_gaussians_ = 0;
+  int trained_views_ = 0;
+
+  std::thread worker_;
+  // Readers last: their callbacks may run as soon as they exist and use everything above.
+  std::unique_ptr<dds::Reader<msg::SceneDescription>> scene_reader_;
+  std::unique_ptr<dds::Reader<msg::RgbdFrame>> frame_reader_;
+};
+
+}  // namespace agdds::mapping
