@@ -7,6 +7,10 @@ services:
     executable: arm_sim_service
     args: ["--width", "320", "--height", "240"]
     ready_timeout_s: 30
+  - name: mapping
+    executable: mapping_service
+    args: ["--steps-per-view", "1000"]
+    ready_timeout_s: 30
 job:
   executable: orchestrator
   args: ["--scene", "pile", "--seed", "7", "--objects", "10", "--out", "${RUN_DIR}/episode"]

@@ -5,4 +5,5 @@ target_link_libraries(agdds_episode_views PUBLIC agdds_geometry)
 
 add_executable(orchestrator orchestrator_main.cpp episode_runner.cpp)
 target_link_libraries(orchestrator PRIVATE agdds_episode_views agdds_dds agdds_msg_convert agdds_image_io
+                                   agdds_mapping_frames agdds_map_pictures
                                    nlohmann_json::nlohmann_json)

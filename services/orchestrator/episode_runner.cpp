@@ -1,5 +1,6 @@
 #include "episode_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +13,12 @@
 #include "agdds/dds/status_publisher.hpp"
 #include "agdds/image_io/image_io.hpp"
 #include "agdds/msg_convert/convert.hpp"
+#include "agdds/mapping/map_trainer.hpp"
+#include "agdds/msg_convert/map_convert.hpp"
+#include "agdds/splat/splat_renderer.hpp"
 #include "episode_views.hpp"
+#include "frame_conversion.hpp"
+#include "map_pictures.hpp"
 
 namespace agdds::orchestrator {
 namespace {
@@ -64,6 +70,105 @@ msg::SceneKind scene_kind(const std::string& k) {
   throw std::invalid_argument("unknown scene kind '" + k + "' (pile, packed, single)");
 }
 
+
+// Waits for the mapping service's map of the captured views, relaying its progress; records the
+// map in the report and draws map.png (the map rendered at each captured camera next to the image).
+bool map_fixed_views(const EpisodeOptions& o, const std::vector<msg::RgbdFrame>& frames,
+                     dds::Reader<msg::GaussianMap>& maps, dds::Reader<msg::FisherDiagonal>& fisher,
+                     dds::Reader<msg::MappingProgress>& mapping_progress, dds::Reader<msg::FrameStatus>& frame_status,
+                     Progress& progress, json& report) {
+  namespace fs = std::filesystem;
+  const auto t = Clock::now();
+  std::vector<uint32_t> ids;
+  for (const auto& f : frames) ids.push_back(f.view_id());
+  const uint32_t n = static_cast<uint32_t>(frames.size());
+  auto covers_views = [&](const msg::GaussianMap& m) {
+    if (m.episode_id().to_string() != o.episode_id) return false;
+    for (uint32_t id : ids)
+      if (std::find(m.view_ids().begin(), m.view_ids().end(), id) == m.view_ids().end()) return false;
+    return true;
+  };
+  progress.report(msg::PHASE_MAPPING, n, o.fixed_views, "mapping: waiting for the map of views " + json(ids).dump());
+  std::optional<msg::GaussianMap> map;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(o.mapping_timeout_s);
+  uint32_t last_step_reported = 0;
+  while (!map && Clock::now() < deadline) {
+    map = maps.wait_for(covers_views, Millis(200));
+    for (const auto& st : frame_status.take_all()) {
+      if (st.episode_id().to_string() == o.episode_id && !st.accepted()) {
+        progress.report(msg::PHASE_MAPPING, n, o.fixed_views,
+                        "mapping rejected view " + std::to_string(st.view_id()) + ": " + st.reason().to_string());
+        report["stages"].push_back({{"stage", "mapping"}, {"ok", false}, {"detail", st.reason().to_string()}, {"time_s", since(t)}});
+        return false;
+      }
+    }
+    for (const auto& p : mapping_progress.take_all()) {
+      if (p.episode_id().to_string() != o.episode_id) continue;
+      if (p.step() == p.total_steps() || p.step() >= last_step_reported + 250) {
+        last_step_reported = p.step() == p.total_steps() ? 0 : p.step();
+        char line[160];
+        std::snprintf(line, sizeof(line), "mapping: map v%llu step %u/%u, loss %.4f, %u Gaussians",
+                      static_cast<unsigned long long>(p.map_version()), p.step(), p.total_steps(), p.loss(),
+                      p.num_gaussians());
+        progress.report(msg::PHASE_MAPPING, n, o.fixed_views, line);
+      }
+    }
+  }
+  if (!map) {
+    const std::string why = "no map of the captured views within " + std::to_string(int(o.mapping_timeout_s)) + " s";
+    progress.report(msg::PHASE_ABORTED, n, o.fixed_views, "mapping: " + why);
+    report["stages"].push_back({{"stage", "mapping"}, {"ok", false}, {"detail", why}, {"time_s", since(t)}});
+    return false;
+  }
+  const uint64_t version = map->map_version();
+  auto h = fisher.wait_for([&](const msg::FisherDiagonal& f) {
+    return f.episode_id().to_string() == o.episode_id && f.map_version() == version;
+  }, Millis(5000));
+  double h_sum = 0;
+  if (h)
+    for (float v : h->h_means()) h_sum += v;
+
+  // The map at each captured camera, at the camera's resolution.
+  json psnr = json::array();
+  std::vector<image_io::RgbImage> rows;
+  try {
+    const splat::GaussianMap gm = msg_convert::to_splat_map(*map);
+    splat::SplatRenderer renderer(splat::RenderSettings{1});
+    splat::RenderImages img;
+    mapping::FrameConversionSettings full;
+    full.downsample = 1;
+    for (const auto& f : frames) {
+      auto tf = mapping::to_training_frame(f, full);
+      if (!std::holds_alternative<mapping::TrainingFrame>(tf)) continue;
+      const auto& frame = std::get<mapping::TrainingFrame>(tf);
+      renderer.render(gm, frame.camera, frame.world_T_camera, img);
+      psnr.push_back(std::round(100 * mapping::rgb_psnr(img.rgb, frame.rgb)) / 100);
+      rows.push_back(mapping::camera_vs_map_row(frame, img, "view " + std::to_string(f.view_id())));
+    }
+    if (!rows.empty()) image_io::write_png((fs::path(o.out_dir) / "map.png").string(), image_io::vstack(rows));
+  } catch (const std::exception& e) {
+    progress.report(msg::PHASE_MAPPING, n, o.fixed_views, std::string("map picture failed: ") + e.what());
+  }
+  report["map"] = {{"version", version},
+                   {"view_ids", map->view_ids()},
+                   {"num_gaussians", map->num_gaussians()},
+                   {"training_steps", map->training_steps()},
+                   {"final_loss", map->final_loss()},
+                   {"h_d_received", h.has_value()},
+                   {"h_d_sum", h_sum},
+                   {"psnr_at_views_db", psnr},
+                   {"time_s", since(t)}};
+  report["stages"].push_back({{"stage", "mapping"}, {"ok", true},
+                              {"detail", "map v" + std::to_string(version) + ", " + std::to_string(map->num_gaussians()) + " Gaussians"},
+                              {"time_s", since(t)}});
+  char line[200];
+  std::snprintf(line, sizeof(line), "mapping: map v%llu of %u views: %u Gaussians, %u steps, PSNR at the views %s dB (%.1f s)",
+                static_cast<unsigned long long>(version), n, map->num_gaussians(), map->training_steps(),
+                psnr.dump().c_str(), since(t));
+  progress.report(msg::PHASE_MAPPING, n, o.fixed_views, line);
+  return true;
+}
+
 }  // namespace
 
 int run_episode(dds::Node& node, const EpisodeOptions& o) {
@@ -84,6 +189,12 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
   };
   const Millis timeout(static_cast<int>(o.service_timeout_s * 1000));
   int rc = 0;
+  std::vector<msg::RgbdFrame> captured_frames;
+  // Created before the scene exists, so nothing the services publish for this episode is missed.
+  dds::Reader<msg::GaussianMap> maps(node, dds::topics::gaussian_map(), nullptr, 8);
+  dds::Reader<msg::FisherDiagonal> fisher(node, dds::topics::fisher_diagonal(), nullptr, 8);
+  dds::Reader<msg::MappingProgress> mapping_progress(node, dds::topics::mapping_progress(), nullptr, 4096);
+  dds::Reader<msg::FrameStatus> frame_status(node, dds::topics::frame_status(), nullptr, 1024);
 
   progress.report(msg::PHASE_IDLE, 0, o.fixed_views, "waiting for arm_sim");
   if (!scene_client.wait_for_server(timeout) || !camera_client.wait_for_server(timeout) ||
@@ -140,6 +251,7 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
     const auto views = fixed_views(target, o.view_radius_m, o.view_polar_deg * M_PI / 180, azimuths);
     std::vector<image_io::RgbImage> sheet_rows;
     json views_json = json::array();
+    captured_frames.clear();
     uint32_t captured = 0;
     for (size_t v = 0; v < views.size(); ++v) {
       t = Clock::now();
@@ -165,6 +277,7 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
         continue;
       }
       ++captured;
+      captured_frames.push_back(*f);
       const int w = static_cast<int>(f->intrinsics().width()), h = static_cast<int>(f->intrinsics().height());
       size_t valid = 0, target_px = 0;
       for (size_t i = 0; i < f->depth_m().size(); ++i) {
@@ -202,18 +315,24 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
 
   // 3. Later stages run when their services are up; say plainly which are not.
   const auto services = running_services(status, Millis(1500));
+  report["services_running"] = json::array();
+  for (const auto& [name, st] : services) report["services_running"].push_back(name);
+  if (rc == 0 && services.count("mapping") && !captured_frames.empty()) {
+    if (!map_fixed_views(o, captured_frames, maps, fisher, mapping_progress, frame_status, progress, report)) rc = 1;
+  }
   json missing = json::array();
   for (const char* s : {"mapping", "inference", "view_selection"})
     if (!services.count(s)) missing.push_back(s);
-  report["services_running"] = json::array();
-  for (const auto& [name, st] : services) report["services_running"].push_back(name);
   if (!missing.empty()) {
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m.get<std::string>();
-    report["stopped_after"] = "fixed_views";
-    report["not_run"] = "mapping, grasp sampling, active view selection and grasp execution: services not running (" + list + ")";
-    progress.report(msg::PHASE_DONE, 0, o.fixed_views,
-                    "stopping after the fixed views: no " + list + " service is running in this launch");
+    const bool mapped = report.contains("map");
+    report["stopped_after"] = mapped ? "mapping" : "fixed_views";
+    report["not_run"] = std::string(mapped ? "" : "mapping, ") +
+                        "grasp sampling, active view selection and grasp execution: services not running (" + list + ")";
+    progress.report(msg::PHASE_DONE, captured_frames.size(), o.fixed_views,
+                    std::string("stopping after the ") + (mapped ? "map of the fixed views" : "fixed views") + ": no " +
+                        list + " service is running in this launch");
   }
   report["total_time_s"] = progress.elapsed();
 
@@ -228,6 +347,13 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
        << (v.contains("valid_depth_ratio") ? std::to_string(int(100 * v["valid_depth_ratio"].get<double>())) + " %" : "-")
        << " | " << v.value("target_pixels", 0) << " | "
        << (v.contains("position_error_m") ? std::to_string(1000 * v["position_error_m"].get<double>()) : "-") << " |\n";
+  if (report.contains("map")) {
+    const json& m = report["map"];
+    md << "\nMap v" << m["version"] << " of views " << m["view_ids"].dump() << ": " << m["num_gaussians"]
+       << " Gaussians, " << m["training_steps"] << " training steps, final loss " << m["final_loss"]
+       << ", H_D sum " << m["h_d_sum"] << "; PSNR of the map at the captured views " << m["psnr_at_views_db"].dump()
+       << " dB (" << m["time_s"] << " s)\n\n![map](map.png)\n";
+  }
   if (report.contains("not_run")) md << "\nNot run: " << report["not_run"].get<std::string>() << "\n";
   md << "\n![views](views.png)\n";
   std::printf("[episode %s] report: %s/report.md, pictures: %s/views.png\n", o.episode_id.c_str(), o.out_dir.c_str(),

@@ -19,6 +19,7 @@ struct EpisodeOptions {
   double view_polar_deg = 35.0;
   std::string out_dir;              ///< report, pictures
   double service_timeout_s = 30.0;
+  double mapping_timeout_s = 600.0;  ///< how long to wait for the map of the captured views
 };
 
 /// Runs the episode; prints progress lines; returns 0 when every stage that could run succeeded.

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   app.add_option("--fixed-views", o.fixed_views, "initial fixed views")->check(CLI::Range(1, 8));
   app.add_option("--out", o.out_dir, "folder for the report and pictures");
   app.add_option("--service-timeout-s", o.service_timeout_s, "how long to wait for a service to answer");
+  app.add_option("--mapping-timeout-s", o.mapping_timeout_s, "how long to wait for the map of the captured views");
   CLI11_PARSE(app, argc, argv);
   agdds::dds::setup_logging("orchestrator", dds_options.log_level);
   try {

@@ -51,9 +51,9 @@ agdds_contract_test(NAME contract_recorder_files SOURCES test_recorder_files.cpp
 agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap SERVICES agdds_play agdds_record
                     SERIAL TIMEOUT 300)
 
-# The main job in small: launcher + arm_sim_service + orchestrator, as separate processes.
+# The main job in small: launcher + arm_sim_service + mapping_service + orchestrator, as separate processes.
 agdds_contract_test(NAME contract_launcher_episode SOURCES test_launcher_episode.cpp
-                    LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service orchestrator
+                    LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service orchestrator
                     TIMEOUT 400)
 
 # mapping_service fed with frames rendered by the arm_sim library (tests/contract/mapping).

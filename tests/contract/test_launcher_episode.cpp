@@ -1,6 +1,6 @@
-// The main job end to end, small: agdds_launch starts arm_sim_service as its own process, waits
-// for READY, runs the orchestrator as the job, stops the service; the episode report and pictures
-// must say what happened. Also the launcher's failure paths.
+// The main job end to end, small: agdds_launch starts arm_sim_service and mapping_service as their
+// own processes, waits for READY, runs the orchestrator as the job, stops the services; the episode
+// report and pictures must say what happened. Also the launcher's failure paths.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -45,6 +45,9 @@ services:
   - name: arm_sim
     executable: arm_sim_service
     args: ["--width", "160", "--height", "120"]
+  - name: mapping
+    executable: mapping_service
+    args: ["--steps-per-view", "100", "--downsample", "1"]
 job:
   executable: orchestrator
   args: ["--scene", "packed", "--seed", "3", "--objects", "4", "--out", "${RUN_DIR}/episode"]
@@ -65,8 +68,22 @@ job:
     EXPECT_TRUE(v.at("reached").get<bool>()) << v.dump();
     EXPECT_GT(v.at("valid_depth_ratio").get<double>(), 0.5) << v.dump();
   }
-  EXPECT_NE(report.at("not_run").get<std::string>().find("mapping"), std::string::npos)
+  // The map of the two fixed views, with H_D, drawn next to the camera images.
+  ASSERT_TRUE(report.contains("map")) << report.dump(2) << r.log;
+  const auto& map = report.at("map");
+  EXPECT_EQ(map.at("version"), 1);
+  EXPECT_EQ(map.at("view_ids"), nlohmann::json::array({0, 1}));
+  EXPECT_EQ(map.at("training_steps"), 100);
+  EXPECT_GT(map.at("num_gaussians").get<int>(), 100);
+  EXPECT_TRUE(map.at("h_d_received").get<bool>());
+  EXPECT_GT(map.at("h_d_sum").get<double>(), 0.0);
+  ASSERT_EQ(map.at("psnr_at_views_db").size(), 2u);
+  for (const auto& p : map.at("psnr_at_views_db")) EXPECT_GT(p.get<double>(), 20.0) << map.dump();
+  EXPECT_GT(fs::file_size(r.run_dir + "/episode/map.png"), 1000u);
+  EXPECT_EQ(report.at("stopped_after"), "mapping");
+  EXPECT_NE(report.at("not_run").get<std::string>().find("grasp sampling"), std::string::npos)
       << "the report must say which stages did not run";
+  EXPECT_NE(r.log.find("mapping: map v1 step 100/100"), std::string::npos) << "progress lines missing:\n" << r.log;
   EXPECT_GT(fs::file_size(r.run_dir + "/episode/views.png"), 1000u);
   EXPECT_GT(fs::file_size(r.run_dir + "/episode/views/view_00_rgb.png"), 1000u);
 }
