@@ -7,6 +7,7 @@
 
 #include "agdds/dds/time.hpp"
 #include "agdds/msg_convert/map_convert.hpp"
+#include "agdds/splat/ply_io.hpp"
 #include "map_pictures.hpp"
 
 namespace agdds::mapping {
@@ -272,7 +273,8 @@ void MappingAdapter::export_version(const MapVersion& v, const MappingSession& s
     }
     const std::string base = config_.export_dir + "/" + session.episode_id() + "_map_v" + std::to_string(v.version);
     image_io::write_png(base + ".png", image_io::vstack(rows));
-    spdlog::info("mapping: wrote {}.png", base);
+    splat::write_3dgs_ply(base + ".ply", v.map);
+    spdlog::info("mapping: wrote {}.png and {}.ply", base, base);
   } catch (const std::exception& e) {
     spdlog::error("mapping: export of map v{} failed: {}", v.version, e.what());
     runtime_.status().record_error(std::string("export failed: ") + e.what());

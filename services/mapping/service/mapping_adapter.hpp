@@ -29,7 +29,7 @@ namespace agdds::mapping {
 struct MappingServiceConfig {
   MappingSettings session;
   FrameConversionSettings conversion;
-  std::string export_dir;  ///< non-empty: PNGs (and .ply) of every map version are written here
+  std::string export_dir;  ///< non-empty: a PNG (camera vs map per view) and a 3DGS .ply of every map version go here
 };
 
 class MappingAdapter {

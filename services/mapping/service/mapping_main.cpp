@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 16));
   app.add_flag("!--keep-robot-pixels", config.conversion.ignore_robot,
                "train on the robot's own pixels too (by default they are ignored)");
-  app.add_option("--export-dir", config.export_dir, "write a PNG (camera vs map per view) of every map version here");
+  app.add_option("--export-dir", config.export_dir, "write a PNG (camera vs map per view) and a 3DGS .ply of every map version here");
   CLI11_PARSE(app, argc, argv);
   agdds::dds::setup_logging("mapping", dds_options.log_level);
   try {

@@ -16,6 +16,7 @@
 #include "agdds/mapping/map_trainer.hpp"
 #include "agdds/msg_convert/convert.hpp"
 #include "agdds/msg_convert/map_convert.hpp"
+#include "agdds/splat/ply_io.hpp"
 #include "agdds/testing/contract_harness.hpp"
 #include "arm_sim_adapter.hpp"
 #include "episode_views.hpp"
@@ -227,6 +228,13 @@ TEST_F(MappingContract, ViewsGiveVersionedMapsWithFisherAndAHeldOutPsnrFloor) {
   std::printf("held-out PSNR of map v2 (3 views): %.2f dB\n", psnr2);
   EXPECT_TRUE(std::filesystem::exists(export_dir_ + "/ep1_map_v1.png"));
   EXPECT_TRUE(std::filesystem::exists(export_dir_ + "/ep1_map_v2.png"));
+  // The exported .ply holds exactly the published map.
+  const splat::GaussianMap ply = splat::read_3dgs_ply(export_dir_ + "/ep1_map_v2.ply");
+  const splat::GaussianMap published = msg_convert::to_splat_map(*m2);
+  ASSERT_EQ(ply.size(), published.size());
+  EXPECT_EQ(ply.means, published.means);
+  EXPECT_EQ(ply.colors, published.colors);
+  EXPECT_EQ(ply.target_logits, published.target_logits);
 
   // A new scene starts a new episode: frames of the old one are refused, the new one maps anew.
   describe_scene("ep2", 2);

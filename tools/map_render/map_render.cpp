@@ -1,0 +1,70 @@
+// agdds_map_render: a Gaussian map (.ply) seen from any camera: rgb, expected depth (colour map)
+// and the target probability, side by side in one PNG.
+//   agdds_map_render map.ply --eye 0.5,-0.4,0.4 --look-at 0.5,0,0 -o view.png
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "agdds/geometry/se3.hpp"
+#include "agdds/image_io/image_io.hpp"
+#include "agdds/splat/ply_io.hpp"
+#include "agdds/splat/splat_renderer.hpp"
+
+namespace agdds {
+namespace {
+
+image_io::RgbImage channel_to_rgb8(const std::vector<float>& v, int w, int h, int channels) {
+  image_io::RgbImage out{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(3) * w * h)};
+  for (std::size_t p = 0; p < static_cast<std::size_t>(w) * h; ++p)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const float x = v[channels == 3 ? 3 * p + k : p];
+      out.rgb[3 * p + k] = static_cast<std::uint8_t>(std::lround(255.0f * std::min(1.0f, std::max(0.0f, x))));
+    }
+  return out;
+}
+
+}  // namespace
+}  // namespace agdds
+
+int main(int argc, char** argv) {
+  using namespace agdds;
+  CLI::App app{"Render a 3DGS .ply from a camera pose to a PNG (rgb | depth | target probability)"};
+  std::string ply, out = "map_render.png";
+  std::vector<double> eye{0.5, -0.45, 0.45}, look{0.5, 0.0, 0.0};
+  int width = 320, height = 240, threads = 2;
+  double hfov_deg = 90.0;
+  app.add_option("ply", ply, "map file (.ply)")->required()->check(CLI::ExistingFile);
+  app.add_option("--eye", eye, "camera position x,y,z (m, world)")->delimiter(',')->expected(3);
+  app.add_option("--look-at", look, "point the optical axis passes through x,y,z (m)")->delimiter(',')->expected(3);
+  app.add_option("--width", width)->check(CLI::Range(8, 4096));
+  app.add_option("--height", height)->check(CLI::Range(8, 4096));
+  app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(CLI::Range(5.0, 170.0));
+  app.add_option("--threads", threads)->check(CLI::Range(1, 64));
+  app.add_option("-o,--out", out, "PNG to write");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const splat::GaussianMap map = splat::read_3dgs_ply(ply);
+    const Eigen::Vector3d e(eye[0], eye[1], eye[2]), t(look[0], look[1], look[2]);
+    if ((e - t).norm() < 1e-6) throw std::runtime_error("--eye and --look-at must differ");
+    const camera::PinholeCamera cam = camera::PinholeCamera::from_horizontal_fov(width, height, hfov_deg * M_PI / 180);
+    splat::SplatRenderer renderer(splat::RenderSettings{threads});
+    splat::RenderImages img;
+    renderer.render(map, cam, geometry::look_at(e, t), img);
+    std::vector<float> depth = img.depth_m;
+    for (std::size_t i = 0; i < depth.size(); ++i)
+      if (img.alpha[i] < 0.5f) depth[i] = 0.0f;
+    image_io::write_png(out, image_io::hstack({channel_to_rgb8(img.rgb, width, height, 3),
+                                               image_io::colorize_depth(width, height, depth.data()),
+                                               channel_to_rgb8(img.target, width, height, 1)},
+                                              {"map rgb", "map depth", "target probability"}));
+    std::printf("%s: %d Gaussians rendered at %dx%d from (%.3f, %.3f, %.3f) -> %s\n", ply.c_str(), map.size(), width,
+                height, e.x(), e.y(), e.z(), out.c_str());
+  } catch (const std::exception& ex) {
+    std::fprintf(stderr, "agdds_map_render: %s\n", ex.what());
+    return 1;
+  }
+  return 0;
+}
