@@ -53,7 +53,7 @@ int run(int argc, char** argv) {
   options.output_path = default_output();
   std::vector<std::string> include, exclude;
   std::string compression = "none";
-  double chunk_mb = 4.0, flush_interval_s = 1.0, split_mb = 0.0, split_s = 0.0;
+  double chunk_mb = 4.0, flush_interval_s = 1.0, split_mb = 0.0, split_s = 0.0, queue_mb = 512.0;
   bool list = false;
   app.add_option("-o,--output", options.output_path, "MCAP file to write (replaced if it exists)");
   app.add_option("--include", include, "glob of topics to record (repeatable; default: all)");
@@ -65,6 +65,8 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1048576.0));
   app.add_option("--split-duration-s", split_s, "start a new file once one spans this long (0: never)")
       ->check(CLI::Range(0.0, 1e7));
+  app.add_option("--max-queue-mb", queue_mb, "samples waiting to be written may hold this much; more are dropped")
+      ->check(CLI::Range(1.0, 65536.0));
   app.add_flag("--list", list, "print the topics that would be recorded and exit");
   CLI11_PARSE(app, argc, argv);
   dds::setup_logging("agdds_record", dds_options.log_level);
@@ -72,6 +74,7 @@ int run(int argc, char** argv) {
   options.chunk_size_bytes = static_cast<uint64_t>(chunk_mb * 1048576.0);
   options.split_size_bytes = static_cast<uint64_t>(split_mb * 1048576.0);
   options.split_duration_ns = static_cast<uint64_t>(split_s * 1e9);
+  options.max_queue_bytes = static_cast<uint64_t>(queue_mb * 1048576.0);
   if (split_mb > 0 && split_mb < 0.1) {
     std::fprintf(stderr, "agdds_record: --split-size-mb %g is below the smallest part, 0.1 MB\n", split_mb);
     return 2;
@@ -106,6 +109,10 @@ int run(int argc, char** argv) {
     close_error = e.what();
   }
   log_resource_use();
+  spdlog::info("recorder: write queue peak {:.1f} MiB, longest write of one sample {:.1f} ms",
+               static_cast<double>(rec.peak_queue_bytes()) / 1048576.0, rec.max_write_ms());
+  if (rec.dropped() > 0)
+    spdlog::warn("recorder: {} samples were DROPPED because the write queue was full (--max-queue-mb)", rec.dropped());
   const std::vector<std::string> files = rec.files();
   if (!error.empty() || !close_error.empty()) {
     if (!close_error.empty() && close_error != error) spdlog::error("{}", close_error);

@@ -6,6 +6,10 @@
 # from /proc between the first and the last sample, so start-up is left out) and peak RSS.
 #
 #   tools/recorder/record_bench.sh BUILD_DIR [COUNT=200] [OUT_DIR=/tmp/agdds_record_bench] [--compression C]
+#
+# Environment: AGDDS_BENCH_RATE_HZ (default 0 = closed loop; e.g. 50 = open loop at 50 Hz, where a
+# recorder that falls behind the writer's KEEP_LAST history loses samples), AGDDS_RECORD_BIN (another
+# agdds_record binary, to compare builds), AGDDS_BENCH_DOMAIN (default 231).
 set -euo pipefail
 build=${1:?usage: record_bench.sh BUILD_DIR [COUNT] [OUT_DIR] [recorder options...]}
 count=${2:-200}
@@ -16,7 +20,7 @@ domain=${AGDDS_BENCH_DOMAIN:-231}
 rm -rf "$out/rec"
 mkdir -p "$out/rec"
 file=$out/rec/bench.mcap  # with --split-*: bench_0000.mcap, ... in the same directory
-"$bin/agdds_record" --domain "$domain" -o "$file" --include ag/bench/ping "$@" > "$out/record.log" 2>&1 &
+"${AGDDS_RECORD_BIN:-$bin/agdds_record}" --domain "$domain" -o "$file" --include ag/bench/ping "$@" > "$out/record.log" 2>&1 &
 rec=$!
 trap 'kill -INT $rec 2>/dev/null || true' EXIT
 for _ in $(seq 100); do grep -q "recording 1 topics" "$out/record.log" && break; sleep 0.1; done
@@ -24,7 +28,7 @@ for _ in $(seq 100); do grep -q "recording 1 topics" "$out/record.log" && break;
 ticks() { awk '{print $14 + $15}' "/proc/$rec/stat"; }
 hz=$(getconf CLK_TCK)
 t0=$(ticks)
-"$bin/dds_bench" --domain "$domain" --delivery shm run --sizes-mb 2 --count "$count" --rate-hz 0 > "$out/bench.log" 2>&1
+"$bin/dds_bench" --domain "$domain" --delivery shm run --sizes-mb 2 --count "$count" --rate-hz "${AGDDS_BENCH_RATE_HZ:-0}" > "$out/bench.log" 2>&1
 t1=$(ticks)
 hwm_kb=$(awk '/VmHWM/ {print $2}' "/proc/$rec/status")
 kill -INT $rec

@@ -93,9 +93,21 @@ TopicRecorder::TopicRecorder(dds::Node& node, const std::vector<dds::TopicInfo>&
     reader_qos.push_back(qos);
   }
   open_part();
+  writer_thread_ = std::thread([this] { write_loop(); });
   // Subscribe only once every channel exists: samples may arrive as soon as a reader is created.
-  for (size_t i = 0; i < topics.size(); ++i)
-    taps_.push_back(std::make_unique<Tap>(*this, topics[i], static_cast<uint16_t>(i), reader_qos[i]));
+  try {
+    for (size_t i = 0; i < topics.size(); ++i)
+      taps_.push_back(std::make_unique<Tap>(*this, topics[i], static_cast<uint16_t>(i), reader_qos[i]));
+  } catch (...) {
+    for (auto& tap : taps_) tap->remove();
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      stop_writing_ = true;
+    }
+    queue_cv_.notify_one();
+    writer_thread_.join();
+    throw;
+  }
 }
 
 void TopicRecorder::open_part() {
@@ -129,12 +141,57 @@ TopicRecorder::~TopicRecorder() {
   }
 }
 
-void TopicRecorder::on_sample(uint16_t channel, uint32_t sequence, uint64_t publish_time_ns, const std::vector<uint8_t>& bytes) {
+void TopicRecorder::on_sample(uint16_t channel, uint32_t sequence, uint64_t publish_time_ns, std::vector<uint8_t>& bytes) {
   const uint64_t log_time_ns = wall_ns();
+  if (failed_) return;
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  if (queued_bytes_ + bytes.size() > options_.max_queue_bytes) {
+    ++dropped_;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_drop_warning_ > std::chrono::seconds(1)) {
+      last_drop_warning_ = now;
+      spdlog::warn("recorder: write queue full ({} MiB): dropping samples ({} so far); the disk is too slow",
+                   queued_bytes_ >> 20, dropped_.load());
+    }
+    return;
+  }
+  std::vector<uint8_t> buffer;
+  if (!spare_buffers_.empty()) {
+    buffer.swap(spare_buffers_.back());
+    spare_buffers_.pop_back();
+  }
+  buffer.swap(bytes);  // the reader's next sample is assigned into the spare's capacity
+  queued_bytes_ += buffer.size();
+  peak_queue_bytes_ = std::max(peak_queue_bytes_, queued_bytes_);
+  queue_.push_back({channel, sequence, log_time_ns, publish_time_ns, std::move(buffer)});
+  queue_cv_.notify_one();
+}
+
+void TopicRecorder::write_loop() {
+  std::deque<Pending> batch;
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lock(queue_mutex_);
+      queue_cv_.wait(lock, [&] { return stop_writing_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stop requested and everything written
+      batch.swap(queue_);
+    }
+    for (Pending& p : batch) write_one(p);
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    for (Pending& p : batch) {
+      queued_bytes_ -= p.bytes.size();
+      if (spare_buffers_.size() < 4) spare_buffers_.push_back(std::move(p.bytes));
+    }
+    batch.clear();
+  }
+}
+
+void TopicRecorder::write_one(const Pending& p) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!error_.empty() || !writer_) return;
+  const auto start = std::chrono::steady_clock::now();
   try {
-    if (part_full(log_time_ns)) {
+    if (part_full(p.log_time_ns)) {
       const std::string closed = writer_->path();
       const uint64_t closed_messages = writer_->message_count();
       writer_->close();
@@ -143,18 +200,20 @@ void TopicRecorder::on_sample(uint16_t channel, uint32_t sequence, uint64_t publ
       open_part();
       spdlog::info("recorder: closed part {} ({} messages); recording into {}", closed, closed_messages, writer_->path());
     }
-    if (writer_->message_count() == 0) part_first_log_ns_ = log_time_ns;
+    if (writer_->message_count() == 0) part_first_log_ns_ = p.log_time_ns;
     if (!chunk_open_) {
       chunk_open_ = true;
       chunk_opened_ = std::chrono::steady_clock::now();
     }
-    writer_->write(channel, sequence, log_time_ns, publish_time_ns, bytes.data(), bytes.size());
+    writer_->write(p.channel, p.sequence, p.log_time_ns, p.publish_time_ns, p.bytes.data(), p.bytes.size());
     chunk_open_ = writer_->chunk_pending();
     ++messages_;
   } catch (const std::exception& e) {
     error_ = e.what();
+    failed_ = true;
     spdlog::error("recorder: {}: recording stops", error_);
   }
+  max_write_ms_ = std::max(max_write_ms_, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
 }
 
 void TopicRecorder::flush_if_older_than(std::chrono::milliseconds max_age) {
@@ -165,6 +224,7 @@ void TopicRecorder::flush_if_older_than(std::chrono::milliseconds max_age) {
     chunk_open_ = false;
   } catch (const std::exception& e) {
     error_ = e.what();
+    failed_ = true;
     spdlog::error("recorder: {}: recording stops", error_);
   }
 }
@@ -173,8 +233,19 @@ void TopicRecorder::stop() {
   if (stopped_) return;
   stopped_ = true;
   for (auto& tap : taps_) tap->remove();  // no callback may run while the file closes
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    stop_writing_ = true;
+  }
+  queue_cv_.notify_one();
+  if (writer_thread_.joinable()) writer_thread_.join();  // writes what was queued
   std::lock_guard<std::mutex> lock(mutex_);
   writer_->close();
+}
+
+uint64_t TopicRecorder::peak_queue_bytes() const {
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  return peak_queue_bytes_;
 }
 
 std::string TopicRecorder::error() const {
@@ -185,6 +256,11 @@ std::string TopicRecorder::error() const {
 uint64_t TopicRecorder::file_bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return closed_parts_bytes_ + writer_->file_bytes();
+}
+
+double TopicRecorder::max_write_ms() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return max_write_ms_;
 }
 
 std::vector<std::string> TopicRecorder::files() const {
