@@ -1,6 +1,7 @@
 // splat_bench: steps/s and pixel-Gaussian blends/s of one training step (forward + backward) of
-// the CPU splatting renderer on a synthetic table-top scene, and the time of one candidate-view
-// Fisher diagonal. Configurations run interleaved (round-robin) and the table reports medians,
+// the CPU splatting renderer on a synthetic table-top scene, the whole mapping training step
+// (render, reference loss with SSIM, backward, Adam: MapTrainer::train), and the time of one
+// candidate-view Fisher diagonal. Configurations run interleaved (round-robin) and the table reports medians,
 // because the benchmark machines throttle by ~1.4x at times.
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "agdds/mapping/map_trainer.hpp"
+#include "agdds/mapping/training_loss.hpp"
 #include "agdds/splat/splat_renderer.hpp"
 
 namespace {
@@ -109,9 +112,34 @@ struct Config {
 };
 
 struct Samples {
-  std::vector<double> forward_ms, step_ms;
+  std::vector<double> forward_ms, step_ms, loss_ms, train_ms;
   long long blends = 0;
 };
+
+/// The map's own render from `camera` as an observed frame (rgb clamped, depth where opaque).
+agdds::mapping::TrainingFrame observed_frame(SplatRenderer& renderer, const GaussianMap& map,
+                                             const agdds::camera::PinholeCamera& camera,
+                                             const agdds::geometry::Pose& world_T_camera) {
+  RenderImages img;
+  renderer.render(map, camera, world_T_camera, img);
+  agdds::mapping::TrainingFrame f = agdds::mapping::TrainingFrame::blank(camera, world_T_camera);
+  for (size_t i = 0; i < f.depth_m.size(); ++i) {
+    for (size_t k = 0; k < 3; ++k) f.rgb[3 * i + k] = std::clamp(img.rgb[3 * i + k], 0.0f, 1.0f);
+    f.depth_m[i] = img.alpha[i] > 0.5f ? img.depth_m[i] : 0.0f;
+    f.target_mask[i] = img.target[i] > 0.5f ? 1.0f : 0.0f;
+  }
+  return f;
+}
+
+/// The map with every mean moved by about a Gaussian's size: something left to fit.
+GaussianMap perturbed(const GaussianMap& map, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> normal(0.f, 1.f);
+  GaussianMap m = map;
+  for (int i = 0; i < m.size(); ++i)
+    for (int k = 0; k < 3; ++k) m.means(i, k) += std::exp(m.log_scales[i]) * normal(rng);
+  return m;
+}
 
 }  // namespace
 
@@ -122,12 +150,14 @@ int main(int argc, char** argv) {
   int fisher_calls = 5;
   unsigned seed = 1;
   bool quick = false;
+  bool train = true;
   app.add_option("--rounds", rounds, "interleaved rounds over all configurations (medians over rounds)")
       ->check(CLI::PositiveNumber);
   app.add_option("--steps", steps, "forward+backward steps per configuration per round")->check(CLI::PositiveNumber);
   app.add_option("--fisher-calls", fisher_calls, "Fisher calls per round")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "scene seed");
   app.add_flag("--quick", quick, "only 160x160 with 20000 Gaussians (the mapping goal)");
+  app.add_flag("!--no-train", train, "skip the whole training step (loss, Adam) columns");
   CLI11_PARSE(app, argc, argv);
 
   const std::vector<std::pair<int, int>> sizes =
@@ -177,6 +207,27 @@ int main(int argc, char** argv) {
       samples[c].forward_ms.push_back(forward_ms / steps);
       samples[c].step_ms.push_back(step_ms / steps);
       samples[c].blends = renderer.last_blend_count();
+      if (train) {
+        // The whole training step, and the loss (value + gradient) alone.
+        const agdds::mapping::TrainingFrame frame = observed_frame(renderer, map, cam, world_T_camera);
+        agdds::mapping::TrainingLoss loss({}, {}, cfg.threads);
+        RenderImages dL_loss;
+        renderer.render(map, cam, world_T_camera, img);
+        loss.evaluate(img, frame, dL_loss);  // warm-up
+        const auto t0 = Clock::now();
+        for (int s = 0; s < steps; ++s) loss.evaluate(img, frame, dL_loss);
+        samples[c].loss_ms.push_back(ms_since(t0) / steps);
+        agdds::mapping::MapTrainerSettings ts;
+        ts.thread_count = cfg.threads;
+        ts.refine_every = 1000000;  // the step itself, without refinement
+        ts.adam.scene_extent_m = 0.5;
+        agdds::mapping::MapTrainer trainer(perturbed(map, 3), ts);
+        trainer.add_frame(frame);
+        trainer.train(2);  // warm-up
+        const auto t1 = Clock::now();
+        trainer.train(steps);
+        samples[c].train_ms.push_back(ms_since(t1) / steps);
+      }
     }
     for (int t : thread_counts) {
       const auto cam = camera_for(160, 160);
@@ -191,13 +242,19 @@ int main(int argc, char** argv) {
 
   std::printf("Forward + backward per training step (median of %d interleaved rounds of %d steps)\n\n", rounds,
               steps);
-  std::printf("| image | Gaussians | threads | forward ms | fwd+bwd ms | steps/s | blends/step | Mblends/s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| image | Gaussians | threads | forward ms | fwd+bwd ms | steps/s | blends/step | Mblends/s |%s\n",
+              train ? " loss ms | training step ms | 1000 steps s |" : "");
+  std::printf("|---|---|---|---|---|---|---|---|%s\n", train ? "---|---|---|" : "");
   for (size_t c = 0; c < configs.size(); ++c) {
     const Config& cfg = configs[c];
     const double f = median(samples[c].forward_ms), s = median(samples[c].step_ms);
-    std::printf("| %dx%d | %d | %d | %.2f | %.2f | %.0f | %lld | %.1f |\n", cfg.width, cfg.height, cfg.gaussians,
+    std::printf("| %dx%d | %d | %d | %.2f | %.2f | %.0f | %lld | %.1f |", cfg.width, cfg.height, cfg.gaussians,
                 cfg.threads, f, s, 1000.0 / s, samples[c].blends, samples[c].blends / (s * 1e3));
+    if (train) {
+      const double t = median(samples[c].train_ms);
+      std::printf(" %.2f | %.2f | %.1f |", median(samples[c].loss_ms), t, t);
+    }
+    std::printf("\n");
   }
   std::printf("\nCores available: a pure compute loop ran %.2fx faster on 2 threads than on 1 (median; 2.00 = two free cores)\n",
               median(probe));

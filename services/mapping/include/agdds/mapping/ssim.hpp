@@ -18,9 +18,12 @@ struct SsimSettings {
   double c2 = 0.03 * 0.03;  ///< > 0
 };
 
-/// Holds the window, a thread pool and per-thread work buffers (they keep their capacity, so
-/// repeated calls at one image size do not allocate). Channels run in parallel, one per task; the
-/// result is bitwise the same for any thread count. Not thread-safe.
+/// Holds the window, a thread pool and work buffers (they keep their capacity, so repeated calls at
+/// one image size do not allocate). Work is split over image rows (all channels of a row in one
+/// task, in four passes: products + horizontal blur, vertical blur + SSIM map, and the same two for
+/// the gradient), so two threads are busy all the time; every value has one writer and the row
+/// sums are added in row order, so the result is bitwise the same for any thread count.
+/// Not thread-safe.
 class Ssim {
  public:
   /// Preconditions (throw std::invalid_argument): settings as documented on SsimSettings,
@@ -42,24 +45,32 @@ class Ssim {
   const std::vector<double>& window() const { return window_; }
 
  private:
+  // Work images, channels interleaved like the input; one set shared by all threads (every task
+  // writes its own rows).
   template <typename T>
   struct Buffers {
-    std::vector<T> window, tmp, x, y, xx, yy, xy, mu_x, mu_y, p_xx, p_yy, p_xy;
+    std::vector<T> window;
+    std::vector<T> x, y, xx, yy, xy;               // inputs and their products (later: partials)
+    std::vector<T> h_x, h_y, h_xx, h_yy, h_xy;     // after the horizontal pass
+    std::vector<T> mu_x, mu_y, p_xx, p_yy, p_xy;   // after both passes (local means)
   };
   template <typename T>
-  std::vector<Buffers<T>>& buffers();
-  // Separable window with zero padding; in and out must differ.
+  Buffers<T>& buffers();
+  // One row of the separable window with zero padding, on channel-interleaved rows.
   template <typename T>
-  void blur(Buffers<T>& b, const T* in, T* out);
+  void blur_row_horizontal(const T* g, const T* in, T* out, int row) const;
+  template <typename T>
+  void blur_row_vertical(const T* g, const T* in, T* out, int row) const;
 
   SsimSettings settings_;
   std::vector<double> window_;
   int width_ = 0;
   int height_ = 0;
+  int channels_ = 0;
   splat::ThreadPool pool_;
-  std::vector<Buffers<float>> float_;    // one per thread
-  std::vector<Buffers<double>> double_;  // one per thread
-  std::vector<double> channel_sums_;
+  Buffers<float> float_;
+  Buffers<double> double_;
+  std::vector<double> row_sums_;
 };
 
 }  // namespace agdds::mapping
