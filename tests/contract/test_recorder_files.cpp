@@ -5,10 +5,15 @@
 //   agdds_play replays the directory of parts as one recording;
 // - a full disk: a recorder writing onto a 3 MiB tmpfs (mounted in a private mount namespace the
 //   test creates with unshare) stops with a clear error and exit code 1, and its file reads up to
-//   the last complete chunk.
+//   the last complete chunk;
+// - a disk slower than DDS: a recorder writing into a FIFO that nobody reads fills its bounded write
+//   queue, drops and counts the samples beyond it, and once the FIFO is drained closes a complete
+//   file holding exactly the samples it did not drop.
 
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -334,6 +339,66 @@ TEST_F(RecorderFilesContract, FullDiskStopsWithAClearErrorAndLeavesAReadableFile
   ASSERT_GE(seqs.size(), 8u) << r.recovery_note();
   EXPECT_LE(seqs.size(), 11u);
   for (size_t i = 0; i < seqs.size(); ++i) EXPECT_EQ(seqs[i], i + 1);
+  EXPECT_EQ(r.verify_message_indexes(), seqs.size());
+}
+
+// The FIFO stands for a disk that stalls: the writer thread blocks in fwrite while DDS keeps
+// delivering, so the queue (1 MiB) fills and later samples are dropped, not waited for.
+TEST_F(RecorderFilesContract, FullWriteQueueDropsAndCountsSamplesAndTheFileStaysComplete) {
+  testing::DomainLease domain;
+  const std::string dir = testing::make_temp_dir("recorder_slow_disk");
+  const std::string fifo = dir + "/slow.mcap";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);  // so the recorder's open does not wait
+  ASSERT_GE(fd, 0) << std::strerror(errno);
+  testing::ServiceProcess rec(AGDDS_BIN_AGDDS_RECORD, "recorder_slow_disk", domain.id(),
+                              {"-o", fifo, "--include", "ag/bench/ping", "--max-queue-mb", "1", "--chunk-size-mb",
+                               "0.25", "--flush-interval-s", "0.1"});
+  dds::DdsOptions opts;
+  opts.domain_id = domain.id();
+  dds::Node node("contract_test", opts);
+  dds::Writer<msg::BenchSample> ping(node, dds::topics::bench_ping());
+  ASSERT_TRUE(log_contains(rec.child(), "matched 1 writer", Millis(20000))) << rec.log_tail();
+  ASSERT_TRUE(ping.wait_for_readers(1, Millis(10000)));
+  constexpr int kSent = 12;  // 3 MiB against a 1 MiB queue
+  for (int i = 1; i <= kSent; ++i) {
+    ASSERT_TRUE(ping.write(sample(i)));
+    std::this_thread::sleep_for(Millis(25));
+  }
+  ping.wait_for_acknowledgments(Millis(5000));
+  EXPECT_TRUE(log_contains(rec.child(), "write queue full", Millis(5000))) << rec.log_tail();
+
+  std::string bytes;
+  std::thread drain([&] {
+    ::fcntl(fd, F_SETFL, 0);  // blocking reads until the recorder closes the file
+    char buf[1 << 16];
+    for (ssize_t n; (n = ::read(fd, buf, sizeof(buf))) != 0;)
+      if (n > 0) bytes.append(buf, static_cast<size_t>(n));
+      else if (errno != EINTR) break;
+  });
+  std::this_thread::sleep_for(Millis(300));
+  rec.child().signal(SIGINT);
+  const auto rc = rec.child().wait(Millis(15000));
+  drain.join();
+  ::close(fd);
+  ASSERT_TRUE(rc && *rc == 0) << rec.log_tail();
+  const std::string log = read_text(rec.child().log_file());
+  const size_t at = log.find(" samples were DROPPED");
+  ASSERT_NE(at, std::string::npos) << log;
+  const size_t start = log.rfind(' ', at - 1) + 1;
+  const int dropped = std::stoi(log.substr(start, at - start));
+
+  const std::string copy = dir + "/slow_copy.mcap";
+  std::ofstream(copy, std::ios::binary) << bytes;
+  const mcap::Reader r(copy);
+  EXPECT_TRUE(r.has_summary()) << r.recovery_note();
+  std::vector<uint64_t> seqs;
+  r.for_each_message([&](const mcap::Message& m) { seqs.push_back(ping_seq(m)); });
+  EXPECT_GE(dropped, 1);
+  EXPECT_GE(seqs.size(), 3u) << "about 1 MiB of samples fit in the queue";
+  EXPECT_EQ(static_cast<int>(seqs.size()) + dropped, kSent) << log;
+  EXPECT_EQ(seqs.front(), 1u);
+  for (size_t i = 1; i < seqs.size(); ++i) EXPECT_LT(seqs[i - 1], seqs[i]);
   EXPECT_EQ(r.verify_message_indexes(), seqs.size());
 }
 

@@ -150,8 +150,8 @@ void TopicRecorder::on_sample(uint16_t channel, uint32_t sequence, uint64_t publ
     const auto now = std::chrono::steady_clock::now();
     if (now - last_drop_warning_ > std::chrono::seconds(1)) {
       last_drop_warning_ = now;
-      spdlog::warn("recorder: write queue full ({} MiB): dropping samples ({} so far); the disk is too slow",
-                   queued_bytes_ >> 20, dropped_.load());
+      spdlog::warn("recorder: write queue full ({:.1f} MiB): dropping samples ({} so far); the disk is too slow",
+                   static_cast<double>(queued_bytes_) / 1048576.0, dropped_.load());
     }
     return;
   }
