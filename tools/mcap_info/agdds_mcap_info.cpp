@@ -31,7 +31,11 @@ int run(int argc, char** argv) {
   app.add_option("--export", export_dir, "write RgbdFrame messages as PNG and GaussianMap messages as .ply into DIR");
   app.add_option("--include", include, "with --export: glob of topics to export (repeatable; default: all)");
   app.add_option("--exclude", exclude, "with --export: glob of topics not to export (repeatable)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; every usage error is 2
+  }
 
   std::vector<std::string> files;
   try {

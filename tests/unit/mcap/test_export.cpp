@@ -233,6 +233,8 @@ TEST(McapInfo, SeveralFilesAreOneRecordingAndBadArgumentsAreReported) {
     ++summaries;
   EXPECT_EQ(summaries, 3u) << out;
 
+  EXPECT_EQ(run_info("", dir, &out), 2) << "no file";
+  EXPECT_NE(out.find("files is required"), std::string::npos) << out;
   EXPECT_EQ(run_info("'" + (dir / "nope.mcap").string() + "'", dir, &out), 2);
   EXPECT_NE(out.find("no such file or directory"), std::string::npos) << out;
   const fs::path empty = temp_dir("empty");
