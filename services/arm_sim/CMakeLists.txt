@@ -8,6 +8,7 @@ add_library(agdds_arm_sim
   src/contact_model.cpp
   src/scene_settling.cpp
   src/grasp_trial.cpp
+  src/grasp_sampling.cpp
   src/scene_generation.cpp
   src/rgbd_renderer.cpp
   src/scene_rendering.cpp)

@@ -26,4 +26,13 @@ SimTK::MobilizedBody::Free add_object_body(SimTK::SimbodyMatterSubsystem& matter
   return SimTK::MobilizedBody::Free(matter.updGround(), SimTK::Transform(), body, SimTK::Transform());
 }
 
+void add_fixed_object_surfaces(SimTK::SimbodyMatterSubsystem& matter, const SceneObject& object) {
+  SimTK::Body& ground = matter.updGround().updBody();
+  const SimTK::Transform X = robot::to_simtk(object.world_T_object);
+  for (const auto& part : object.model.parts) {
+    const SimTK::ContactGeometry::TriangleMesh geo(robot::to_polygonal_mesh(part));
+    ground.addContactSurface(X, SimTK::ContactSurface(geo, contact_material(object.model.friction), kContactThicknessM));
+  }
+}
+
 }  // namespace agdds::arm_sim

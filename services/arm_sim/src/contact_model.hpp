@@ -20,5 +20,8 @@ SimTK::ContactMaterial contact_material(double mu);
 void add_table_surface(SimTK::SimbodyMatterSubsystem& matter, const Table& table);
 /// A free body with the object's mass properties and one mesh contact surface per part, at rest.
 SimTK::MobilizedBody::Free add_object_body(SimTK::SimbodyMatterSubsystem& matter, const ObjectModel& model);
+/// The object's contact parts fixed at its scene pose as surfaces of Ground: they push free
+/// bodies but cost nothing against the table or each other (same body).
+void add_fixed_object_surfaces(SimTK::SimbodyMatterSubsystem& matter, const SceneObject& object);
 
 }  // namespace agdds::arm_sim

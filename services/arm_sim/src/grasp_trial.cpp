@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <optional>
 #include <stdexcept>
 
 #include "contact_model.hpp"
@@ -47,6 +48,92 @@ class HandController : public SimTK::Force::Custom::Implementation {
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
+struct Box {
+  Eigen::Vector3d lo, hi;
+};
+
+// Bounds of each collision shape of the hand subtree with the fingers open, in the tcp frame.
+std::vector<Box> hand_boxes_in_tcp(const robot::RobotDescription& robot, int hand, const Pose& hand_T_tcp) {
+  std::vector<Box> boxes;
+  std::vector<Pose> hand_T_link(robot.links.size(), Pose::Identity());
+  for (int l : robot.subtree_links(hand)) {
+    if (l != hand) {
+      const auto& j = robot.joints[robot.links[l].parent_joint];
+      Pose T = hand_T_link[j.parent_link] * j.parent_T_joint;
+      if (j.type == robot::JointType::kPrismatic) T.translate(j.upper * j.axis);  // open
+      hand_T_link[l] = T;
+    }
+    for (const auto& shape : robot.links[l].collisions) {
+      Box b{Eigen::Vector3d::Constant(1e9), Eigen::Vector3d::Constant(-1e9)};
+      for (const auto& v : robot::make_shape_mesh(shape).vertices) {
+        const Eigen::Vector3d p = hand_T_tcp.inverse(Eigen::Isometry) * (hand_T_link[l] * (shape.link_T_shape * v));
+        b.lo = b.lo.cwiseMin(p), b.hi = b.hi.cwiseMax(p);
+      }
+      boxes.push_back(b);
+    }
+  }
+  return boxes;
+}
+
+double point_box_distance(const Eigen::Vector3d& p, const Box& b) {
+  return (p - p.cwiseMax(b.lo).cwiseMin(b.hi)).norm();
+}
+
+enum class Role { kFree, kSupport, kOmitted };
+
+// Which objects a trial simulates, and how (see GraspTrialOptions::clutter).
+std::vector<Role> object_roles(const Scene& scene, const std::vector<Box>& hand_tcp, const Pose& world_T_tcp,
+                               const GraspTrialOptions& o) {
+  using Clutter = GraspTrialOptions::Clutter;
+  std::vector<Role> roles(scene.objects.size(), o.clutter == Clutter::kAllFree ? Role::kFree : Role::kOmitted);
+  if (o.clutter == Clutter::kAllFree) return roles;
+  std::vector<Eigen::Vector3d> centre(scene.objects.size());
+  size_t target = 0;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    centre[i] = scene.objects[i].world_T_object * scene.objects[i].model.bounds_centre_m;
+    if (scene.objects[i].id == scene.target_id) target = i;
+  }
+  auto touches = [&](size_t i, size_t j, double margin) {
+    return (centre[i] - centre[j]).norm() <
+           scene.objects[i].model.bounding_radius_m + scene.objects[j].model.bounding_radius_m + margin;
+  };
+  // The hand's path: each shape's box stretched back along the approach axis to the pregrasp,
+  // then the boxes at a few heights of the lift. Tested against the object's mesh vertices.
+  std::vector<Box> approach = hand_tcp;
+  for (Box& b : approach) b.lo.z() -= o.pregrasp_m;
+  const Pose tcp_T_world = world_T_tcp.inverse(Eigen::Isometry);
+  const Eigen::Vector3d up_tcp = tcp_T_world.linear() * Eigen::Vector3d::UnitZ();
+  auto in_path = [&](size_t i) {
+    const SceneObject& obj = scene.objects[i];
+    if ((centre[i] - world_T_tcp.translation()).norm() > obj.model.bounding_radius_m + 0.3 + o.lift_m) return false;
+    for (const auto& v : obj.model.render_mesh.vertices) {
+      const Eigen::Vector3d p = tcp_T_world * (obj.world_T_object * v);
+      for (const Box& b : approach)
+        if (point_box_distance(p, b) < o.free_margin_m) return true;
+      for (int k = 1; k <= 4; ++k)
+        for (const Box& b : hand_tcp)  // the object seen from the lifted hand
+          if (point_box_distance(p - 0.25 * k * o.lift_m * up_tcp, b) < o.free_margin_m) return true;
+    }
+    return false;
+  };
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    if (i == target || (o.clutter == Clutter::kHandPath && in_path(i))) roles[i] = Role::kFree;
+  // Objects resting on the target go up with it (or fall off): free too.
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    if (roles[i] != Role::kFree && centre[i].z() > centre[target].z() + 0.5 * scene.objects[target].model.bounding_radius_m &&
+        touches(i, target, 0.0))
+      roles[i] = Role::kFree;
+  for (size_t j = 0; j < scene.objects.size(); ++j) {
+    if (roles[j] != Role::kOmitted) continue;
+    for (size_t i = 0; i < scene.objects.size(); ++i)
+      if (roles[i] == Role::kFree && touches(i, j, o.support_margin_m)) {
+        roles[j] = Role::kSupport;
+        break;
+      }
+  }
+  return roles;
+}
+
 }  // namespace
 
 const char* outcome_name(GraspOutcome o) {
@@ -64,7 +151,7 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   const Eigen::Matrix3d Rg = grasp.world_T_tcp.linear();
   if (!grasp.world_T_tcp.matrix().allFinite() || (Rg.transpose() * Rg - Eigen::Matrix3d::Identity()).norm() > 1e-6)
     throw std::invalid_argument("run_floating_grasp_trial: grasp pose is not a finite rigid transform");
-  const SceneObject& target = scene.object(scene.target_id);  // throws without a target
+  (void)scene.object(scene.target_id);  // throws without a target
   const int hand = robot.link_index(o.hand_link), tcp = robot.link_index(o.tcp_link);
   const int j1 = robot.joint_index(o.finger_joints[0]), j2 = robot.joint_index(o.finger_joints[1]);
   // hand_T_tcp from the fixed joints between them.
@@ -80,12 +167,25 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   SimTK::GeneralForceSubsystem forces(system);
   SimTK::ContactTrackerSubsystem tracker(system);
   SimTK::CompliantContactSubsystem contact(system, tracker);
-  // Low transition velocity: a held object creeps at about this speed (platform-notes).
-  contact.setTransitionVelocity(1e-3);
+  // Friction transition velocity: a held object creeps at about this speed (platform-notes).
+  contact.setTransitionVelocity(o.transition_velocity_mps);
   SimTK::Force::Gravity(forces, matter, -SimTK::ZAxis, 9.81);
   add_table_surface(matter, scene.table);
-  std::vector<SimTK::MobilizedBody::Free> bodies;
-  for (const SceneObject& obj : scene.objects) bodies.push_back(add_object_body(matter, obj.model));
+  const Eigen::Vector3d up_F = Rg.transpose() * Eigen::Vector3d::UnitZ();  // F has the hand's (= grasp's) axes
+  const std::vector<Role> roles =
+      object_roles(scene, hand_boxes_in_tcp(robot, hand, hand_T_tcp), grasp.world_T_tcp, o);
+  // bodies[i] is valid for free objects only.
+  std::vector<std::optional<SimTK::MobilizedBody::Free>> bodies(scene.objects.size());
+  GraspTrialResult r;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    if (roles[i] == Role::kFree) {
+      bodies[i] = add_object_body(matter, scene.objects[i].model);
+      ++r.free_objects;
+    } else if (roles[i] == Role::kSupport) {
+      add_fixed_object_surfaces(matter, scene.objects[i]);
+      ++r.support_objects;
+    }
+  }
 
   robot::SimbodyRobotOptions ro;
   ro.root_link = o.hand_link;
@@ -102,14 +202,14 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   const SimTK::MobilizedBody& f2 = matter.getMobilizedBody(built.joint_body[j2]);
   double hand_mass = 0.0;
   for (int l : robot.subtree_links(hand)) hand_mass += robot.links[l].mass_kg;
-  const Eigen::Vector3d up_F = Rg.transpose() * Eigen::Vector3d::UnitZ();  // F has the hand's (= grasp's) axes
   const Eigen::Vector3d g_comp = hand_mass * 9.81 * up_F;
   auto* ctrl = new HandController(hand_mb, f1, f2, SimTK::Vec3(g_comp.x(), g_comp.y(), g_comp.z()), o.finger_force_n);
   SimTK::Force::Custom(forces, ctrl);  // the force subsystem owns ctrl
 
   SimTK::State state = system.realizeTopology();
   system.realizeModel(state);
-  for (size_t i = 0; i < bodies.size(); ++i) bodies[i].setQToFitTransform(state, robot::to_simtk(scene.objects[i].world_T_object));
+  for (size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i]) bodies[i]->setQToFitTransform(state, robot::to_simtk(scene.objects[i].world_T_object));
   const SimTK::Vec3 pregrasp(0, 0, -o.pregrasp_m);
   for (int i = 0; i < 3; ++i) hand_mb.setOneQ(state, i, pregrasp[i]);
   f1.setOneQ(state, 0, 0.04);
@@ -118,7 +218,7 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   ctrl->finger_q_goal = 0.04;
 
   SimTK::CPodesIntegrator integ(system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
-  integ.setAccuracy(1e-2);
+  integ.setAccuracy(o.accuracy);
   integ.setAllowInterpolation(false);
   integ.setMaximumStepSize(0.01);
   SimTK::TimeStepper ts(system, integ);
@@ -128,17 +228,45 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   for (size_t i = 0; i < scene.objects.size(); ++i)
     if (scene.objects[i].id == scene.target_id) target_index = i;
   auto centre_of = [&](size_t i) {
-    const Pose T = robot::from_simtk(bodies[i].getBodyTransform(integ.getState()));
+    const Pose T = bodies[i] ? robot::from_simtk(bodies[i]->getBodyTransform(integ.getState())) : scene.objects[i].world_T_object;
     return T * scene.objects[i].model.bounds_centre_m;
+  };
+  // Contact facts: which scene object (index) or finger a contact surface belongs to.
+  std::vector<int> object_of_body(matter.getNumBodies(), -1);
+  for (size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i]) object_of_body[bodies[i]->getMobilizedBodyIndex()] = static_cast<int>(i);
+  std::vector<bool> is_hand_body(matter.getNumBodies(), false);
+  for (int l : robot.subtree_links(hand))
+    if (built.link_body[l].isValid()) is_hand_body[built.link_body[l]] = true;
+  auto record_contacts = [&](const SimTK::State& st) {
+    std::vector<bool> finger_on(2, false);
+    const SimTK::ContactSnapshot& snap = tracker.getActiveContacts(st);
+    for (int c = 0; c < snap.getNumContacts(); ++c) {
+      const SimTK::Contact& k = snap.getContact(c);
+      if (k.getCondition() != SimTK::Contact::Ongoing && k.getCondition() != SimTK::Contact::NewContact) continue;
+      SimTK::MobilizedBodyIndex b1 = tracker.getMobilizedBody(k.getSurface1()).getMobilizedBodyIndex();
+      SimTK::MobilizedBodyIndex b2 = tracker.getMobilizedBody(k.getSurface2()).getMobilizedBodyIndex();
+      if (!is_hand_body[b1]) std::swap(b1, b2);
+      if (!is_hand_body[b1] || object_of_body[b2] < 0) continue;
+      const size_t obj = static_cast<size_t>(object_of_body[b2]);
+      if (scene.objects[obj].id == scene.target_id) {
+        if (b1 == f1.getMobilizedBodyIndex()) finger_on[0] = true;
+        if (b1 == f2.getMobilizedBodyIndex()) finger_on[1] = true;
+      } else if (std::find(r.touched_other_ids.begin(), r.touched_other_ids.end(), scene.objects[obj].id) ==
+                 r.touched_other_ids.end()) {
+        r.touched_other_ids.push_back(scene.objects[obj].id);
+      }
+    }
+    r.fingers_on_target = int(finger_on[0]) + int(finger_on[1]);
   };
   std::vector<Eigen::Vector3d> start(scene.objects.size());
   for (size_t i = 0; i < start.size(); ++i) start[i] = scene.objects[i].world_T_object * scene.objects[i].model.bounds_centre_m;
-  (void)target;
 
   // Schedule (s): approach 0-0.3, close 0.3-0.6, lift 0.6-1.0, hold 1.0-1.3.
   const double t_approach = 0.3, t_close = 0.6, t_lift = 1.0, t_end = 1.3;
   const SimTK::Vec3 lift(o.lift_m * up_F.x(), o.lift_m * up_F.y(), o.lift_m * up_F.z());
-  GraspTrialResult r;
+  constexpr double kClosedOnNothingM = 0.003;
+  bool decided_fail = false, decided_drop = false;
   for (double t = 0.01; t <= t_end + 1e-9; t += 0.01) {
     if (t <= t_approach) {
       ctrl->hand_q_goal = pregrasp * (1.0 - t / t_approach);
@@ -152,8 +280,23 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
     }
     ts.stepTo(t);
     const SimTK::State& s = integ.getState();
-    if (std::abs(t - t_close) < 5e-3) r.closed_width_m = f1.getOneQ(s, 0) + f2.getOneQ(s, 0);
     r.target_max_displacement_m = std::max(r.target_max_displacement_m, (centre_of(target_index) - start[target_index]).norm());
+    if (o.stop_when_decided && t > t_close + 5e-3 && r.closed_width_m >= kClosedOnNothingM &&
+        f1.getOneQ(s, 0) + f2.getOneQ(s, 0) < kClosedOnNothingM) {
+      // The fingers held something after closing and have now closed on nothing: whatever the
+      // rest of the lift does, the outcome is Drop.
+      decided_drop = true;
+      break;
+    }
+    if (std::abs(t - t_close) < 5e-3) {
+      r.closed_width_m = f1.getOneQ(s, 0) + f2.getOneQ(s, 0);
+      record_contacts(s);
+      // Closed on nothing and the target did not move: the lift cannot change a Fail.
+      if (o.stop_when_decided && r.closed_width_m < kClosedOnNothingM && r.target_max_displacement_m < 0.01) {
+        decided_fail = true;
+        break;
+      }
+    }
   }
   const SimTK::State& s = integ.getState();
   r.final_width_m = f1.getOneQ(s, 0) + f2.getOneQ(s, 0);
@@ -161,10 +304,20 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   for (size_t i = 0; i < scene.objects.size(); ++i)
     if (i != target_index && centre_of(i).z() - start[i].z() > 0.5 * o.lift_m) r.lifted_other_id = scene.objects[i].id;
   r.simulated_s = s.getTime();
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    r.final_world_T_object.push_back(bodies[i] ? robot::from_simtk(bodies[i]->getBodyTransform(s)) : scene.objects[i].world_T_object);
+  r.final_world_T_hand = robot::from_simtk(hand_mb.getBodyTransform(s));
+  r.final_finger_q_m[0] = f1.getOneQ(s, 0);
+  r.final_finger_q_m[1] = f2.getOneQ(s, 0);
   r.cpu_s = cpu_seconds() - cpu0;
 
-  constexpr double kClosedOnNothingM = 0.003;
-  if (r.target_lift_m > 0.5 * o.lift_m && r.final_width_m > kClosedOnNothingM) {
+  if (decided_fail) {
+    r.outcome = GraspOutcome::kFail;
+    r.detail = "fingers closed on nothing (stopped after closing)";
+  } else if (decided_drop) {
+    r.outcome = GraspOutcome::kDrop;
+    r.detail = "target lost: the fingers closed on nothing during the lift (stopped at " + std::to_string(r.simulated_s) + " s)";
+  } else if (r.target_lift_m > 0.5 * o.lift_m && r.final_width_m > kClosedOnNothingM) {
     r.outcome = GraspOutcome::kSuccess;
     r.detail = "target held " + std::to_string(r.target_lift_m) + " m above its start";
   } else if (r.closed_width_m < kClosedOnNothingM && r.target_max_displacement_m < 0.01 && r.lifted_other_id < 0) {

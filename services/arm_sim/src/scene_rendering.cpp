@@ -29,6 +29,36 @@ std::vector<RenderItem> RobotAppearance::items(const Eigen::VectorXd& q, const P
   return out;
 }
 
+HandAppearance::HandAppearance(const robot::RobotDescription& robot, const std::string& hand_link)
+    : robot_(&robot), hand_(robot.link_index(hand_link)), links_(robot.subtree_links(hand_)) {
+  for (int l : links_)
+    for (const robot::Shape& s : robot.links[l].visuals) {
+      Part p{l, {}, s.rgba.head<3>().cast<float>()};
+      p.mesh.append(robot::make_shape_mesh(s), s.link_T_shape);
+      parts_.push_back(std::move(p));
+    }
+}
+
+std::vector<RenderItem> HandAppearance::items(const Pose& world_T_hand, const std::vector<double>& joint_q) const {
+  std::vector<Pose> world_T_link(robot_->links.size(), world_T_hand);
+  size_t moving = 0;
+  for (int l : links_) {
+    if (l == hand_) continue;
+    const auto& j = robot_->joints[robot_->links[l].parent_joint];
+    Pose T = world_T_link[j.parent_link] * j.parent_T_joint;
+    if (j.moves()) {
+      const double q = moving < joint_q.size() ? joint_q[moving] : 0.0;
+      ++moving;
+      if (j.type == robot::JointType::kPrismatic) T.translate(q * j.axis);
+      else T.rotate(Eigen::AngleAxisd(q, j.axis));
+    }
+    world_T_link[l] = T;
+  }
+  std::vector<RenderItem> out;
+  for (const Part& p : parts_) out.push_back({&p.mesh, world_T_link[p.link], p.rgb, kInstanceRobot});
+  return out;
+}
+
 Eigen::Vector3f object_colour(int id) {
   static const float palette[][3] = {{0.90f, 0.20f, 0.15f}, {0.15f, 0.55f, 0.90f}, {0.95f, 0.75f, 0.10f},
                                      {0.20f, 0.75f, 0.30f}, {0.65f, 0.30f, 0.85f}, {0.95f, 0.50f, 0.10f},
@@ -61,6 +91,7 @@ RgbdFrame render_scene(const Scene& scene, const camera::PinholeCamera& camera, 
     const std::vector<RenderItem> robot_items = o.robot->items(o.robot_q, o.world_T_robot_base);
     items.insert(items.end(), robot_items.begin(), robot_items.end());
   }
+  items.insert(items.end(), o.extra_items.begin(), o.extra_items.end());
   const std::uint16_t target =
       scene.target_id >= 0 ? static_cast<std::uint16_t>(kInstanceFirstObject + scene.target_id) : kInstanceNone;
   return render_rgbd(items, camera, world_T_camera, target, o.noise);

@@ -1,4 +1,12 @@
 agdds_unit_test(NAME test_arm_sim
-  SOURCES test_object_library.cpp test_scene_generation.cpp test_rgbd_renderer.cpp test_grasp_trial.cpp
+  SOURCES test_object_library.cpp test_scene_generation.cpp test_rgbd_renderer.cpp test_grasp_trial.cpp test_grasp_sampling.cpp
   LIBS agdds_arm_sim
   TIMEOUT 120)
+
+# The grasp-labelling CLI run as a process (tools/grasp_labels).
+agdds_unit_test(NAME test_label_grasps
+  SOURCES test_label_grasps.cpp
+  LIBS nlohmann_json::nlohmann_json
+  TIMEOUT 120)
+target_compile_definitions(test_label_grasps PRIVATE AGDDS_BIN_LABEL_GRASPS="$<TARGET_FILE:agdds_label_grasps>")
+add_dependencies(test_label_grasps agdds_label_grasps)

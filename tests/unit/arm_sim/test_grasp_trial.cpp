@@ -7,12 +7,9 @@
 namespace agdds::arm_sim {
 namespace {
 
-// One 4 cm box on the table at the workspace centre, the target.
-Scene single_box_scene() {
-  Scene s;
-  s.kind = "test";
+SceneObject box_at(int id, const Eigen::Vector3d& position) {
   SceneObject box;
-  box.id = 0;
+  box.id = id;
   std::vector<robot::TriangleMesh> parts{robot::make_box_mesh({0.04, 0.04, 0.04}, 3)};
   for (auto& v : parts[0].vertices) v.z() += 0.02;  // origin on the bottom face
   box.model.parts = parts;
@@ -22,8 +19,15 @@ Scene single_box_scene() {
   compute_mass_properties(parts, 0.1, &box.model.com_m, &box.model.inertia_com_kgm2);
   box.model.bounds_centre_m = Eigen::Vector3d(0, 0, 0.02);
   box.model.bounding_radius_m = 0.035;
-  box.world_T_object.translation() = Eigen::Vector3d(0.5, 0.0, 0.0005);
-  s.objects.push_back(box);
+  box.world_T_object.translation() = position;
+  return box;
+}
+
+// One 4 cm box on the table at the workspace centre, the target.
+Scene single_box_scene() {
+  Scene s;
+  s.kind = "test";
+  s.objects.push_back(box_at(0, {0.5, 0.0, 0.0005}));
   s.target_id = 0;
   return s;
 }
@@ -50,12 +54,45 @@ TEST_F(FloatingGrasp, GivenATopDownGraspOfTheBoxThenItIsLiftedAndHeld) {
   EXPECT_GT(r.final_width_m, 0.028);
   EXPECT_LT(r.final_width_m, 0.0405);
   EXPECT_GT(r.target_lift_m, 0.08);
+  EXPECT_EQ(r.fingers_on_target, 2);
+  EXPECT_TRUE(r.touched_other_ids.empty());
 }
 
 TEST_F(FloatingGrasp, GivenAGraspInEmptySpaceThenFingersCloseOnNothing) {
   const GraspTrialResult r = run_floating_grasp_trial(scene, robot, {top_down({0.5, 0.2, 0.025})});
   EXPECT_EQ(r.outcome, GraspOutcome::kFail) << r.detail;
   EXPECT_LT(r.final_width_m, 0.003);
+  EXPECT_EQ(r.fingers_on_target, 0);
+  // Decided after closing (0.6 s): the lift is not simulated.
+  EXPECT_LT(r.simulated_s, 0.65);
+}
+
+// Clutter: the target box with a neighbour 1 cm beside it and a box far away.
+TEST_F(FloatingGrasp, GivenClutterThenTheTargetOnlyTrialMatchesTheFullSimulation) {
+  scene.objects.push_back(box_at(1, {0.5, 0.05, 0.0005}));
+  scene.objects.push_back(box_at(2, {0.5, 0.30, 0.0005}));
+  const Pose good = top_down({0.5, 0.0, 0.025});
+  const GraspTrialResult target_only = run_floating_grasp_trial(scene, robot, {good});
+  GraspTrialOptions all;
+  all.clutter = GraspTrialOptions::Clutter::kAllFree;
+  const GraspTrialResult full = run_floating_grasp_trial(scene, robot, {good}, all);
+  std::printf("clutter grasp: target-only %s lift %.4f cpu %.2f s; all free %s lift %.4f cpu %.2f s\n",
+              outcome_name(target_only.outcome), target_only.target_lift_m, target_only.cpu_s, outcome_name(full.outcome),
+              full.target_lift_m, full.cpu_s);
+  EXPECT_EQ(target_only.outcome, GraspOutcome::kSuccess) << target_only.detail;
+  EXPECT_EQ(full.outcome, GraspOutcome::kSuccess) << full.detail;
+  // Target-only: the neighbour is a fixed obstacle, the far box is left out.
+  EXPECT_EQ(target_only.free_objects, 1);
+  EXPECT_EQ(target_only.support_objects, 1);
+  EXPECT_EQ(full.free_objects, 3);
+  EXPECT_NEAR(target_only.target_lift_m, full.target_lift_m, 0.005);
+  EXPECT_NEAR(target_only.final_width_m, full.final_width_m, 0.002);
+  ASSERT_EQ(target_only.final_world_T_object.size(), 3u);
+  // The far box is left out: it ends where it was.
+  EXPECT_TRUE(target_only.final_world_T_object[2].matrix() == scene.objects[2].world_T_object.matrix());
+  // In the empty space between the neighbour and the far box the fingers close on nothing.
+  const GraspTrialResult gap = run_floating_grasp_trial(scene, robot, {top_down({0.5, 0.175, 0.025})});
+  EXPECT_EQ(gap.outcome, GraspOutcome::kFail) << gap.detail;
 }
 
 TEST_F(FloatingGrasp, GivenANonRigidPoseThenItThrows) {

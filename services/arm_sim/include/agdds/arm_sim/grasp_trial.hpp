@@ -4,6 +4,7 @@
 // force limit, lift, hold. Ground truth for grasp labels; outcome classes as in method.md section 6.
 
 #include <string>
+#include <vector>
 
 #include "agdds/arm_sim/scene.hpp"
 #include "agdds/robot/robot_description.hpp"
@@ -23,6 +24,27 @@ struct GraspTrialOptions {
   double lift_m = 0.10;
   double finger_force_n = 20.0;  ///< closing force limit per finger
   double finger_friction = 1.0;
+  /// Friction transition velocity: a held object creeps at about this speed (1 mm in the 0.3 s
+  /// hold at 3e-3). 1e-3 m/s and accuracy 1e-2 gave the same outcomes on pile grasps at half
+  /// the speed (docs/arm_sim.md).
+  double transition_velocity_mps = 3e-3;
+  double accuracy = 3e-2;  ///< CPodes relative accuracy
+  /// How the other objects of a cluttered scene take part (the cost of mesh contact grows steeply
+  /// with the number of free bodies: CPodes' finite-difference Jacobians over all of them).
+  ///  - kTargetOnly: free bodies are the target and objects resting on it; objects touching a free
+  ///    one (bounding spheres closer than `support_margin_m`) are fixed obstacles and supports
+  ///    (contact surfaces on Ground: no cost against the table or each other); the rest are left
+  ///    out. The hand cannot push a neighbour aside: conservative in tight clutter.
+  ///  - kHandPath: also free: objects with a mesh vertex within `free_margin_m` of the bounds of
+  ///    one of the hand's collision shapes (fingers open) along its path (pregrasp -> grasp ->
+  ///    lift). Tens of seconds per trial in a 10-object pile.
+  ///  - kAllFree: every object free (the reference; minutes per trial in a 10-object pile).
+  enum class Clutter { kTargetOnly, kHandPath, kAllFree };
+  Clutter clutter = Clutter::kTargetOnly;
+  double free_margin_m = 0.01;
+  double support_margin_m = 0.01;
+  /// Stop after closing when the fingers closed on nothing (the outcome is Fail whatever follows).
+  bool stop_when_decided = true;
 };
 
 enum class GraspOutcome { kSuccess, kDrop, kFail };
@@ -35,9 +57,20 @@ struct GraspTrialResult {
   double target_lift_m = 0.0;     ///< target centre height gain at the end
   double target_max_displacement_m = 0.0;
   int lifted_other_id = -1;       ///< a non-target object that ended lifted, or -1
+  /// Contact facts after closing (before the lift): fingers (0-2) touching the target, and ids of
+  /// other objects the hand (palm or fingers) touched then.
+  int fingers_on_target = 0;
+  std::vector<int> touched_other_ids;
+  int free_objects = 0;           ///< objects simulated as free bodies
+  int support_objects = 0;        ///< objects kept as fixed supports
   double simulated_s = 0.0;
   double cpu_s = 0.0;
   std::string detail;
+  /// End state (pictures): object poses indexed like scene.objects, the hand pose and the opening
+  /// of each finger.
+  std::vector<Pose> final_world_T_object;
+  Pose final_world_T_hand = Pose::Identity();
+  double final_finger_q_m[2] = {0.0, 0.0};
 };
 
 /// Runs one trial. Preconditions: the scene has a target; the description has the hand, tcp and

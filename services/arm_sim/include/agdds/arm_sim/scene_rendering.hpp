@@ -2,6 +2,7 @@
 // Renders a Scene (objects, table, optionally the robot) with render_rgbd.
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "agdds/arm_sim/rgbd_renderer.hpp"
@@ -28,11 +29,33 @@ class RobotAppearance {
   std::vector<Part> parts_;
 };
 
+/// Render meshes of a hand subtree alone (the floating gripper of grasp trials), posed by the
+/// hand's world pose and the positions of its moving joints.
+class HandAppearance {
+ public:
+  /// Throws std::out_of_range when the description has no such link.
+  HandAppearance(const robot::RobotDescription& robot, const std::string& hand_link);
+  /// joint_q: one value per moving joint of the subtree, in breadth-first order (missing = 0).
+  std::vector<RenderItem> items(const Pose& world_T_hand, const std::vector<double>& joint_q) const;
+
+ private:
+  struct Part {
+    int link;
+    robot::TriangleMesh mesh;  // in the link frame
+    Eigen::Vector3f rgb;
+  };
+  const robot::RobotDescription* robot_;
+  int hand_;
+  std::vector<int> links_;  // subtree, breadth-first
+  std::vector<Part> parts_;
+};
+
 struct SceneRenderOptions {
   bool draw_table = true;
   const RobotAppearance* robot = nullptr;  ///< not owned; null = no robot in the picture
   Eigen::VectorXd robot_q;                 ///< required when robot is set
   Pose world_T_robot_base = Pose::Identity();
+  std::vector<RenderItem> extra_items;     ///< drawn as well (e.g. a floating hand)
   DepthNoise noise;
 };
 
