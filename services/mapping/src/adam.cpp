@@ -15,16 +15,18 @@ void resize_zero(GaussianAdam::Moments& s, std::size_t values) {
   s.v.assign(values, 0.0f);
 }
 
-// One Adam update of `count` parameters stored contiguously.
-void update(float* p, const float* g, GaussianAdam::Moments& s, std::size_t count, double lr, double b1, double b2,
-            double step_size_scale, double inv_sqrt_bc2, double eps) {
+// One Adam update of `count` parameters stored contiguously; their moments start at `offset`.
+void update(float* p, const float* g, GaussianAdam::Moments& s, std::size_t offset, std::size_t count, double lr,
+            double b1, double b2, double step_size_scale, double inv_sqrt_bc2, double eps) {
   const double step_size = lr * step_size_scale;
+  float* __restrict sm = s.m.data() + offset;
+  float* __restrict sv = s.v.data() + offset;
   for (std::size_t i = 0; i < count; ++i) {
     const double gi = static_cast<double>(g[i]);
-    const double m = b1 * s.m[i] + (1.0 - b1) * gi;
-    const double v = b2 * s.v[i] + (1.0 - b2) * gi * gi;
-    s.m[i] = static_cast<float>(m);
-    s.v[i] = static_cast<float>(v);
+    const double m = b1 * sm[i] + (1.0 - b1) * gi;
+    const double v = b2 * sv[i] + (1.0 - b2) * gi * gi;
+    sm[i] = static_cast<float>(m);
+    sv[i] = static_cast<float>(v);
     p[i] = static_cast<float>(p[i] - step_size * m / (std::sqrt(v) * inv_sqrt_bc2 + eps));
   }
 }
@@ -65,10 +67,12 @@ double means_learning_rate(const AdamSettings& s, int step) {
   return std::exp((1.0 - f) * std::log(lr0) + f * std::log(lr1));
 }
 
-GaussianAdam::GaussianAdam(const AdamSettings& settings, int gaussian_count) : settings_(settings) {
+GaussianAdam::GaussianAdam(const AdamSettings& settings, int gaussian_count, int thread_count) : settings_(settings) {
   const std::string why = settings.validate();
   if (!why.empty()) throw std::invalid_argument("GaussianAdam: " + why);
   if (gaussian_count < 0) throw std::invalid_argument("GaussianAdam: gaussian_count must be >= 0");
+  if (thread_count < 1) throw std::invalid_argument("GaussianAdam: thread_count must be >= 1");
+  pool_ = std::make_unique<splat::ThreadPool>(thread_count);
   const std::size_t n = static_cast<std::size_t>(gaussian_count);
   resize_zero(means_, 3 * n);
   resize_zero(log_scales_, n);
@@ -78,28 +82,46 @@ GaussianAdam::GaussianAdam(const AdamSettings& settings, int gaussian_count) : s
 }
 
 void GaussianAdam::step(splat::GaussianMap& map, const splat::GaussianGradient& grad) {
-  const std::string map_why = map.validate();
-  if (!map_why.empty()) throw std::invalid_argument("GaussianAdam::step: map: " + map_why);
-  const std::string grad_why = grad.validate();  // also checks finiteness
-  if (!grad_why.empty()) throw std::invalid_argument("GaussianAdam::step: gradient: " + grad_why);
-  if (map.size() != size() || grad.size() != size())
+  // Sizes of every member (a full map.validate() would also scan every value for finiteness,
+  // about a tenth of the step's cost; the gradient is scanned, the map is the caller's).
+  auto rows_ok = [&](const auto& x) {
+    return x.means.rows() == size() && x.log_scales.size() == size() && x.opacity_logits.size() == size() &&
+           x.colors.rows() == size() && x.target_logits.size() == size();
+  };
+  if (!rows_ok(map) || !rows_ok(grad))
     throw std::invalid_argument("GaussianAdam::step: map has " + std::to_string(map.size()) + " Gaussians, gradient " +
                                 std::to_string(grad.size()) + ", optimiser state " + std::to_string(size()) +
-                                " (call remap_rows after densification)");
+                                " (in every member; call remap_rows after densification)");
+  const std::string grad_why = grad.validate();  // also checks finiteness
+  if (!grad_why.empty()) throw std::invalid_argument("GaussianAdam::step: gradient: " + grad_why);
   const double b1 = settings_.beta1, b2 = settings_.beta2;
   const double t = static_cast<double>(step_count_ + 1);
   const double scale = 1.0 / (1.0 - std::pow(b1, t));
   const double inv_sqrt_bc2 = 1.0 / std::sqrt(1.0 - std::pow(b2, t));
   const std::size_t n = static_cast<std::size_t>(size());
   const double eps = settings_.eps;
-  update(map.means.data(), grad.means.data(), means_, 3 * n, next_means_learning_rate(), b1, b2, scale, inv_sqrt_bc2, eps);
-  update(map.log_scales.data(), grad.log_scales.data(), log_scales_, n, settings_.log_scales_lr, b1, b2, scale,
-         inv_sqrt_bc2, eps);
-  update(map.opacity_logits.data(), grad.opacity_logits.data(), opacity_logits_, n, settings_.opacity_logits_lr, b1, b2,
-         scale, inv_sqrt_bc2, eps);
-  update(map.colors.data(), grad.colors.data(), colors_, 3 * n, settings_.colors_lr, b1, b2, scale, inv_sqrt_bc2, eps);
-  update(map.target_logits.data(), grad.target_logits.data(), target_logits_, n, settings_.target_logits_lr, b1, b2,
-         scale, inv_sqrt_bc2, eps);
+  struct Group {
+    float* p;
+    const float* g;
+    Moments* s;
+    std::size_t count;
+    double lr;
+  };
+  const Group groups[5] = {{map.means.data(), grad.means.data(), &means_, 3 * n, next_means_learning_rate()},
+                           {map.log_scales.data(), grad.log_scales.data(), &log_scales_, n, settings_.log_scales_lr},
+                           {map.opacity_logits.data(), grad.opacity_logits.data(), &opacity_logits_, n,
+                            settings_.opacity_logits_lr},
+                           {map.colors.data(), grad.colors.data(), &colors_, 3 * n, settings_.colors_lr},
+                           {map.target_logits.data(), grad.target_logits.data(), &target_logits_, n,
+                            settings_.target_logits_lr}};
+  // Each group in `parts` contiguous slices, one task each; element-wise, so any split gives the same bits.
+  const int parts = pool_->thread_count();
+  pool_->parallel_for(5 * parts, [&](int task, int) {
+    const Group& gr = groups[task / parts];
+    const std::size_t begin = gr.count * static_cast<std::size_t>(task % parts) / parts;
+    const std::size_t end = gr.count * static_cast<std::size_t>(task % parts + 1) / parts;
+    update(gr.p + begin, gr.g + begin, *gr.s, begin, end - begin, gr.lr, b1, b2, scale, inv_sqrt_bc2, eps);
+  });
   ++step_count_;
 }
 

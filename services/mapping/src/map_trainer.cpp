@@ -44,7 +44,7 @@ MapTrainer::MapTrainer(splat::GaussianMap initial_map, const MapTrainerSettings&
       map_(std::move(initial_map)),
       adam_((settings.validate().empty() ? settings.adam : throw std::invalid_argument(
                                                                  "MapTrainer: " + settings.validate())),
-            map_.size()),
+            map_.size(), std::max(1, settings.thread_count)),
       renderer_(splat::RenderSettings{settings.thread_count}),
       loss_(settings.loss, SsimSettings{}, settings.thread_count),
       rng_state_(settings.seed) {

@@ -186,3 +186,37 @@ TEST(Adam, InvalidInputThrowsAndChangesNothing) {
 
 }  // namespace
 }  // namespace agdds::mapping
+
+namespace agdds::mapping {
+namespace {
+
+TEST(Adam, ThreadCountDoesNotChangeTheResult) {
+  // 1001 Gaussians: the slices of 3 threads do not divide the groups evenly.
+  auto run = [](int threads) {
+    splat::GaussianMap map = filled_map(1001, 0.5f);
+    GaussianAdam adam(AdamSettings{}, map.size(), threads);
+    for (int step = 0; step < 3; ++step) {
+      splat::GaussianGradient g = filled_map(1001, 0.0f);
+      for (int i = 0; i < g.size(); ++i) {
+        const float x = 1e-3f * static_cast<float>((i * 37 + step * 11) % 101 - 50);
+        g.means.row(i) << x, -x, 2 * x;
+        g.log_scales[i] = x;
+        g.opacity_logits[i] = -x;
+        g.colors.row(i) << x, x, -x;
+        g.target_logits[i] = 3 * x;
+      }
+      adam.step(map, g);
+    }
+    return map;
+  };
+  const splat::GaussianMap a = run(1), b = run(2), c = run(3);
+  EXPECT_EQ(a.means, b.means);
+  EXPECT_EQ(a.means, c.means);
+  EXPECT_EQ(a.colors, c.colors);
+  EXPECT_EQ(a.target_logits, b.target_logits);
+  EXPECT_NE(a.means, filled_map(1001, 0.5f).means);  // it did move
+  EXPECT_THROW(GaussianAdam(AdamSettings{}, 1, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace agdds::mapping

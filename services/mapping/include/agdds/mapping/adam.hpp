@@ -9,10 +9,12 @@
 // means_decay_steps steps and stays there; restart_means_schedule() starts that decay again (the
 // mapping service does so for each new view, whose new Gaussians need the larger steps).
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "agdds/splat/gaussian_map.hpp"
+#include "agdds/splat/thread_pool.hpp"
 
 namespace agdds::mapping {
 
@@ -39,13 +41,16 @@ double means_learning_rate(const AdamSettings& settings, int step);
 
 class GaussianAdam {
  public:
-  /// Zero moments for `gaussian_count` Gaussians. Preconditions (throw std::invalid_argument):
-  /// settings.validate() is empty, gaussian_count >= 0.
-  GaussianAdam(const AdamSettings& settings, int gaussian_count);
+  /// Zero moments for `gaussian_count` Gaussians; step() splits each group over `thread_count`
+  /// threads (the update is element-wise, so the result does not depend on it).
+  /// Preconditions (throw std::invalid_argument): settings.validate() is empty,
+  /// gaussian_count >= 0, thread_count >= 1.
+  GaussianAdam(const AdamSettings& settings, int gaussian_count, int thread_count = 1);
 
   /// One Adam step on every parameter of `map` with gradient `grad` (dL/d parameter, as from
   /// SplatRenderer::backward). Preconditions (throw std::invalid_argument, nothing changed): map,
-  /// grad and the optimiser state have the same Gaussian count; grad is finite.
+  /// grad and the optimiser state have the same Gaussian count (in every member); grad is finite.
+  /// The map's own values are the caller's to keep finite.
   void step(splat::GaussianMap& map, const splat::GaussianGradient& grad);
 
   /// Rebuilds the state after pruning or densification: new row r takes the moments of old row
@@ -73,6 +78,7 @@ class GaussianAdam {
 
  private:
   AdamSettings settings_;
+  std::unique_ptr<splat::ThreadPool> pool_;
   int step_count_ = 0;
   int schedule_start_ = 0;  ///< step count at the last restart_means_schedule()
   Moments means_, log_scales_, opacity_logits_, colors_, target_logits_;
