@@ -2,9 +2,10 @@
 // For each seed: a pile scene, views on a sphere around the target (the orchestrator's two fixed
 // views, then two more), each rendered by arm_sim and converted exactly as the mapping service
 // converts RgbdFrames; a MappingSession trains after the 2nd, 3rd and 4th view (steps_per_view
-// each); after 2 and after 4 views the map is compared with a held-out view never trained on:
-// PSNR of rgb (all pixels but ignored ones), depth mean absolute error on pixels with an observed
-// return, IoU of rendered target probability > 0.5 against the target mask.
+// each); after 2 and after 4 views the map is compared with a held-out view never trained on, at
+// the camera's resolution (the table; results.json also has the training resolution): PSNR of rgb
+// (all pixels but ignored ones), depth mean absolute error on pixels with an observed return, IoU
+// of rendered target probability > 0.5 against the target mask.
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -108,18 +109,22 @@ int main(int argc, char** argv) {
     poses.push_back(orchestrator::sphere_view(centre, 0.45, 45 * M_PI / 180, M_PI));
     poses.push_back(orchestrator::sphere_view(centre, 0.35, 30 * M_PI / 180, 0.25 * M_PI));
     const geometry::Pose held_out_pose = orchestrator::sphere_view(centre, 0.42, 40 * M_PI / 180, 1.25 * M_PI);
-    auto convert = [&](const geometry::Pose& pose) {
+    auto convert = [&](const geometry::Pose& pose, const mapping::FrameConversionSettings& how) {
       const msg::RgbdFrame m = arm_sim::to_frame_msg(arm_sim::render_scene(scene, camera, pose), camera, pose);
-      auto r = mapping::to_training_frame(m, conv);
+      auto r = mapping::to_training_frame(m, how);
       if (auto* why = std::get_if<std::string>(&r)) throw std::runtime_error("frame conversion: " + *why);
       return std::get<mapping::TrainingFrame>(std::move(r));
     };
-    const mapping::TrainingFrame held_out = convert(held_out_pose);
+    // The held-out view at the camera's own resolution (what a user compares with) and at the
+    // training resolution.
+    mapping::FrameConversionSettings full = conv;
+    full.downsample = 1;
+    const mapping::TrainingFrame held_out = convert(held_out_pose, full), held_out_train = convert(held_out_pose, conv);
     mapping::MappingSession session("bench", ms);
     double train_s = 0;
     splat::RenderImages img;
     for (std::size_t v = 0; v < poses.size(); ++v) {
-      const std::string why = session.add_view(static_cast<std::uint32_t>(v), convert(poses[v]));
+      const std::string why = session.add_view(static_cast<std::uint32_t>(v), convert(poses[v], conv));
       if (!why.empty()) throw std::runtime_error("view refused: " + why);
       if (!session.ready_to_train()) continue;
       const auto t0 = Clock::now();
@@ -130,6 +135,7 @@ int main(int argc, char** argv) {
       train_s += std::chrono::duration<double>(Clock::now() - t0).count();
       const int views = static_cast<int>(v + 1);
       if (views != 2 && views != 4) continue;
+      const Quality at_train = evaluate(version->map, held_out_train, threads, img);
       Quality q = evaluate(version->map, held_out, threads, img);
       q.train_s = train_s;
       q.steps = version->total_steps;
@@ -138,7 +144,11 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       results.push_back({{"seed", s}, {"views", views}, {"gaussians", q.gaussians}, {"psnr_db", q.psnr_db},
                          {"depth_mae_m", q.depth_mae_m}, {"target_iou", q.target_iou}, {"train_s", q.train_s},
-                         {"steps", q.steps}, {"width", held_out.camera.width}, {"height", held_out.camera.height}});
+                         {"steps", q.steps}, {"width", held_out.camera.width}, {"height", held_out.camera.height},
+                         {"at_training_resolution",
+                          {{"width", held_out_train.camera.width}, {"height", held_out_train.camera.height},
+                           {"psnr_db", at_train.psnr_db}, {"depth_mae_m", at_train.depth_mae_m},
+                           {"target_iou", at_train.target_iou}}}});
       const image_io::RgbImage row = mapping::camera_vs_map_row(held_out, img, "held-out");
       image_io::write_png(out_dir + "/seed" + std::to_string(s) + "_views" + std::to_string(views) + ".png", row);
     }
