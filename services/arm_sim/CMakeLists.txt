@@ -16,6 +16,9 @@ target_include_directories(agdds_arm_sim PUBLIC include PRIVATE src)
 target_link_libraries(agdds_arm_sim PUBLIC agdds_robot agdds_camera agdds_geometry)
 # Sources that include Simbody must not see NDEBUG (see common/robot/CMakeLists.txt).
 set_source_files_properties(src/contact_model.cpp src/scene_settling.cpp src/grasp_trial.cpp PROPERTIES COMPILE_OPTIONS "${AGDDS_SIMBODY_COMPILE_OPTIONS}")
+# GCC 12 sees SimTK::Rotation's column writes (SimTKcommon Vec.h) as out of bounds in this file:
+# a false positive inside Simbody's header.
+set_property(SOURCE src/scene_settling.cpp APPEND PROPERTY COMPILE_OPTIONS -Wno-array-bounds)
 # Where binaries find the shipped robot model when run from the build tree.
 target_compile_definitions(agdds_arm_sim PUBLIC AGDDS_ARM_SIM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 

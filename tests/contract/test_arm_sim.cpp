@@ -221,6 +221,7 @@ TEST_F(ArmSimContract, GraspOutcomesOnASingleObject) {
   EXPECT_GT(good.reply->final_width_m(), 0.01);
   EXPECT_GT(good.reply->target_lift_m(), 0.05);
   EXPECT_EQ(good.reply->lifted_object_id(), static_cast<int>(object.object_id()));
+  EXPECT_TRUE(good.reply->target_contact());
 
   geometry::Pose beside = top_down_grasp(object);
   beside.translation() += Eigen::Vector3d(0.0, 0.15, 0.0);
@@ -228,6 +229,9 @@ TEST_F(ArmSimContract, GraspOutcomesOnASingleObject) {
   ASSERT_TRUE(miss.ok()) << miss.error;
   EXPECT_EQ(miss.reply->outcome(), msg::GRASP_FAIL) << miss.reply->details();
   EXPECT_LT(miss.reply->final_width_m(), 0.005);
+  // No finger touched the target; the trial stopped once the fingers had closed on nothing.
+  EXPECT_FALSE(miss.reply->target_contact());
+  EXPECT_LT(miss.reply->sim_time_s(), 0.65);
 
   msg::GraspExecuteRequest nan_req;
   nan_req.episode_id("ep1");

@@ -1,5 +1,6 @@
 // arm_sim_bench: render time of a 320x240 RGB-D frame of a 10-object pile (goal <= 20 ms on one
-// core), with and without the robot in view, and the CPU time of settling the pile.
+// core), with and without the robot in view, the CPU time of settling the pile, camera-view IK and
+// the floating-gripper trial rate on sampled grasps (target alone and inside the pile).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "agdds/arm_sim/grasp_sampling.hpp"
 #include "agdds/arm_sim/grasp_trial.hpp"
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
@@ -27,13 +29,14 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"arm_sim renderer and scene benchmark"};
-  int width = 320, height = 240, frames = 200, objects = 10;
+  int width = 320, height = 240, frames = 200, objects = 10, trials = 10;
   std::uint64_t seed = 1;
   app.add_option("--width", width);
   app.add_option("--height", height);
   app.add_option("--frames", frames, "frames per configuration")->check(CLI::PositiveNumber);
   app.add_option("--objects", objects)->check(CLI::PositiveNumber);
   app.add_option("--seed", seed);
+  app.add_option("--trials", trials, "sampled grasp candidates per trial benchmark")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   arm_sim::SceneOptions so;
@@ -90,27 +93,29 @@ int main(int argc, char** argv) {
   std::printf("camera-view IK (17 seeds max): median %.2f ms, max %.2f ms, reachable %d/%d\n", median(ik_ms),
               *std::max_element(ik_ms.begin(), ik_ms.end()), reachable, views);
 
-  // Floating-gripper trials on a single-object scene (the pile's first object alone on the table):
-  // top-down grasps at its centre and 15 cm beside it. Trials inside the full pile take minutes
-  // of CPU each with mesh-mesh contact and are not timed here.
+  // Floating-gripper trials on sampled antipodal candidates (what agdds_label_grasps runs): the
+  // pile's target alone on the table, then inside the pile (target free, touching neighbours
+  // fixed: GraspTrialOptions::Clutter::kTargetOnly).
+  auto time_trials = [&](const arm_sim::Scene& s, const char* what) {
+    arm_sim::GraspSamplingOptions so;
+    so.count = trials;
+    so.seed = seed;
+    const auto grasps = arm_sim::sample_antipodal_grasps(s, s.target_id, so);
+    int counts[3] = {0, 0, 0};
+    double cpu = 0.0, simulated = 0.0;
+    for (const auto& g : grasps) {
+      const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(s, model.description(), {g.world_T_tcp});
+      ++counts[static_cast<int>(r.outcome)];
+      cpu += r.cpu_s;
+      simulated += r.simulated_s;
+    }
+    std::printf("floating-gripper trials, %s (%s target): %zu in %.2f s CPU = %.2f trials/s, %.2fx real time "
+                "(success %d, drop %d, fail %d)\n", what, arm_sim::family_name(s.object(s.target_id).model.family),
+                grasps.size(), cpu, grasps.size() / cpu, simulated / cpu, counts[0], counts[1], counts[2]);
+  };
   arm_sim::Scene single = scene;
-  single.objects.resize(1);
-  single.target_id = single.objects[0].id;
-  const Eigen::Vector3d c = single.objects[0].world_T_object * single.objects[0].model.bounds_centre_m;
-  int counts[3] = {0, 0, 0};
-  double trial_cpu = 0.0;
-  const int trials = 6;
-  for (int i = 0; i < trials; ++i) {
-    geometry::Pose g = geometry::Pose::Identity();
-    g.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix() *
-                 Eigen::AngleAxisd(i * M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    g.translation() = c + Eigen::Vector3d(0.0, (i % 2) * 0.15, 0.0);
-    const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(single, model.description(), {g});
-    ++counts[static_cast<int>(r.outcome)];
-    trial_cpu += r.cpu_s;
-  }
-  std::printf("floating-gripper trials, single %s: %d in %.2f s CPU = %.2f trials/s (success %d, drop %d, fail %d)\n",
-              arm_sim::family_name(single.objects[0].model.family), trials, trial_cpu, trials / trial_cpu, counts[0],
-              counts[1], counts[2]);
+  single.objects = {scene.object(scene.target_id)};
+  time_trials(single, "target alone");
+  time_trials(scene, "in the pile");
   return 0;
 }

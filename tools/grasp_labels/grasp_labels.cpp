@@ -99,9 +99,13 @@ void write_grasp_picture(const std::string& path, const arm_sim::Scene& scene, c
                          double pregrasp_m) {
   const auto cam = camera::PinholeCamera::from_horizontal_fov(400, 300, 60.0 * M_PI / 180.0);
   const Eigen::Vector3d centre = 0.5 * (g.contact_a + g.contact_b);
-  // From the robot's side, above and to the left, a little beyond the lifted position.
-  const Eigen::Vector3d look = centre + Eigen::Vector3d(0, 0, 0.04);
-  const Pose view = geometry::look_at(look + Eigen::Vector3d(-0.30, 0.22, 0.22), look);
+  // Looking along the hand's y axis (both fingers in view below the palm), from 15 deg above.
+  const Eigen::Vector3d look = centre + Eigen::Vector3d(0, 0, 0.03);
+  Eigen::Vector3d side = g.world_T_tcp.linear().col(1);
+  side.z() = 0;
+  side = side.norm() > 1e-3 ? side.normalized() : Eigen::Vector3d(-1, 0, 0);
+  if (side.x() > 0) side = -side;  // from the robot's side of the table
+  const Pose view = geometry::look_at(look + 0.38 * (std::cos(0.26) * side + std::sin(0.26) * Eigen::Vector3d::UnitZ()), look);
   auto render = [&](const arm_sim::Scene& s, const Pose& world_T_hand, double finger_q0, double finger_q1) {
     arm_sim::SceneRenderOptions o;
     o.extra_items = hand.items(world_T_hand, {finger_q0, finger_q1});
