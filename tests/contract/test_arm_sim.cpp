@@ -2,6 +2,8 @@
 // and clear refusals of bad requests.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <future>
 
@@ -240,6 +242,39 @@ TEST_F(ArmSimContract, GraspOutcomesOnASingleObject) {
   auto nan = grasp_->call(nan_req, Millis(10000));
   ASSERT_TRUE(nan);
   EXPECT_EQ(nan.reply->reply().status(), msg::STATUS_INVALID_ARGUMENT);
+}
+
+// In clutter the trial simulates the target with its touching neighbours fixed (docs/arm_sim.md):
+// seconds per grasp instead of minutes with every object free.
+TEST_F(ArmSimContract, GraspInAPileRunsInSeconds) {
+  auto r = reset(5);
+  ASSERT_TRUE(r.ok()) << r.error;
+  const msg::SceneDescription scene = *r.reply;
+  const msg::SceneObject* target = nullptr;
+  for (const auto& o : scene.objects())
+    if (o.object_id() == scene.target_object_id()) target = &o;
+  ASSERT_NE(target, nullptr);
+  // Top-down through the target's bounds centre (it may lie tumbled in the pile).
+  geometry::Pose grasp = top_down_grasp(*target);
+  grasp.translation() = msg_convert::to_pose(target->pose()) * Eigen::Vector3d(0, 0, 0.5 * target->extent_m().z());
+  auto at_target = execute({grasp});
+  ASSERT_TRUE(at_target.ok()) << at_target.error;
+  EXPECT_EQ(at_target.reply->executed_index(), 0);
+  const auto outcome = at_target.reply->outcome();
+  EXPECT_TRUE(outcome == msg::GRASP_SUCCESS || outcome == msg::GRASP_DROP || outcome == msg::GRASP_FAIL)
+      << at_target.reply->details();
+  EXPECT_GT(at_target.reply->sim_time_s(), 0.3);
+  EXPECT_LT(at_target.reply->wall_time_s(), 45.0) << at_target.reply->details();
+  std::printf("pile grasp at the target (%s): outcome %d, %.2f s wall, %s\n", target->shape_family().c_str(),
+              static_cast<int>(outcome), at_target.reply->wall_time_s(), at_target.reply->details().c_str());
+
+  // 25 cm beside the pile, over bare table: Fail, and nothing of the pile moved into the fingers.
+  geometry::Pose beside = grasp;
+  beside.translation() = Eigen::Vector3d(0.5, 0.3, 0.025);
+  auto miss = execute({beside});
+  ASSERT_TRUE(miss.ok()) << miss.error;
+  EXPECT_EQ(miss.reply->outcome(), msg::GRASP_FAIL) << miss.reply->details();
+  EXPECT_FALSE(miss.reply->target_contact());
 }
 
 TEST_F(ArmSimContract, GraspBeforeAnySceneIsRefused) {
