@@ -67,7 +67,10 @@ void add_contact_surfaces(SimTK::Body::Rigid& body, const LinkDescription& l, co
                                        .joinClique(clique));
     } else {
       // Simbody 3.7 has no box-box or cylinder contact: everything else is an elastic-foundation mesh.
-      const SimTK::ContactGeometry::TriangleMesh geo(to_polygonal_mesh(make_shape_mesh(s)));
+      const TriangleMesh mesh = s.kind == Shape::Kind::kBox && o.contact_box_divisions > 0
+                                    ? make_box_mesh(s.size_m, o.contact_box_divisions)
+                                    : make_shape_mesh(s);
+      const SimTK::ContactGeometry::TriangleMesh geo(to_polygonal_mesh(mesh));
       body.addContactSurface(X_BS, SimTK::ContactSurface(geo, o.contact_material, o.contact_thickness_m).joinClique(clique));
     }
   }

@@ -196,6 +196,7 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   ro.contact_material = SimTK::ContactMaterial(10 * kContactStiffnessPa, kContactDissipation, o.finger_friction,
                                                0.8 * o.finger_friction, 0.0);
   ro.contact_thickness_m = 0.01;
+  ro.contact_box_divisions = o.hand_box_divisions;
   const robot::SimbodyRobot built = robot::add_robot_to_system(robot, matter, forces, ro);
   const SimTK::MobilizedBody& hand_mb = matter.getMobilizedBody(built.link_body[hand]);
   const SimTK::MobilizedBody& f1 = matter.getMobilizedBody(built.joint_body[j1]);

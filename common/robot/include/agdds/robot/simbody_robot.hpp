@@ -35,6 +35,8 @@ struct SimbodyRobotOptions {
   bool add_contact = false;
   SimTK::ContactMaterial contact_material{1e6, 1.0, 1.0, 0.8, 0.0};
   double contact_thickness_m = 0.05;  ///< elastic-foundation layer thickness
+  /// Boxes become meshes with this many quads per face edge; 0 = make_shape_mesh's ~1.5 cm quads.
+  int contact_box_divisions = 0;
   /// Only links in this list get contact surfaces; empty = all built links.
   std::vector<std::string> contact_links;
 };

@@ -29,6 +29,10 @@ struct GraspTrialOptions {
   /// the speed (docs/arm_sim.md).
   double transition_velocity_mps = 3e-3;
   double accuracy = 3e-2;  ///< CPodes relative accuracy
+  /// Quads per face edge of the hand's box contact meshes (pads, palm): 2 gave the same outcomes
+  /// on 6 pile grasps as the default ~1.5 cm quads (4 per pad edge, 8 on the palm) at 1.7x the
+  /// speed; 1 was slower again (rougher contact, smaller steps). 0 = the default.
+  int hand_box_divisions = 2;
   /// How the other objects of a cluttered scene take part (the cost of mesh contact grows steeply
   /// with the number of free bodies: CPodes' finite-difference Jacobians over all of them).
   ///  - kTargetOnly: free bodies are the target and objects resting on it; objects touching a free
