@@ -349,10 +349,14 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
        << (v.contains("position_error_m") ? std::to_string(1000 * v["position_error_m"].get<double>()) : "-") << " |\n";
   if (report.contains("map")) {
     const json& m = report["map"];
-    md << "\nMap v" << m["version"] << " of views " << m["view_ids"].dump() << ": " << m["num_gaussians"]
-       << " Gaussians, " << m["training_steps"] << " training steps, final loss " << m["final_loss"]
-       << ", H_D sum " << m["h_d_sum"] << "; PSNR of the map at the captured views " << m["psnr_at_views_db"].dump()
-       << " dB (" << m["time_s"] << " s)\n\n![map](map.png)\n";
+    char line[256];
+    std::snprintf(line, sizeof(line), ": %d Gaussians, %d training steps, final loss %.4f, H_D sum %.4g; ",
+                  m["num_gaussians"].get<int>(), m["training_steps"].get<int>(), m["final_loss"].get<double>(),
+                  m["h_d_sum"].get<double>());
+    char took[64];
+    std::snprintf(took, sizeof(took), " dB (%.1f s)", m["time_s"].get<double>());
+    md << "\nMap v" << m["version"] << " of views " << m["view_ids"].dump() << line
+       << "PSNR of the map at the captured views " << m["psnr_at_views_db"].dump() << took << "\n\n![map](map.png)\n";
   }
   if (report.contains("not_run")) md << "\nNot run: " << report["not_run"].get<std::string>() << "\n";
   md << "\n![views](views.png)\n";
