@@ -8,6 +8,7 @@
 // [1e-6, 1 - 1e-6] (zero gradient where the clamp is active). SSIM: see ssim.hpp.
 
 #include "agdds/mapping/ssim.hpp"
+#include "agdds/splat/thread_pool.hpp"
 #include "agdds/mapping/training_frame.hpp"
 #include "agdds/splat/render_images.hpp"
 
@@ -52,6 +53,12 @@ class TrainingLoss {
  private:
   LossWeights weights_;
   Ssim ssim_;
+  splat::ThreadPool pool_;  ///< the per-pixel terms, split over rows
+  struct RowSums {
+    double rgb_l1 = 0, depth_l1 = 0, bce = 0;
+    int valid = 0;
+  };
+  std::vector<RowSums> row_sums_;
   std::vector<float> dssim_float_;
   std::vector<double> dssim_double_;
   template <typename Scalar>
