@@ -28,13 +28,6 @@ constexpr uint64_t kEchoIntervalNs = 200'000'000;
 constexpr size_t kPayloadBytes = 1000;
 constexpr uint64_t kBaseNs = 1'700'000'000'000'000'000ull;  // log time of the first message
 
-std::string read_text(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 template <class Type, class T>
 std::vector<uint8_t> serialize(const T& sample) {
   Type type;
@@ -108,7 +101,7 @@ class PlayerContract : public ::testing::Test {
     args.insert(args.begin(), file);
     testing::ServiceProcess p(AGDDS_BIN_AGDDS_PLAY, name, domain_.id(), args);
     const auto rc = p.child().wait(Millis(60000));
-    log_ = read_text(p.child().log_file());
+    log_ = testing::read_text(p.child().log_file());
     return rc ? *rc : -1;
   }
 
@@ -185,26 +178,26 @@ TEST_F(PlayerContract, StartPausedStepsOneMessagePerCommandFromStdin) {
                           log + "' 2>&1";
   FILE* in = ::popen(cmd.c_str(), "w");
   ASSERT_NE(in, nullptr);
-  ASSERT_TRUE(dds::poll_until([&] { return read_text(log).find("paused:") != std::string::npos; }, Millis(15000)))
-      << read_text(log);
+  ASSERT_TRUE(dds::poll_until([&] { return testing::read_text(log).find("paused:") != std::string::npos; }, Millis(15000)))
+      << testing::read_text(log);
   std::this_thread::sleep_for(Millis(300));
   EXPECT_TRUE(received(0).empty()) << "sent while paused";
   std::fputs("s\n", in);
   std::fflush(in);
   auto r = received(1);
-  ASSERT_EQ(r.size(), 1u) << read_text(log);
+  ASSERT_EQ(r.size(), 1u) << testing::read_text(log);
   EXPECT_EQ(r[0].seq, 1u);
   std::fputs(" \n", in);
   std::fflush(in);
   r = received(2);
-  ASSERT_EQ(r.size(), 2u) << read_text(log);
+  ASSERT_EQ(r.size(), 2u) << testing::read_text(log);
   EXPECT_EQ(r[1].seq, 2u);
   std::fputs("q\n", in);
   std::fflush(in);
   const int status = ::pclose(in);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_text(log);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << testing::read_text(log);
   EXPECT_EQ(received(3).size(), 2u) << "quit while paused sends nothing more";
-  EXPECT_NE(read_text(log).find("2 stepped"), std::string::npos) << read_text(log);
+  EXPECT_NE(testing::read_text(log).find("2 stepped"), std::string::npos) << testing::read_text(log);
 }
 
 TEST_F(PlayerContract, SigintStopsPlaybackCleanly) {
@@ -215,7 +208,7 @@ TEST_F(PlayerContract, SigintStopsPlaybackCleanly) {
   const auto rc = p.child().wait(Millis(10000));
   ASSERT_TRUE(rc.has_value());
   EXPECT_EQ(*rc, 0) << p.log_tail();
-  EXPECT_NE(read_text(p.child().log_file()).find("(stopped by signal)"), std::string::npos) << p.log_tail();
+  EXPECT_NE(testing::read_text(p.child().log_file()).find("(stopped by signal)"), std::string::npos) << p.log_tail();
   EXPECT_LT(received(kSamples).size(), static_cast<size_t>(kSamples));
 }
 
@@ -227,8 +220,7 @@ TEST_F(PlayerContract, RecorderToPlayerRoundTripGivesTheSameSamples) {
                                 {"-o", recorded, "--include", "ag/bench/ping"});
     dds::Writer<msg::BenchSample> ping(*node_, dds::topics::bench_ping());
     ASSERT_TRUE(ping.wait_for_readers(2, Millis(20000))) << rec.log_tail();  // our reader and the recorder
-    ASSERT_TRUE(dds::poll_until([&] { return read_text(rec.child().log_file()).find("matched 1 writer") != std::string::npos; },
-                                Millis(20000))) << rec.log_tail();
+    ASSERT_TRUE(testing::wait_for_log(rec.child(), "matched 1 writer", Millis(20000))) << rec.log_tail();
     for (int i = 1; i <= 10; ++i) {
       msg::BenchSample s;
       s.seq(static_cast<uint64_t>(i));

@@ -29,18 +29,6 @@ using dds::Millis;
 constexpr int kSamples = 30;
 constexpr size_t kPayloadBytes = 256 * 1024;
 
-std::string read_text(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-// The recorder logs "<topic> matched N writer(s)" when a subscription matches.
-bool wait_for_log(const process::ChildProcess& child, const std::string& text, Millis timeout) {
-  return dds::poll_until([&] { return read_text(child.log_file()).find(text) != std::string::npos; }, timeout);
-}
-
 struct Recording {
   std::string zstd_file, plain_file, killed_file;
   std::string setup_error;
@@ -81,7 +69,7 @@ class RecorderContract : public ::testing::Test {
     const std::string ping_topic = dds::topics::bench_ping().name, echo_topic = dds::topics::bench_echo().name;
     for (auto* r : {&zstd, &plain, &killed}) {
       for (const std::string& topic : {ping_topic, echo_topic}) {
-        if (!wait_for_log(r->child(), topic + " matched 1 writer", Millis(20000))) {
+        if (!testing::wait_for_log(r->child(), topic + " matched 1 writer", Millis(20000))) {
           rec.setup_error = r->service_name() + " did not match " + topic + "; log:\n" + r->log_tail();
           return;
         }
@@ -235,8 +223,8 @@ main().catch((e) => { console.error("mcap_check: " + e.message); process.exit(1)
   const std::string out = dir + "/out.json";
   const std::string cmd = "node '" + script + "' '" + module_dir.string() + "' '" + recording().plain_file + "' > '" + out +
                           "' 2> '" + dir + "/err.txt'";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << "@mcap/core could not read the file: " << read_text(dir + "/err.txt");
-  const nlohmann::json j = nlohmann::json::parse(read_text(out));
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "@mcap/core could not read the file: " << testing::read_text(dir + "/err.txt");
+  const nlohmann::json j = nlohmann::json::parse(testing::read_text(out));
   const auto& ping = j.at("topics").at(dds::topics::bench_ping().name);
   EXPECT_EQ(ping.at("count"), kSamples);
   EXPECT_EQ(ping.at("schema"), "agdds::msg::BenchSample");

@@ -39,17 +39,6 @@ using dds::Millis;
 constexpr int kSamples = 30;
 constexpr size_t kPayloadBytes = 256 * 1024;
 
-std::string read_text(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-bool log_contains(const process::ChildProcess& child, const std::string& text, Millis timeout) {
-  return dds::poll_until([&] { return read_text(child.log_file()).find(text) != std::string::npos; }, timeout);
-}
-
 msg::BenchSample sample(int seq) {
   msg::BenchSample s;
   s.seq(static_cast<uint64_t>(seq));
@@ -144,7 +133,7 @@ class RecorderFilesContract : public ::testing::Test {
                                          "--split-duration-s", "0.2"});
     dds::Writer<msg::BenchSample> ping(node, dds::topics::bench_ping());
     for (auto* r : {&by_size, &by_duration})
-      if (!log_contains(r->child(), "matched 1 writer", Millis(20000))) {
+      if (!testing::wait_for_log(r->child(), "matched 1 writer", Millis(20000))) {
         run.setup_error = r->service_name() + " did not match the test's writer; log:\n" + r->log_tail();
         return;
       }
@@ -250,8 +239,8 @@ main().catch((e) => { console.error("parts_check: " + e.message); process.exit(1
     std::string cmd = "node '" + script + "' '" + module_dir.string() + "'";
     for (const std::string& f : files) cmd += " '" + f + "'";
     cmd += " > '" + dir + "/out.json' 2> '" + dir + "/err.txt'";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << "@mcap/core could not read the parts: " << read_text(dir + "/err.txt");
-    const nlohmann::json j = nlohmann::json::parse(read_text(dir + "/out.json"));
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << "@mcap/core could not read the parts: " << testing::read_text(dir + "/err.txt");
+    const nlohmann::json j = nlohmann::json::parse(testing::read_text(dir + "/out.json"));
     ASSERT_EQ(j.size(), files.size());
     uint64_t total = 0;
     for (size_t i = 0; i < files.size(); ++i) {
@@ -312,7 +301,7 @@ TEST_F(RecorderFilesContract, FullDiskStopsWithAClearErrorAndLeavesAReadableFile
   opts.domain_id = domain.id();
   dds::Node node("contract_test", opts);
   dds::Writer<msg::BenchSample> ping(node, dds::topics::bench_ping());
-  ASSERT_TRUE(log_contains(recorder, "matched 1 writer", Millis(20000))) << recorder.log_tail();
+  ASSERT_TRUE(testing::wait_for_log(recorder, "matched 1 writer", Millis(20000))) << recorder.log_tail();
   ASSERT_TRUE(ping.wait_for_readers(1, Millis(10000)));
   int sent = 0;
   for (int i = 1; i <= kSamples && recorder.running(); ++i) {
@@ -322,7 +311,7 @@ TEST_F(RecorderFilesContract, FullDiskStopsWithAClearErrorAndLeavesAReadableFile
   }
   const auto rc = recorder.wait(Millis(15000));
   ASSERT_TRUE(rc.has_value()) << "the recorder did not stop on the full disk; log:\n" << recorder.log_tail();
-  const std::string log = read_text(recorder.log_file());
+  const std::string log = testing::read_text(recorder.log_file());
   ASSERT_NE(*rc, 97) << "mount failed: " << log;
   EXPECT_EQ(*rc, 1) << log;
   EXPECT_NE(log.find("No space left on device"), std::string::npos) << log;
@@ -358,7 +347,7 @@ TEST_F(RecorderFilesContract, FullWriteQueueDropsAndCountsSamplesAndTheFileStays
   opts.domain_id = domain.id();
   dds::Node node("contract_test", opts);
   dds::Writer<msg::BenchSample> ping(node, dds::topics::bench_ping());
-  ASSERT_TRUE(log_contains(rec.child(), "matched 1 writer", Millis(20000))) << rec.log_tail();
+  ASSERT_TRUE(testing::wait_for_log(rec.child(), "matched 1 writer", Millis(20000))) << rec.log_tail();
   ASSERT_TRUE(ping.wait_for_readers(1, Millis(10000)));
   constexpr int kSent = 12;  // 3 MiB against a 1 MiB queue
   for (int i = 1; i <= kSent; ++i) {
@@ -366,7 +355,7 @@ TEST_F(RecorderFilesContract, FullWriteQueueDropsAndCountsSamplesAndTheFileStays
     std::this_thread::sleep_for(Millis(25));
   }
   ping.wait_for_acknowledgments(Millis(5000));
-  EXPECT_TRUE(log_contains(rec.child(), "write queue full", Millis(5000))) << rec.log_tail();
+  EXPECT_TRUE(testing::wait_for_log(rec.child(), "write queue full", Millis(5000))) << rec.log_tail();
 
   std::string bytes;
   std::thread drain([&] {
@@ -382,7 +371,7 @@ TEST_F(RecorderFilesContract, FullWriteQueueDropsAndCountsSamplesAndTheFileStays
   drain.join();
   ::close(fd);
   ASSERT_TRUE(rc && *rc == 0) << rec.log_tail();
-  const std::string log = read_text(rec.child().log_file());
+  const std::string log = testing::read_text(rec.child().log_file());
   const size_t at = log.find(" samples were DROPPED");
   ASSERT_NE(at, std::string::npos) << log;
   const size_t start = log.rfind(' ', at - 1) + 1;

@@ -20,17 +20,6 @@ namespace {
 
 using dds::Millis;
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-bool wait_for_log(const process::ChildProcess& child, const std::string& text, Millis timeout) {
-  return dds::poll_until([&] { return read_text(child.log_file()).find(text) != std::string::npos; }, timeout);
-}
-
 const std::vector<std::string> kMappingArgs = {"--steps-per-view", "100", "--threads", "2", "--seed", "5"};
 
 struct Maps {
@@ -71,8 +60,8 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
     ASSERT_TRUE(mapping.wait_ready(status, Millis(30000), &why)) << why;
     testing::ServiceProcess recorder(AGDDS_BIN_AGDDS_RECORD, "recorder", domain.id(),
                                      {"-o", file, "--include", "ag/arm_sim/*", "--include", "ag/mapping/*"});
-    ASSERT_TRUE(wait_for_log(recorder.child(), "ag/arm_sim/rgbd matched 1 writer", Millis(20000))) << recorder.log_tail();
-    ASSERT_TRUE(wait_for_log(recorder.child(), "ag/arm_sim/scene_reset/reply matched 1 writer", Millis(20000)))
+    ASSERT_TRUE(testing::wait_for_log(recorder.child(), "ag/arm_sim/rgbd matched 1 writer", Millis(20000))) << recorder.log_tail();
+    ASSERT_TRUE(testing::wait_for_log(recorder.child(), "ag/arm_sim/scene_reset/reply matched 1 writer", Millis(20000)))
         << recorder.log_tail();
     ASSERT_TRUE(scene.wait_for_server(Millis(10000)));
     ASSERT_TRUE(camera.wait_for_server(Millis(10000)));

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace agdds::testing {
@@ -56,6 +58,17 @@ std::string make_temp_dir(const std::string& prefix) {
   std::string tmpl = "/tmp/agdds-" + prefix + "-XXXXXX";
   if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed for " + tmpl);
   return tmpl;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool wait_for_log(const process::ChildProcess& child, const std::string& text, dds::Millis timeout) {
+  return dds::poll_until([&] { return read_text(child.log_file()).find(text) != std::string::npos; }, timeout);
 }
 
 ServiceProcess::ServiceProcess(const std::string& executable, const std::string& service_name, int domain,

@@ -61,4 +61,11 @@ class ServiceProcess {
 /// A fresh temporary directory for a test's files (kept for inspection under /tmp).
 std::string make_temp_dir(const std::string& prefix);
 
+/// The whole content of a text file ("" when it cannot be read).
+std::string read_text(const std::string& path);
+
+/// Polls the child's log file until it contains `text` (e.g. the recorder's "<topic> matched 1
+/// writer(s)"); false after `timeout`.
+bool wait_for_log(const process::ChildProcess& child, const std::string& text, dds::Millis timeout);
+
 }  // namespace agdds::testing
