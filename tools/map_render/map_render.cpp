@@ -13,22 +13,6 @@
 #include "agdds/splat/ply_io.hpp"
 #include "agdds/splat/splat_renderer.hpp"
 
-namespace agdds {
-namespace {
-
-image_io::RgbImage channel_to_rgb8(const std::vector<float>& v, int w, int h, int channels) {
-  image_io::RgbImage out{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(3) * w * h)};
-  for (std::size_t p = 0; p < static_cast<std::size_t>(w) * h; ++p)
-    for (std::size_t k = 0; k < 3; ++k) {
-      const float x = v[channels == 3 ? 3 * p + k : p];
-      out.rgb[3 * p + k] = static_cast<std::uint8_t>(std::lround(255.0f * std::min(1.0f, std::max(0.0f, x))));
-    }
-  return out;
-}
-
-}  // namespace
-}  // namespace agdds
-
 int main(int argc, char** argv) {
   using namespace agdds;
   CLI::App app{"Render a 3DGS .ply from a camera pose to a PNG (rgb | depth | target probability)"};
@@ -56,9 +40,9 @@ int main(int argc, char** argv) {
     std::vector<float> depth = img.depth_m;
     for (std::size_t i = 0; i < depth.size(); ++i)
       if (img.alpha[i] < 0.5f) depth[i] = 0.0f;
-    image_io::write_png(out, image_io::hstack({channel_to_rgb8(img.rgb, width, height, 3),
+    image_io::write_png(out, image_io::hstack({image_io::from_unit_floats(width, height, img.rgb.data(), 3),
                                                image_io::colorize_depth(width, height, depth.data()),
-                                               channel_to_rgb8(img.target, width, height, 1)},
+                                               image_io::from_unit_floats(width, height, img.target.data(), 1)},
                                               {"map rgb", "map depth", "target probability"}));
     std::printf("%s: %d Gaussians rendered at %dx%d from (%.3f, %.3f, %.3f) -> %s\n", ply.c_str(), map.size(), width,
                 height, e.x(), e.y(), e.z(), out.c_str());

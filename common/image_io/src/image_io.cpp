@@ -1,6 +1,8 @@
 #include "agdds/image_io/image_io.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <tuple>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -28,19 +30,36 @@ void write_png(const std::string& path, const RgbImage& image) {
   if (!cv::imwrite(path, bgr)) throw std::runtime_error("cannot write " + path);
 }
 
+RgbImage from_unit_floats(int width, int height, const float* values, int channels) {
+  if (channels != 1 && channels != 3) throw std::invalid_argument("from_unit_floats: channels must be 1 or 3");
+  const size_t n = size_t(width) * height;
+  RgbImage out{width, height, std::vector<std::uint8_t>(3 * n)};
+  for (size_t p = 0; p < n; ++p)
+    for (size_t k = 0; k < 3; ++k) {
+      const float x = values[channels == 3 ? 3 * p + k : p];
+      out.rgb[3 * p + k] = static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(x, 0.0f, 1.0f)));
+    }
+  return out;
+}
+
+std::pair<float, float> depth_display_range(int width, int height, const float* depth_m) {
+  const size_t n = size_t(width) * height;
+  float min_m = 0.f, max_m = 0.f;
+  std::vector<float> valid;
+  for (size_t i = 0; i < n; ++i)
+    if (depth_m[i] > 0) valid.push_back(depth_m[i]);
+  if (!valid.empty()) {
+    std::sort(valid.begin(), valid.end());
+    min_m = valid[valid.size() * 2 / 100];
+    max_m = valid[valid.size() * 98 / 100];
+  }
+  if (max_m <= min_m) max_m = min_m + 1e-3f;
+  return {min_m, max_m};
+}
+
 RgbImage colorize_depth(int width, int height, const float* depth_m, float min_m, float max_m) {
   const size_t n = size_t(width) * height;
-  if (min_m == 0.f && max_m == 0.f) {
-    std::vector<float> valid;
-    for (size_t i = 0; i < n; ++i)
-      if (depth_m[i] > 0) valid.push_back(depth_m[i]);
-    if (!valid.empty()) {
-      std::sort(valid.begin(), valid.end());
-      min_m = valid[valid.size() * 2 / 100];
-      max_m = valid[valid.size() * 98 / 100];
-    }
-    if (max_m <= min_m) max_m = min_m + 1e-3f;
-  }
+  if (min_m == 0.f && max_m == 0.f) std::tie(min_m, max_m) = depth_display_range(width, height, depth_m);
   cv::Mat gray(height, width, CV_8U);
   for (size_t i = 0; i < n; ++i) {
     const float t = std::clamp((depth_m[i] - min_m) / (max_m - min_m), 0.f, 1.f);

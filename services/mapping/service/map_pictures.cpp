@@ -8,7 +8,7 @@ namespace agdds::mapping {
 namespace {
 
 image_io::RgbImage target_picture(const std::vector<float>& rgb, const std::vector<float>& target, int w, int h) {
-  const image_io::RgbImage base = to_rgb8(rgb, w, h);
+  const image_io::RgbImage base = image_io::from_unit_floats(w, h, rgb.data(), 3);
   std::vector<std::uint8_t> mask(target.size());
   for (std::size_t i = 0; i < target.size(); ++i) mask[i] = target[i] > 0.5f;
   return image_io::overlay_mask(w, h, base.rgb.data(), mask.data());
@@ -16,32 +16,18 @@ image_io::RgbImage target_picture(const std::vector<float>& rgb, const std::vect
 
 }  // namespace
 
-image_io::RgbImage to_rgb8(const std::vector<float>& rgb, int width, int height) {
-  image_io::RgbImage out{width, height, std::vector<std::uint8_t>(rgb.size())};
-  for (std::size_t i = 0; i < rgb.size(); ++i)
-    out.rgb[i] = static_cast<std::uint8_t>(std::lround(255.0f * std::min(1.0f, std::max(0.0f, rgb[i]))));
-  return out;
-}
-
 image_io::RgbImage camera_vs_map_row(const TrainingFrame& observed, const splat::RenderImages& rendered,
                                      const std::string& label) {
   const int w = observed.camera.width, h = observed.camera.height;
   if (rendered.width != w || rendered.height != h)
     throw std::invalid_argument("camera_vs_map_row: the render is not of the observed camera's size");
   // Both depths on the observed frame's range, so equal colours mean equal depths.
-  std::vector<float> valid;
-  for (float d : observed.depth_m)
-    if (is_valid_depth(d)) valid.push_back(d);
-  float lo = 0.f, hi = 0.f;
-  if (!valid.empty()) {
-    std::sort(valid.begin(), valid.end());
-    lo = valid[valid.size() * 2 / 100];
-    hi = valid[valid.size() * 98 / 100];
-  }
+  const auto [lo, hi] = image_io::depth_display_range(w, h, observed.depth_m.data());
   std::vector<float> map_depth = rendered.depth_m;
   for (std::size_t i = 0; i < map_depth.size(); ++i)
     if (rendered.alpha[i] < 0.5f) map_depth[i] = 0.f;  // what the map does not cover shows as black
-  return image_io::hstack({to_rgb8(observed.rgb, w, h), to_rgb8(rendered.rgb, w, h),
+  return image_io::hstack({image_io::from_unit_floats(w, h, observed.rgb.data(), 3),
+                           image_io::from_unit_floats(w, h, rendered.rgb.data(), 3),
                            image_io::colorize_depth(w, h, observed.depth_m.data(), lo, hi),
                            image_io::colorize_depth(w, h, map_depth.data(), lo, hi),
                            target_picture(observed.rgb, observed.target_mask, w, h),

@@ -10,9 +10,6 @@
 
 namespace agdds::mapping {
 
-/// Float rgb in [0, 1] (clamped) as 8-bit.
-image_io::RgbImage to_rgb8(const std::vector<float>& rgb, int width, int height);
-
 /// camera | map render | camera depth | map depth | target mask | map target (p > 0.5), labelled.
 /// Precondition: `rendered` is a render of `observed`'s camera (same size).
 image_io::RgbImage camera_vs_map_row(const TrainingFrame& observed, const splat::RenderImages& rendered,

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace agdds::image_io {
@@ -17,8 +18,14 @@ struct RgbImage {
 
 void write_png(const std::string& path, const RgbImage& image);
 
-/// Depth in metres coloured with the turbo map between min_m and max_m (both 0: the 2nd and 98th
-/// percentiles of valid pixels); pixels with depth 0 are black.
+/// Float values in [0, 1] (clamped) as 8-bit: `channels` 3 is interleaved rgb, 1 is grey.
+RgbImage from_unit_floats(int width, int height, const float* values, int channels);
+/// The range colorize_depth uses by default: the 2nd and 98th percentiles of the valid (> 0)
+/// depths, at least 1 mm wide; (0, 0.001) when none is valid. Pass it to colour several depth
+/// images on one scale.
+std::pair<float, float> depth_display_range(int width, int height, const float* depth_m);
+/// Depth in metres coloured with the turbo map between min_m and max_m (both 0:
+/// depth_display_range); pixels with depth 0 are black.
 RgbImage colorize_depth(int width, int height, const float* depth_m, float min_m = 0.f, float max_m = 0.f);
 
 /// The colour image with everything outside the mask (value 0) dimmed and the mask outlined.
