@@ -136,20 +136,13 @@ void MappingAdapter::on_frame(const msg::RgbdFrame& m) {
     }
     if (view) {
       const TrainingFrame& f = view->frame;
-      if (accepted_views_.count(m.view_id())) {
-        rejection = "view " + std::to_string(m.view_id()) + " of this episode was already received";
-      } else if (first_width_ != 0 && (f.camera.width != first_width_ || f.camera.height != first_height_)) {
-        rejection = "frame is " + std::to_string(f.camera.width) + "x" + std::to_string(f.camera.height) +
-                    " after downsampling, the episode's first view was " + std::to_string(first_width_) + "x" +
-                    std::to_string(first_height_);
-      } else if (std::none_of(f.depth_m.begin(), f.depth_m.end(), is_valid_depth)) {
-        rejection = "frame has no depth return outside the robot's own pixels";
-      } else {
+      rejection = new_view_refusal(m.view_id(), f, accepted_views_, first_width_, first_height_);
+      if (rejection.empty()) {
         if (first_width_ == 0) {
           first_width_ = f.camera.width;
           first_height_ = f.camera.height;
         }
-        accepted_views_.insert(m.view_id());
+        accepted_views_.push_back(m.view_id());
         view->episode_generation = episode_generation_;
         queue_.push_back(std::move(*view));
       }
@@ -188,7 +181,7 @@ void MappingAdapter::worker_loop() {
     }
     for (QueuedView& v : batch) {
       const std::string why = session->add_view(v.view_id, std::move(v.frame));
-      // The adapter checked what the session checks, so this is a bug if it happens: say so.
+      // on_frame applied new_view_refusal already, so a refusal here is a bug: say so.
       if (!why.empty()) publish_frame_status(session_episode, v.view_id, "internal: " + why);
     }
     if (!session->ready_to_train()) continue;

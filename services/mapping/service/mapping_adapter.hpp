@@ -15,9 +15,9 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "agdds/dds/io.hpp"
 #include "agdds/dds/service_runtime.hpp"
@@ -67,7 +67,7 @@ class MappingAdapter {
   std::string episode_id_;                 ///< "" until a scene was described
   std::uint64_t episode_generation_ = 0;   ///< +1 per scene; the worker compares it with its session's
   std::string last_scene_key_;             ///< client/request of the last scene reply taken
-  std::set<std::uint32_t> accepted_views_; ///< of the current episode
+  std::vector<std::uint32_t> accepted_views_;  ///< of the current episode, in arrival order
   int first_width_ = 0, first_height_ = 0; ///< training size of the episode's first view
   std::deque<QueuedView> queue_;
   std::atomic<bool> cancel_{false};

@@ -31,15 +31,22 @@ MappingSession::MappingSession(std::string episode_id, const MappingSettings& se
                                             : throw std::invalid_argument("MappingSession: " + settings.validate())),
       renderer_(splat::RenderSettings{settings.trainer.thread_count}) {}
 
+std::string new_view_refusal(std::uint32_t view_id, const TrainingFrame& frame,
+                             const std::vector<std::uint32_t>& seen_ids, int first_width, int first_height) {
+  if (std::find(seen_ids.begin(), seen_ids.end(), view_id) != seen_ids.end())
+    return "view " + std::to_string(view_id) + " was already received";
+  if (first_width != 0 && (frame.camera.width != first_width || frame.camera.height != first_height))
+    return "frame is " + std::to_string(frame.camera.width) + "x" + std::to_string(frame.camera.height) +
+           ", the episode's first view was " + std::to_string(first_width) + "x" + std::to_string(first_height);
+  if (std::none_of(frame.depth_m.begin(), frame.depth_m.end(), is_valid_depth)) return "frame has no depth return";
+  return {};
+}
+
 std::string MappingSession::add_view(std::uint32_t view_id, TrainingFrame frame) {
   if (const std::string e = frame.validate(); !e.empty()) return "invalid frame: " + e;
-  if (std::find(view_ids_.begin(), view_ids_.end(), view_id) != view_ids_.end())
-    return "view " + std::to_string(view_id) + " was already received";
-  if (!frames_.empty() && (frame.camera.width != frames_[0].camera.width || frame.camera.height != frames_[0].camera.height))
-    return "frame is " + std::to_string(frame.camera.width) + "x" + std::to_string(frame.camera.height) +
-           ", the episode's first view was " + std::to_string(frames_[0].camera.width) + "x" +
-           std::to_string(frames_[0].camera.height);
-  if (std::none_of(frame.depth_m.begin(), frame.depth_m.end(), is_valid_depth)) return "frame has no depth return";
+  const int first_width = frames_.empty() ? 0 : frames_[0].camera.width;
+  const int first_height = frames_.empty() ? 0 : frames_[0].camera.height;
+  if (std::string why = new_view_refusal(view_id, frame, view_ids_, first_width, first_height); !why.empty()) return why;
   frames_.push_back(std::move(frame));
   view_ids_.push_back(view_id);
   return {};

@@ -101,6 +101,13 @@ class MappingSession {
   std::optional<MapVersion> latest_;
 };
 
+/// Why a valid frame cannot join an episode as view `view_id`, or "" when it can: the id is in
+/// `seen_ids`, its size differs from the episode's first view (first_width x first_height; 0 x 0
+/// before the first), or it has no depth return. MappingSession::add_view applies it; the service
+/// applies it when a frame arrives, before the session sees the frame.
+std::string new_view_refusal(std::uint32_t view_id, const TrainingFrame& frame,
+                             const std::vector<std::uint32_t>& seen_ids, int first_width, int first_height);
+
 /// Half the diagonal of the axis-aligned box around the map's means (0 for fewer than 2): the
 /// "scene extent" the means learning rate scales with.
 double scene_extent_m(const splat::GaussianMap& map);
