@@ -6,6 +6,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "agdds/robot/inverse_kinematics.hpp"
+#include "arm_control.hpp"
 #include "contact_model.hpp"
 
 namespace agdds::arm_sim {
@@ -30,11 +32,9 @@ class HandController : public SimTK::Force::Custom::Implementation {
       const double f = kp * (hand_q_goal[i] - hand_.getOneQ(s, i)) - kd * hand_.getOneU(s, i) + gravity_comp_F_[i];
       hand_.applyOneMobilityForce(s, SimTK::MobilizerUIndex(i), f, mobility_forces);
     }
-    for (const SimTK::MobilizedBody* f : {&f1_, &f2_}) {
-      const double cmd = 2000.0 * (finger_q_goal - f->getOneQ(s, 0)) - 20.0 * f->getOneU(s, 0);
-      f->applyOneMobilityForce(s, SimTK::MobilizerUIndex(0), std::clamp(cmd, -finger_force_n_, finger_force_n_),
-                               mobility_forces);
-    }
+    for (const SimTK::MobilizedBody* f : {&f1_, &f2_})
+      f->applyOneMobilityForce(s, SimTK::MobilizerUIndex(0),
+                               finger_force(finger_q_goal, f->getOneQ(s, 0), f->getOneU(s, 0), finger_force_n_), mobility_forces);
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
@@ -145,8 +145,11 @@ const char* outcome_name(GraspOutcome o) {
   return "?";
 }
 
-GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::RobotDescription& robot,
-                                          const GraspCandidate& grasp, const GraspTrialOptions& o) {
+namespace {
+
+// One trial; the hand is floating (arm == nullptr) or moved by the whole arm along `plan`.
+GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& robot, const GraspCandidate& grasp,
+                           const GraspTrialOptions& o, const robot::RobotModel* arm, const ArmGraspPlan* plan) {
   const double cpu0 = cpu_seconds();
   const Eigen::Matrix3d Rg = grasp.world_T_tcp.linear();
   if (!grasp.world_T_tcp.matrix().allFinite() || (Rg.transpose() * Rg - Eigen::Matrix3d::Identity()).norm() > 1e-6)
@@ -169,7 +172,7 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   SimTK::CompliantContactSubsystem contact(system, tracker);
   // Friction transition velocity: a held object creeps at about this speed (platform-notes).
   contact.setTransitionVelocity(o.transition_velocity_mps);
-  SimTK::Force::Gravity(forces, matter, -SimTK::ZAxis, 9.81);
+  const SimTK::Force::Gravity gravity(forces, matter, -SimTK::ZAxis, 9.81);
   add_table_surface(matter, scene.table);
   const Eigen::Vector3d up_F = Rg.transpose() * Eigen::Vector3d::UnitZ();  // F has the hand's (= grasp's) axes
   const std::vector<Role> roles =
@@ -188,9 +191,15 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   }
 
   robot::SimbodyRobotOptions ro;
-  ro.root_link = o.hand_link;
-  ro.base = robot::SimbodyRobotOptions::Base::kTranslation;
-  ro.ground_T_root = robot::to_simtk(world_T_hand);
+  if (arm) {
+    // The whole arm welded at the origin (the world frame is the robot's root frame); contact on
+    // the hand subtree only.
+    for (int l : robot.subtree_links(hand)) ro.contact_links.push_back(robot.links[l].name);
+  } else {
+    ro.root_link = o.hand_link;
+    ro.base = robot::SimbodyRobotOptions::Base::kTranslation;
+    ro.ground_T_root = robot::to_simtk(world_T_hand);
+  }
   ro.add_contact = true;
   // Stiffer, thinner pads than the objects' layer: the squeeze sinks less into the pads.
   ro.contact_material = SimTK::ContactMaterial(10 * kContactStiffnessPa, kContactDissipation, o.finger_friction,
@@ -204,19 +213,34 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   double hand_mass = 0.0;
   for (int l : robot.subtree_links(hand)) hand_mass += robot.links[l].mass_kg;
   const Eigen::Vector3d g_comp = hand_mass * 9.81 * up_F;
-  auto* ctrl = new HandController(hand_mb, f1, f2, SimTK::Vec3(g_comp.x(), g_comp.y(), g_comp.z()), o.finger_force_n);
-  SimTK::Force::Custom(forces, ctrl);  // the force subsystem owns ctrl
+  HandController* ctrl = nullptr;
+  ArmTracker* arm_ctrl = nullptr;
+  if (arm) {
+    ArmControlGains gains;
+    gains.finger_force_n = o.finger_force_n;
+    arm_ctrl = new ArmTracker(matter, gravity, *arm, built, {o.finger_joints[0], o.finger_joints[1]}, gains);
+    SimTK::Force::Custom(forces, arm_ctrl);  // the force subsystem owns it
+  } else {
+    ctrl = new HandController(hand_mb, f1, f2, SimTK::Vec3(g_comp.x(), g_comp.y(), g_comp.z()), o.finger_force_n);
+    SimTK::Force::Custom(forces, ctrl);  // the force subsystem owns it
+  }
+  double& finger_q_goal = arm ? arm_ctrl->finger_q_goal : ctrl->finger_q_goal;
 
   SimTK::State state = system.realizeTopology();
   system.realizeModel(state);
   for (size_t i = 0; i < bodies.size(); ++i)
     if (bodies[i]) bodies[i]->setQToFitTransform(state, robot::to_simtk(scene.objects[i].world_T_object));
   const SimTK::Vec3 pregrasp(0, 0, -o.pregrasp_m);
-  for (int i = 0; i < 3; ++i) hand_mb.setOneQ(state, i, pregrasp[i]);
+  if (arm) {
+    set_arm_q(matter, *arm, built, plan->q_pregrasp, state);
+    arm_ctrl->follow(&plan->approach, 0.0);
+  } else {
+    for (int i = 0; i < 3; ++i) hand_mb.setOneQ(state, i, pregrasp[i]);
+    ctrl->hand_q_goal = pregrasp;
+  }
   f1.setOneQ(state, 0, 0.04);
   f2.setOneQ(state, 0, 0.04);
-  ctrl->hand_q_goal = pregrasp;
-  ctrl->finger_q_goal = 0.04;
+  finger_q_goal = 0.04;
 
   SimTK::CPodesIntegrator integ(system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
   integ.setAccuracy(o.accuracy);
@@ -263,17 +287,20 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
   std::vector<Eigen::Vector3d> start(scene.objects.size());
   for (size_t i = 0; i < start.size(); ++i) start[i] = scene.objects[i].world_T_object * scene.objects[i].model.bounds_centre_m;
 
-  // Schedule (s): approach 0-0.3, close 0.3-0.6, lift 0.6-1.0, hold 1.0-1.3.
-  const double t_approach = 0.3, t_close = 0.6, t_lift = 1.0, t_end = 1.3;
+  const double t_approach = GraspSchedule::t_approach, t_close = GraspSchedule::t_close;
+  const double t_lift = GraspSchedule::t_lift, t_end = GraspSchedule::t_end;
   const SimTK::Vec3 lift(o.lift_m * up_F.x(), o.lift_m * up_F.y(), o.lift_m * up_F.z());
   constexpr double kClosedOnNothingM = 0.003;
   bool decided_fail = false, decided_drop = false;
   for (double t = 0.01; t <= t_end + 1e-9; t += 0.01) {
-    if (t <= t_approach) {
+    // Set points for the tick ending at t (the arm's trajectories are functions of time already).
+    if (t > t_approach && t <= t_close + 1e-9) finger_q_goal = 0.0;
+    if (arm) {
+      if (t > t_close + 1e-9 && t <= t_close + 0.01 + 1e-9) arm_ctrl->follow(&plan->lift, t_close);
+    } else if (t <= t_approach) {
       ctrl->hand_q_goal = pregrasp * (1.0 - t / t_approach);
     } else if (t <= t_close) {
       ctrl->hand_q_goal = SimTK::Vec3(0);
-      ctrl->finger_q_goal = 0.0;
     } else if (t <= t_lift) {
       ctrl->hand_q_goal = lift * ((t - t_close) / (t_lift - t_close));
     } else {
@@ -281,6 +308,7 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
     }
     ts.stepTo(t);
     const SimTK::State& s = integ.getState();
+    if (arm) r.max_tracking_error_rad = std::max(r.max_tracking_error_rad, arm_ctrl->tracking_error(s));
     r.target_max_displacement_m = std::max(r.target_max_displacement_m, (centre_of(target_index) - start[target_index]).norm());
     if (o.stop_when_decided && t > t_close + 5e-3 && r.closed_width_m >= kClosedOnNothingM &&
         f1.getOneQ(s, 0) + f2.getOneQ(s, 0) < kClosedOnNothingM) {
@@ -330,6 +358,78 @@ GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::Robot
                                       : "target touched or lifted, then lost";
   }
   return r;
+}
+
+}  // namespace
+
+GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::RobotDescription& robot,
+                                          const GraspCandidate& grasp, const GraspTrialOptions& o) {
+  return run_trial(scene, robot, grasp, o, nullptr, nullptr);
+}
+
+GraspTrialResult run_arm_grasp_trial(const Scene& scene, const robot::RobotModel& model, const ArmGraspPlan& plan,
+                                     const GraspCandidate& grasp, const GraspTrialOptions& o) {
+  if (!plan.ok()) throw std::invalid_argument("run_arm_grasp_trial: no plan (" + plan.reason + ")");
+  if (plan.q_pregrasp.size() != model.dof())
+    throw std::invalid_argument("run_arm_grasp_trial: plan size differs from the robot's dof");
+  return run_trial(scene, model.description(), grasp, o, &model, &plan);
+}
+
+ArmGraspPlan plan_arm_grasp(const robot::RobotModel& model, const Eigen::VectorXd& q_seed, const GraspCandidate& grasp,
+                            const GraspTrialOptions& o) {
+  ArmGraspPlan plan;
+  const int tcp = model.description().link_index(o.tcp_link);
+  const Pose& g = grasp.world_T_tcp;
+  const Eigen::Vector3d approach = g.linear().col(2);
+  // Fingers open in every waypoint (the tracker drives the fingers separately anyway).
+  auto open = [&](Eigen::VectorXd q) {
+    for (const auto& f : o.finger_joints) q[model.q_index(f)] = 0.04;
+    return q;
+  };
+  robot::IkOptions ik;
+  ik.initial_q = q_seed;
+  ik.random_seeds = 6;
+  Pose pose = g;
+  pose.translation() = g.translation() - o.pregrasp_m * approach;
+  robot::IkResult r = robot::solve_ik(model, tcp, pose, ik);
+  if (!r.reachable) {
+    plan.reason = "pregrasp unreachable: " + r.reason;
+    return plan;
+  }
+  plan.q_pregrasp = open(r.q);
+  // Each further pose from the previous solution only: a continuous path or none.
+  ik.random_seeds = 0;
+  constexpr double kMaxJumpRad = 0.2;
+  auto line = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, int steps, const Eigen::VectorXd& q_from,
+                  const char* what, std::vector<Eigen::VectorXd>* out) {
+    out->assign(1, q_from);
+    for (int k = 1; k <= steps; ++k) {
+      pose.translation() = from + (to - from) * (static_cast<double>(k) / steps);
+      ik.initial_q = out->back();
+      r = robot::solve_ik(model, tcp, pose, ik);
+      if (!r.reachable) {
+        plan.reason = std::string(what) + " unreachable at step " + std::to_string(k) + ": " + r.reason;
+        return false;
+      }
+      if ((r.q - out->back()).cwiseAbs().maxCoeff() > kMaxJumpRad) {
+        plan.reason = std::string(what) + ": the IK solution jumps between branches at step " + std::to_string(k);
+        return false;
+      }
+      out->push_back(open(r.q));
+    }
+    return true;
+  };
+  std::vector<Eigen::VectorXd> approach_q, lift_q;
+  const Eigen::Vector3d start = g.translation() - o.pregrasp_m * approach;
+  const Eigen::Vector3d lifted = g.translation() + Eigen::Vector3d(0, 0, o.lift_m);
+  const int approach_steps = std::max(1, static_cast<int>(std::ceil(o.pregrasp_m / 0.01)));
+  const int lift_steps = std::max(1, static_cast<int>(std::ceil(o.lift_m / 0.01)));
+  if (!line(start, g.translation(), approach_steps, plan.q_pregrasp, "approach", &approach_q)) return plan;
+  if (!line(g.translation(), lifted, lift_steps, approach_q.back(), "lift", &lift_q)) return plan;
+  using Timing = robot::JointTrajectory::Timing;
+  plan.approach = robot::JointTrajectory(approach_q, GraspSchedule::t_approach, Timing::kLinear);
+  plan.lift = robot::JointTrajectory(lift_q, GraspSchedule::t_lift - GraspSchedule::t_close, Timing::kLinear);
+  return plan;
 }
 
 }  // namespace agdds::arm_sim

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "agdds/arm_sim/grasp_trial.hpp"
+#include "agdds/robot/robot_model.hpp"
 
 namespace agdds::arm_sim {
 namespace {
@@ -99,6 +100,57 @@ TEST_F(FloatingGrasp, GivenANonRigidPoseThenItThrows) {
   Pose bad = top_down({0.5, 0, 0.02});
   bad.linear() *= 1.5;
   EXPECT_THROW(run_floating_grasp_trial(scene, robot, {bad}), std::invalid_argument);
+}
+
+class ArmGrasp : public FloatingGrasp {
+ protected:
+  robot::RobotModel model = robot::RobotModel::from_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
+  Eigen::VectorXd ready() const {
+    Eigen::VectorXd q = model.neutral_q();
+    const double r[7] = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
+    for (int j = 0; j < 7; ++j) q[model.q_index("panda_joint" + std::to_string(j + 1))] = r[j];
+    return q;
+  }
+};
+
+TEST_F(ArmGrasp, GivenATopDownGraspOfTheBoxThenTheArmLiftsItLikeTheFloatingHand) {
+  const GraspCandidate grasp{top_down({0.5, 0.0, 0.025})};
+  const ArmGraspPlan plan = plan_arm_grasp(model, ready(), grasp);
+  ASSERT_TRUE(plan.ok()) << plan.reason;
+  // The plan's ends are the pregrasp, grasp and lifted tcp poses.
+  const int tcp = model.description().link_index("panda_tcp");
+  EXPECT_LT((model.link_pose(plan.q_pregrasp, tcp).translation() - Eigen::Vector3d(0.5, 0, 0.075)).norm(), 1e-3);
+  EXPECT_LT((model.link_pose(plan.approach.waypoints().back(), tcp).translation() - Eigen::Vector3d(0.5, 0, 0.025)).norm(), 1e-3);
+  EXPECT_LT((model.link_pose(plan.lift.waypoints().back(), tcp).translation() - Eigen::Vector3d(0.5, 0, 0.125)).norm(), 1e-3);
+  const GraspTrialResult arm = run_arm_grasp_trial(scene, model, plan, grasp);
+  const GraspTrialResult floating = run_floating_grasp_trial(scene, robot, grasp);
+  std::printf("arm box grasp: %s (%s), width %.4f, lift %.3f, tracking %.4f rad, cpu %.2f s for %.2f s (floating %.2f s)\n",
+              outcome_name(arm.outcome), arm.detail.c_str(), arm.final_width_m, arm.target_lift_m, arm.max_tracking_error_rad,
+              arm.cpu_s, arm.simulated_s, floating.cpu_s);
+  EXPECT_EQ(arm.outcome, GraspOutcome::kSuccess) << arm.detail;
+  EXPECT_EQ(arm.fingers_on_target, 2);
+  // Same squeeze within a few millimetres (the arm's hand yields a little: measured 35.6 vs 32.6 mm
+  // with the box held 2 mm off-centre, so the pads sink in less).
+  EXPECT_NEAR(arm.final_width_m, floating.final_width_m, 0.004);
+  EXPECT_NEAR(arm.target_lift_m, floating.target_lift_m, 0.01);
+  // The hand ends above the grasp, as planned.
+  EXPECT_GT(arm.final_world_T_hand.translation().z(), 0.1);
+}
+
+TEST_F(ArmGrasp, GivenAGraspInEmptySpaceThenTheArmClosesOnNothing) {
+  const GraspCandidate grasp{top_down({0.5, 0.2, 0.025})};
+  const ArmGraspPlan plan = plan_arm_grasp(model, ready(), grasp);
+  ASSERT_TRUE(plan.ok()) << plan.reason;
+  const GraspTrialResult r = run_arm_grasp_trial(scene, model, plan, grasp);
+  EXPECT_EQ(r.outcome, GraspOutcome::kFail) << r.detail;
+  EXPECT_LT(r.final_width_m, 0.003);
+}
+
+TEST_F(ArmGrasp, GivenAGraspOutOfReachThenThereIsNoPlanAndItSaysWhy) {
+  const ArmGraspPlan plan = plan_arm_grasp(model, ready(), {top_down({1.4, 0.0, 0.025})});
+  EXPECT_FALSE(plan.ok());
+  EXPECT_NE(plan.reason.find("pregrasp unreachable"), std::string::npos) << plan.reason;
+  EXPECT_THROW(run_arm_grasp_trial(scene, model, plan, {top_down({1.4, 0.0, 0.025})}), std::invalid_argument);
 }
 
 }  // namespace

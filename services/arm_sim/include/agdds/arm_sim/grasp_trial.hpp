@@ -1,13 +1,20 @@
 #pragma once
-// Floating-gripper grasp trial: the robot's hand alone (no arm) executes one grasp in the scene's
-// physics: start 5 cm back along the approach axis with the fingers open, approach, close with a
-// force limit, lift, hold. Ground truth for grasp labels; outcome classes as in method.md section 6.
+// Grasp trials in the scene's contact physics: start 5 cm back along the approach axis with the
+// fingers open, approach, close with a force limit, lift, hold; outcome classes as in method.md
+// section 6. Two ways to move the hand, on one schedule and one outcome rule:
+//  - floating gripper: the robot's hand alone (no arm) on a position-controlled translation
+//    mobilizer. Fast: the ground truth for grasp labels.
+//  - full arm: the whole URDF arm welded at the origin, joint-controlled along IK paths
+//    (plan_arm_grasp); what arm_sim executes. Only the hand subtree has contact surfaces: the
+//    arm's own links are collision-checked geometrically before a plan runs.
 
 #include <string>
 #include <vector>
 
 #include "agdds/arm_sim/scene.hpp"
+#include "agdds/robot/joint_trajectory.hpp"
 #include "agdds/robot/robot_description.hpp"
+#include "agdds/robot/robot_model.hpp"
 
 namespace agdds::arm_sim {
 
@@ -69,6 +76,8 @@ struct GraspTrialResult {
   int support_objects = 0;        ///< objects kept as fixed supports
   double simulated_s = 0.0;
   double cpu_s = 0.0;
+  /// Full arm only: largest |q_desired - q| of an arm joint (contact pushing the arm off its path).
+  double max_tracking_error_rad = 0.0;
   std::string detail;
   /// End state (pictures): object poses indexed like scene.objects, the hand pose and the opening
   /// of each finger.
@@ -77,9 +86,35 @@ struct GraspTrialResult {
   double final_finger_q_m[2] = {0.0, 0.0};
 };
 
+/// The trial's schedule, seconds from the start at the pregrasp: approach until t_approach, close
+/// until t_close, lift until t_lift, hold until t_end.
+struct GraspSchedule {
+  static constexpr double t_approach = 0.3, t_close = 0.6, t_lift = 1.0, t_end = 1.3;
+};
+
+/// Joint paths of the full arm for one grasp, from IK along the approach line and the lift.
+struct ArmGraspPlan {
+  Eigen::VectorXd q_pregrasp;       ///< RobotModel q order, fingers open
+  robot::JointTrajectory approach;  ///< pregrasp -> grasp at constant speed over the approach phase
+  robot::JointTrajectory lift;      ///< grasp -> lifted at constant speed over the lift phase
+  std::string reason;               ///< why there is no plan
+  bool ok() const { return !approach.empty() && !lift.empty(); }
+};
+
+/// Solves IK for the tcp at the pregrasp (from q_seed and a few random seeds), then along the
+/// approach and the lift in 1 cm steps, each from the previous solution. No plan (reason set) when
+/// a pose is unreachable or the solution jumps between IK branches (> 0.2 rad between steps).
+ArmGraspPlan plan_arm_grasp(const robot::RobotModel& model, const Eigen::VectorXd& q_seed, const GraspCandidate& grasp,
+                            const GraspTrialOptions& options = {});
+
 /// Runs one trial. Preconditions: the scene has a target; the description has the hand, tcp and
 /// finger joints named in options. Throws std::invalid_argument otherwise or for a non-rigid pose.
 GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::RobotDescription& robot,
                                           const GraspCandidate& grasp, const GraspTrialOptions& options = {});
+
+/// The same trial executed by the whole arm along `plan` (from plan_arm_grasp for `grasp`): it
+/// starts at rest at plan.q_pregrasp. Throws std::invalid_argument when the plan is not ok().
+GraspTrialResult run_arm_grasp_trial(const Scene& scene, const robot::RobotModel& model, const ArmGraspPlan& plan,
+                                     const GraspCandidate& grasp, const GraspTrialOptions& options = {});
 
 }  // namespace agdds::arm_sim

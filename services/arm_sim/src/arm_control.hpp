@@ -1,0 +1,69 @@
+#pragma once
+// Internal: joint control of the whole arm in a Simbody system (compile with
+// AGDDS_SIMBODY_COMPILE_OPTIONS). Shared by arm motions (camera moves) and full-arm grasp trials.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "agdds/robot/joint_trajectory.hpp"
+#include "agdds/robot/robot_model.hpp"
+#include "agdds/robot/simbody_robot.hpp"
+
+namespace agdds::arm_sim {
+
+struct ArmControlGains {
+  /// Closed-loop natural frequency of each arm joint (critically damped computed-torque control):
+  /// 30 rad/s makes the hand about as stiff as the floating hand's 3000 N/m.
+  double omega_rad_s = 30.0;
+  double finger_force_n = 20.0;  ///< closing force limit per finger
+};
+
+/// Force-limited position control of one finger (goal and q in m, u in m/s): the grasp's squeeze.
+inline double finger_force(double goal_m, double q_m, double u_mps, double limit_n) {
+  return std::clamp(2000.0 * (goal_m - q_m) - 20.0 * u_mps, -limit_n, limit_n);
+}
+
+/// Computed-torque tracking of a JointTrajectory for every moving joint that is not a finger
+/// (tau = M(q) (qdd_d + Kp e + Kd de) + C(q, u) - G(q) + damping u, clamped to the URDF effort),
+/// and force-limited position control of the fingers. The trajectory and finger goal are set
+/// outside the State: change them only between integrator ticks, with interpolation off
+/// (platform-notes, Simbody section). Contact forces are disturbances the feedback resists.
+class ArmTracker : public SimTK::Force::Custom::Implementation {
+ public:
+  ArmTracker(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::Force::Gravity& gravity,
+             const robot::RobotModel& model, const robot::SimbodyRobot& built, const std::vector<std::string>& finger_joints,
+             const ArmControlGains& gains);
+
+  /// Tracks `trajectory` (q order of the RobotModel; finger entries ignored) with its time 0 at
+  /// simulation time t0. The trajectory must outlive its use.
+  void follow(const robot::JointTrajectory* trajectory, double t0) {
+    trajectory_ = trajectory;
+    t0_ = t0;
+  }
+  double finger_q_goal = 0.04;  ///< opening of each finger, m
+
+  /// Current q (RobotModel order) and the largest |q_desired - q| over the arm joints now.
+  Eigen::VectorXd q(const SimTK::State& s) const;
+  double tracking_error(const SimTK::State& s) const;
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<SimTK::Vec3>& particle_forces, SimTK::Vector& mobility_forces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  const SimTK::SimbodyMatterSubsystem& matter_;
+  const SimTK::Force::Gravity& gravity_;
+  std::vector<SimTK::MobilizedBodyIndex> body_;  ///< per q entry
+  std::vector<bool> finger_;
+  std::vector<double> effort_, damping_;
+  ArmControlGains gains_;
+  const robot::JointTrajectory* trajectory_ = nullptr;
+  double t0_ = 0;
+};
+
+/// Sets the arm's joint positions (RobotModel order) and zero velocities in `state` (Model stage).
+void set_arm_q(const SimTK::SimbodyMatterSubsystem& matter, const robot::RobotModel& model,
+               const robot::SimbodyRobot& built, const Eigen::VectorXd& q, SimTK::State& state);
+
+}  // namespace agdds::arm_sim
