@@ -125,6 +125,8 @@ TEST_F(ArmSimContract, SeededPileSceneIsDeterministicAndViewsSeeTheTarget) {
   EXPECT_TRUE(m.reply->reached());
   EXPECT_TRUE(m.reply->frame_published());
   EXPECT_LT(m.reply->position_error_m(), 1e-3);
+  // The simulated arm moved there along a timed joint trajectory (half the URDF speed limits).
+  EXPECT_GT(m.reply->motion_time_s(), 0.2);
   EXPECT_LT((msg_convert::to_eigen(m.reply->achieved_camera_pose().position()) - eye).norm(), 1e-3);
 
   auto f = frames_->wait_for([](const msg::RgbdFrame& fr) { return fr.view_id() == 3; }, Millis(10000));
@@ -224,6 +226,10 @@ TEST_F(ArmSimContract, GraspOutcomesOnASingleObject) {
   EXPECT_GT(good.reply->target_lift_m(), 0.05);
   EXPECT_EQ(good.reply->lifted_object_id(), static_cast<int>(object.object_id()));
   EXPECT_TRUE(good.reply->target_contact());
+  // Executed by the whole arm: a simulated move to the pregrasp, then the grasp (1.3 s schedule).
+  EXPECT_EQ(good.reply->details().to_string().rfind("arm execution", 0), 0u) << good.reply->details();
+  EXPECT_GT(good.reply->transit_time_s(), 0.2);
+  EXPECT_NEAR(good.reply->sim_time_s(), 1.3, 0.011);
 
   geometry::Pose beside = top_down_grasp(object);
   beside.translation() += Eigen::Vector3d(0.0, 0.15, 0.0);

@@ -146,6 +146,7 @@ std::optional<msg::CameraMoveReply> ArmSimAdapter::on_camera_move(const msg::Cam
   rep.position_error_m(r.position_error_m);
   rep.orientation_error_rad(r.rotation_error_rad);
   for (int i = 0; i < 7 && i < r.q.size(); ++i) rep.joint_positions_rad()[i] = r.q(i);
+  rep.motion_time_s(r.motion_time_s);
   if (!r.reached) {
     rep.reply().status(msg::STATUS_UNREACHABLE);
     rep.reply().reason(("camera pose unreachable: " + r.reason).substr(0, 255));
@@ -191,6 +192,7 @@ std::optional<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::Gras
   if (ex.executed_index < 0) {
     rep.outcome(msg::GRASP_INVALID);
     rep.details(ex.reason.substr(0, 255));
+    for (const auto& why : ex.skipped) spdlog::info("grasp {}: skipped {}", episode_id_, why);
     return rep;
   }
   const GraspTrialResult& t = ex.trial;
@@ -205,10 +207,14 @@ std::optional<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::Gras
   rep.lifted_object_id(t.outcome == GraspOutcome::kSuccess ? world_.scene()->target_id : t.lifted_other_id);
   rep.target_lift_m(t.target_lift_m);
   rep.sim_time_s(t.simulated_s);
-  rep.details(("floating-gripper execution: " + t.detail).substr(0, 255));
-  spdlog::info("grasp {}: candidate {} of {} -> {} ({}), width {:.1f} mm, lift {:.1f} mm, {:.2f} s",
+  rep.transit_time_s(ex.transit_s);
+  std::string details = "arm execution: " + t.detail;
+  if (!ex.skipped.empty()) details += "; " + std::to_string(ex.skipped.size()) + " earlier candidate(s) skipped, first: " + ex.skipped.front();
+  rep.details(details.substr(0, 255));
+  for (const auto& why : ex.skipped) spdlog::info("grasp {}: skipped {}", episode_id_, why);
+  spdlog::info("grasp {}: candidate {} of {} -> {} ({}), width {:.1f} mm, lift {:.1f} mm, {:.2f} s simulated in {:.2f} s",
                episode_id_, ex.executed_index, poses.size(), outcome_name(t.outcome), t.detail,
-               1000 * t.final_width_m, 1000 * t.target_lift_m, ex.wall_s);
+               1000 * t.final_width_m, 1000 * t.target_lift_m, ex.simulated_s, ex.wall_s);
   return rep;
 }
 

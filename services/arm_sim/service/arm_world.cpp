@@ -1,8 +1,11 @@
 #include "arm_world.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <Eigen/Geometry>
 
+#include "agdds/arm_sim/arm_motion.hpp"
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/robot/inverse_kinematics.hpp"
 
@@ -29,6 +32,10 @@ ArmWorld::ArmWorld(WorldConfig config) : config_(std::move(config)) {
   appearance_ = std::make_unique<RobotAppearance>(*robot_);
   camera_link_ = robot_->description().link_index("camera_link");
   q_ = ready_configuration(*robot_);
+  const auto& d = robot_->description();
+  const std::vector<int> hand = d.subtree_links(d.link_index(GraspTrialOptions{}.hand_link));
+  for (int l = 0; l < static_cast<int>(d.links.size()); ++l)
+    (std::find(hand.begin(), hand.end(), l) != hand.end() ? hand_links_ : arm_links_).push_back(d.links[l].name);
 }
 
 ArmWorld::~ArmWorld() = default;
@@ -53,7 +60,38 @@ const Scene& ArmWorld::reset(SceneKind kind, uint32_t seed, int num_objects, int
   }
   scene_ = std::move(s);
   q_ = ready_configuration(*robot_);
+  std::vector<robot::Obstacle> obstacles;
+  for (const auto& o : scene_->objects)
+    obstacles.push_back(robot::Obstacle::from_mesh(o.id, o.model.render_mesh, o.world_T_object));
+  robot::CollisionOptions clearance;
+  clearance.margin_m = config_.arm_clearance_m;
+  clearance.table_z_m = scene_->table.top_z_m;
+  robot::CollisionOptions touch = clearance;
+  touch.margin_m = 0.0;
+  touch.table_margin_m = 0.0;
+  clearance_check_.reset();
+  touch_check_.reset();
+  clearance_check_.emplace(*robot_, obstacles, clearance);
+  touch_check_.emplace(*robot_, std::move(obstacles), touch);
   return *scene_;
+}
+
+robot::CollisionReport ArmWorld::check_path(const std::vector<Eigen::VectorXd>& waypoints) const {
+  robot::CollisionReport r = clearance_check_->check_path(waypoints, arm_links_);
+  if (!r.collides) r = touch_check_->check_path(waypoints, hand_links_);
+  return r;
+}
+
+std::vector<Eigen::VectorXd> ArmWorld::free_path_to(const Eigen::VectorXd& q, std::string* why) const {
+  const robot::CollisionReport direct = check_path({q_, q});
+  if (!direct.collides) return {q_, q};
+  // Through the ready configuration (hand high above the table), fingers as they are.
+  Eigen::VectorXd ready = ready_configuration(*robot_);
+  for (const auto& f : GraspTrialOptions{}.finger_joints) ready[robot_->q_index(f)] = q_[robot_->q_index(f)];
+  const robot::CollisionReport via = check_path({q_, ready, q});
+  if (!via.collides) return {q_, ready, q};
+  *why = "every path is blocked: directly, " + direct.describe() + "; through the ready configuration, " + via.describe();
+  return {};
 }
 
 Pose ArmWorld::camera_pose() const { return robot_->link_pose(q_, camera_link_); }
@@ -83,18 +121,35 @@ CameraMoveResult ArmWorld::move_camera(const Pose& world_T_camera, bool capture)
   ik.initial_q = q_;
   const robot::IkResult r = robot::solve_ik(*robot_, camera_link_, world_T_camera, ik);
   CameraMoveResult out;
-  out.reached = r.reachable;
-  out.position_error_m = r.position_error_m;
-  out.rotation_error_rad = r.rotation_error_rad;
-  if (!r.reachable) {
-    out.reason = r.reason;
-    out.q = q_;
-    out.achieved_world_T_camera = camera_pose();
-    return out;
-  }
-  q_ = r.q;
   out.q = q_;
   out.achieved_world_T_camera = camera_pose();
+  out.position_error_m = r.position_error_m;
+  out.rotation_error_rad = r.rotation_error_rad;
+  auto refuse = [&](const std::string& why) {
+    out.reached = false;
+    out.reason = why;
+    return out;
+  };
+  if (!r.reachable) return refuse(r.reason);
+  Eigen::VectorXd goal = r.q;
+  for (const auto& f : GraspTrialOptions{}.finger_joints) goal[robot_->q_index(f)] = q_[robot_->q_index(f)];
+  if (const robot::CollisionReport at = check_path({goal}); at.collides)
+    return refuse("at the camera pose the arm would collide: " + at.describe());
+  std::string why;
+  std::vector<Eigen::VectorXd> path = free_path_to(goal, &why);
+  if (path.empty()) return refuse(why);
+  out.via_retreat = path.size() > 2;
+  const ArmMotionResult motion =
+      simulate_arm_motion(*robot_, timed_joint_path(*robot_, std::move(path), config_.velocity_fraction, config_.max_acceleration));
+  q_ = motion.q_final;
+  out.reached = true;
+  out.q = q_;
+  out.motion_time_s = motion.simulated_s;
+  out.achieved_world_T_camera = camera_pose();
+  // Errors of the pose the simulated arm reached (IK tolerance plus tracking).
+  out.position_error_m = (out.achieved_world_T_camera.translation() - world_T_camera.translation()).norm();
+  out.rotation_error_rad =
+      Eigen::AngleAxisd(out.achieved_world_T_camera.linear().transpose() * world_T_camera.linear()).angle();
   if (capture) out.frame = render(out.achieved_world_T_camera);
   return out;
 }
@@ -107,34 +162,42 @@ GraspExecution ArmWorld::execute_grasp(const std::vector<Pose>& candidates, doub
     out.reason = "the candidate list is empty";
     return out;
   }
-  const int tcp = robot_->description().link_index("panda_tcp");
   GraspTrialOptions trial;
   if (lift_m > 0) trial.lift_m = lift_m;
-  int unreachable = 0;
   for (size_t i = 0; i < candidates.size(); ++i) {
-    const Pose& g = candidates[i];
-    Pose pregrasp = g;
-    pregrasp.translation() -= trial.pregrasp_m * g.linear().col(2);
-    robot::IkOptions ik;
-    ik.initial_q = q_;
-    ik.random_seeds = 6;  // many candidates may be tried: keep each check short
-    const auto pre = robot::solve_ik(*robot_, tcp, pregrasp, ik);
-    if (!pre.reachable) {
-      ++unreachable;
+    const GraspCandidate g{candidates[i]};
+    auto skip = [&](const std::string& why) { out.skipped.push_back("candidate " + std::to_string(i) + ": " + why); };
+    const ArmGraspPlan plan = plan_arm_grasp(*robot_, q_, g, trial);
+    if (!plan.ok()) {
+      skip(plan.reason);
       continue;
     }
-    ik.initial_q = pre.q;
-    const auto at = robot::solve_ik(*robot_, tcp, g, ik);
-    if (!at.reachable) {
-      ++unreachable;
+    std::string why;
+    std::vector<Eigen::VectorXd> transit = free_path_to(plan.q_pregrasp, &why);
+    if (transit.empty()) {
+      skip("to the pregrasp: " + why);
       continue;
     }
+    // Along the approach and the lift only the arm's links are checked: the hand's contact with
+    // the objects is what the trial simulates.
+    std::vector<Eigen::VectorXd> grasp_path = plan.approach.waypoints();
+    grasp_path.insert(grasp_path.end(), plan.lift.waypoints().begin() + 1, plan.lift.waypoints().end());
+    if (const robot::CollisionReport c = clearance_check_->check_path(grasp_path, arm_links_); c.collides) {
+      skip("approach and lift: " + c.describe());
+      continue;
+    }
+    const ArmMotionResult move = simulate_arm_motion(
+        *robot_, timed_joint_path(*robot_, std::move(transit), config_.velocity_fraction, config_.max_acceleration));
     out.executed_index = static_cast<int>(i);
-    out.trial = run_floating_grasp_trial(*scene_, robot_->description(), GraspCandidate{g}, trial);
+    out.transit_s = move.simulated_s;
+    out.trial = run_arm_grasp_trial(*scene_, *robot_, plan, g, trial);
+    out.simulated_s = out.transit_s + out.trial.simulated_s;
     break;
   }
-  if (out.executed_index < 0)
-    out.reason = "none of the " + std::to_string(candidates.size()) + " candidates is reachable (grasp and pregrasp by IK)";
+  if (out.executed_index < 0) {
+    out.reason = "none of the " + std::to_string(candidates.size()) + " candidates can be executed";
+    if (!out.skipped.empty()) out.reason += " (" + out.skipped.front() + (out.skipped.size() > 1 ? "; ..." : "") + ")";
+  }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

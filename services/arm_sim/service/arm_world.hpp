@@ -13,6 +13,7 @@
 #include "agdds/arm_sim/scene.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
 #include "agdds/camera/pinhole_camera.hpp"
+#include "agdds/robot/collision_check.hpp"
 #include "agdds/robot/robot_model.hpp"
 
 namespace agdds::arm_sim {
@@ -33,6 +34,11 @@ struct WorldConfig {
   DepthNoise depth_noise;                     ///< std 0 = noise-free depth
   bool render_robot = true;                   ///< the arm appears in its own camera images
   double max_reach_m = 1.0;                   ///< camera poses farther from the base are refused early
+  /// Clearance the arm keeps from objects and the table on its paths; the hand (palm, fingers,
+  /// camera) may come as close as touching, since grasps approach objects on purpose.
+  double arm_clearance_m = 0.01;
+  double velocity_fraction = 0.5;   ///< of the URDF joint velocity limits, for every move
+  double max_acceleration = 3.0;    ///< rad/s^2
 };
 
 enum class SceneKind { kPile, kPacked, kSingle };
@@ -45,13 +51,18 @@ struct CameraMoveResult {
   Eigen::VectorXd q;
   std::string reason;            ///< why not reached
   std::optional<RgbdFrame> frame;
+  double motion_time_s = 0;      ///< simulated duration of the move (0 when not reached)
+  bool via_retreat = false;      ///< the direct path was blocked: the arm went through the ready configuration
 };
 
 struct GraspExecution {
   int executed_index = -1;        ///< -1: none reachable (or the list was empty)
   GraspTrialResult trial;         ///< valid when executed_index >= 0
   std::string reason;             ///< why nothing ran
-  double wall_s = 0;
+  std::vector<std::string> skipped;  ///< why each earlier candidate was passed over
+  double transit_s = 0;           ///< simulated move from the current configuration to the pregrasp
+  double simulated_s = 0;         ///< transit + grasp trial
+  double wall_s = 0;              ///< of the whole request (planning included)
 };
 
 class ArmWorld {
@@ -63,15 +74,19 @@ class ArmWorld {
   /// id must exist in the scene (kNotFound otherwise). Throws WorldError on bad arguments.
   const Scene& reset(SceneKind kind, uint32_t seed, int num_objects, int target_id);
 
-  /// Moves the wrist camera to world_T_camera by inverse kinematics (the arm keeps its previous
-  /// configuration when the pose is unreachable) and renders a frame there when `capture`.
+  /// Moves the wrist camera to world_T_camera: inverse kinematics, a collision-checked joint path
+  /// (direct, or through the ready configuration when the direct one is blocked), simulated by the
+  /// joint-controlled arm; renders a frame at the pose reached when `capture`. The arm keeps its
+  /// configuration when the pose or every path is unreachable (reason says which).
   /// Throws WorldError: kFailedPrecondition before any reset, kInvalidArgument outside the workspace.
   CameraMoveResult move_camera(const Pose& world_T_camera, bool capture);
 
-  /// Executes the first candidate (world_T_tcp) whose grasp and pregrasp poses (5 cm back along
-  /// the approach axis) the arm reaches by IK. The grasp itself runs as a floating-gripper trial
-  /// in the scene's contact physics (the hand without the arm; see grasp_trial.hpp) on a copy of
-  /// the scene, so the scene stays as it was. Throws WorldError before any reset.
+  /// Executes the first candidate (world_T_tcp) the arm can run: IK along the approach and the
+  /// lift (plan_arm_grasp), a collision-free path from the current configuration to the pregrasp,
+  /// and the arm's links clear of the scene along the approach and the lift. The move to the
+  /// pregrasp is simulated (arm only), then the grasp by the whole arm in the scene's contact
+  /// physics (run_arm_grasp_trial) on a copy of the scene: afterwards the scene and the arm are
+  /// as they were. Throws WorldError before any reset.
   GraspExecution execute_grasp(const std::vector<Pose>& candidates, double lift_m);
 
   /// Renders the current scene from any pose (pictures, tests); does not move the arm.
@@ -90,6 +105,15 @@ class ArmWorld {
   int camera_link_ = -1;
   Eigen::VectorXd q_;
   std::optional<Scene> scene_;
+  /// The scene's objects and table as obstacles: with the arm's clearance, and touching only.
+  std::optional<robot::CollisionChecker> clearance_check_, touch_check_;
+  std::vector<std::string> arm_links_, hand_links_;  ///< links outside / inside the hand subtree
+
+  /// The first collision on the joint path (arm links with clearance, hand links touching), or free.
+  robot::CollisionReport check_path(const std::vector<Eigen::VectorXd>& waypoints) const;
+  /// A collision-free path from q_ to q: direct or through the ready configuration; empty with
+  /// `why` set when both are blocked.
+  std::vector<Eigen::VectorXd> free_path_to(const Eigen::VectorXd& q, std::string* why) const;
 };
 
 /// The arm's "ready" configuration (Panda-like: elbow up, hand pointing down over the table).
