@@ -10,3 +10,9 @@ agdds_unit_test(NAME test_label_grasps
   TIMEOUT 120)
 target_compile_definitions(test_label_grasps PRIVATE AGDDS_BIN_LABEL_GRASPS="$<TARGET_FILE:agdds_label_grasps>")
 add_dependencies(test_label_grasps agdds_label_grasps)
+
+# ArmWorld (the service's world without DDS): moves, path checks, grasp execution.
+agdds_unit_test(NAME test_arm_world
+  SOURCES test_arm_world.cpp
+  LIBS agdds_arm_world
+  TIMEOUT 180)
