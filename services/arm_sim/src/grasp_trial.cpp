@@ -23,13 +23,17 @@ class HandController : public SimTK::Force::Custom::Implementation {
       : hand_(hand), f1_(f1), f2_(f2), gravity_comp_F_(gravity_comp_F), finger_force_n_(finger_force_n) {}
 
   SimTK::Vec3 hand_q_goal{0};
+  /// The set point's velocity, fed forward: without it the hand lagged 5-8 mm behind the moving
+  /// set point, and 8 of 44 single-object grasps ended differently from the arm's execution
+  /// (which tracks its trajectory with feedforward); 1 of 44 with it (docs/arm_sim.md).
+  SimTK::Vec3 hand_v_goal{0};
   double finger_q_goal = 0.04;
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobility_forces) const override {
     constexpr double kp = 3000.0, kd = 100.0;  // N/m, N s/m: ~10 Hz for the 0.8 kg hand
     for (int i = 0; i < 3; ++i) {
-      const double f = kp * (hand_q_goal[i] - hand_.getOneQ(s, i)) - kd * hand_.getOneU(s, i) + gravity_comp_F_[i];
+      const double f = kp * (hand_q_goal[i] - hand_.getOneQ(s, i)) + kd * (hand_v_goal[i] - hand_.getOneU(s, i)) + gravity_comp_F_[i];
       hand_.applyOneMobilityForce(s, SimTK::MobilizerUIndex(i), f, mobility_forces);
     }
     for (const SimTK::MobilizedBody* f : {&f1_, &f2_})
@@ -299,12 +303,16 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
       if (t > t_close + 1e-9 && t <= t_close + 0.01 + 1e-9) arm_ctrl->follow(&plan->lift, t_close);
     } else if (t <= t_approach) {
       ctrl->hand_q_goal = pregrasp * (1.0 - t / t_approach);
+      ctrl->hand_v_goal = -pregrasp / t_approach;
     } else if (t <= t_close) {
       ctrl->hand_q_goal = SimTK::Vec3(0);
+      ctrl->hand_v_goal = SimTK::Vec3(0);
     } else if (t <= t_lift) {
       ctrl->hand_q_goal = lift * ((t - t_close) / (t_lift - t_close));
+      ctrl->hand_v_goal = lift / (t_lift - t_close);
     } else {
       ctrl->hand_q_goal = lift;
+      ctrl->hand_v_goal = SimTK::Vec3(0);
     }
     ts.stepTo(t);
     const SimTK::State& s = integ.getState();

@@ -51,7 +51,7 @@ TEST_F(FloatingGrasp, GivenATopDownGraspOfTheBoxThenItIsLiftedAndHeld) {
   std::printf("box grasp: %s (%s), width %.4f, lift %.3f, cpu %.2f s for %.2f s\n", outcome_name(r.outcome), r.detail.c_str(),
               r.final_width_m, r.target_lift_m, r.cpu_s, r.simulated_s);
   EXPECT_EQ(r.outcome, GraspOutcome::kSuccess) << r.detail;
-  // 4 cm box; the elastic-foundation layers let a 20 N squeeze sink the pads ~3.5 mm per side.
+  // 4 cm box; the elastic-foundation layers let a 20 N squeeze sink the pads ~2.2 mm per side.
   EXPECT_GT(r.final_width_m, 0.028);
   EXPECT_LT(r.final_width_m, 0.0405);
   EXPECT_GT(r.target_lift_m, 0.08);
@@ -129,9 +129,8 @@ TEST_F(ArmGrasp, GivenATopDownGraspOfTheBoxThenTheArmLiftsItLikeTheFloatingHand)
               arm.cpu_s, arm.simulated_s, floating.cpu_s);
   EXPECT_EQ(arm.outcome, GraspOutcome::kSuccess) << arm.detail;
   EXPECT_EQ(arm.fingers_on_target, 2);
-  // Same squeeze within a few millimetres (the arm's hand yields a little: measured 35.6 vs 32.6 mm
-  // with the box held 2 mm off-centre, so the pads sink in less).
-  EXPECT_NEAR(arm.final_width_m, floating.final_width_m, 0.004);
+  // The same squeeze (measured 35.6 vs 35.5 mm).
+  EXPECT_NEAR(arm.final_width_m, floating.final_width_m, 0.002);
   EXPECT_NEAR(arm.target_lift_m, floating.target_lift_m, 0.01);
   // The hand ends above the grasp, as planned.
   EXPECT_GT(arm.final_world_T_hand.translation().z(), 0.1);
