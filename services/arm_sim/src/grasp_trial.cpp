@@ -295,7 +295,7 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   const double t_lift = GraspSchedule::t_lift, t_end = GraspSchedule::t_end;
   const SimTK::Vec3 lift(o.lift_m * up_F.x(), o.lift_m * up_F.y(), o.lift_m * up_F.z());
   constexpr double kClosedOnNothingM = 0.003;
-  bool decided_fail = false, decided_drop = false;
+  bool decided_fail = false, decided_drop = false, decided_pushed = false;
   for (double t = 0.01; t <= t_end + 1e-9; t += 0.01) {
     // Set points for the tick ending at t (the arm's trajectories are functions of time already).
     if (t > t_approach && t <= t_close + 1e-9) finger_q_goal = 0.0;
@@ -328,9 +328,11 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
     if (std::abs(t - t_close) < 5e-3) {
       r.closed_width_m = f1.getOneQ(s, 0) + f2.getOneQ(s, 0);
       record_contacts(s);
-      // Closed on nothing and the target did not move: the lift cannot change a Fail.
-      if (o.stop_when_decided && r.closed_width_m < kClosedOnNothingM && r.target_max_displacement_m < 0.01) {
-        decided_fail = true;
+      // Closed on nothing: the lift cannot make it a Success (the fingers only close further).
+      // The target did not move: Fail; it was pushed 1 cm or more: Drop, which the rest of the
+      // trial cannot change either (the displacement only grows). Pile grasps often end so.
+      if (o.stop_when_decided && r.closed_width_m < kClosedOnNothingM) {
+        (r.target_max_displacement_m < 0.01 ? decided_fail : decided_pushed) = true;
         break;
       }
     }
@@ -351,6 +353,10 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   if (decided_fail) {
     r.outcome = GraspOutcome::kFail;
     r.detail = "fingers closed on nothing (stopped after closing)";
+  } else if (decided_pushed) {
+    r.outcome = GraspOutcome::kDrop;
+    r.detail = "target pushed " + std::to_string(r.target_max_displacement_m) +
+               " m, then the fingers closed on nothing (stopped after closing)";
   } else if (decided_drop) {
     r.outcome = GraspOutcome::kDrop;
     r.detail = "target lost: the fingers closed on nothing during the lift (stopped at " + std::to_string(r.simulated_s) + " s)";

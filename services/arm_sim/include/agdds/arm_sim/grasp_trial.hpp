@@ -54,7 +54,9 @@ struct GraspTrialOptions {
   Clutter clutter = Clutter::kTargetOnly;
   double free_margin_m = 0.01;
   double support_margin_m = 0.01;
-  /// Stop after closing when the fingers closed on nothing (the outcome is Fail whatever follows).
+  /// Stop once the outcome cannot change: after closing when the fingers closed on nothing (Fail
+  /// if the target did not move, else Drop), and during the lift when fingers that held
+  /// something close on nothing (Drop).
   bool stop_when_decided = true;
 };
 
