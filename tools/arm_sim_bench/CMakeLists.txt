@@ -4,4 +4,4 @@ target_link_libraries(arm_sim_bench PRIVATE agdds_arm_sim CLI11::CLI11)
 
 # Floating gripper vs full-arm execution on the same sampled grasps (agreement, rates, real-time factor).
 add_executable(agdds_grasp_agreement grasp_agreement.cpp)
-target_link_libraries(agdds_grasp_agreement PRIVATE agdds_arm_world CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(agdds_grasp_agreement PRIVATE agdds_arm_world agdds_image_io CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -15,15 +16,53 @@
 
 #include "agdds/arm_sim/grasp_sampling.hpp"
 #include "agdds/arm_sim/grasp_trial.hpp"
+#include "agdds/arm_sim/scene_rendering.hpp"
+#include "agdds/image_io/image_io.hpp"
 #include "arm_world.hpp"
 
 using namespace agdds;
+using geometry::Pose;
 using nlohmann::json;
 
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The arm at the pregrasp, at the grasp, after the lift and hold; then the floating hand's end
+// state. Seen from across the table (the robot's far side), 20 degrees above the grasp.
+void write_picture(const std::string& path, const arm_sim::ArmWorld& world, const arm_sim::RobotAppearance& looks,
+                   const arm_sim::HandAppearance& hand, const Pose& grasp,
+                   const arm_sim::GraspExecution& arm, const arm_sim::GraspTrialResult& floating) {
+  const arm_sim::Scene& scene = *world.scene();
+  const auto cam = camera::PinholeCamera::from_horizontal_fov(400, 300, 70.0 * M_PI / 180.0);
+  const Eigen::Vector3d look = grasp.translation() + Eigen::Vector3d(0, 0, 0.12);
+  const Pose view = geometry::look_at(look + 0.75 * Eigen::Vector3d(std::cos(0.35), 0.0, std::sin(0.35)), look);
+  auto after = [&](const arm_sim::GraspTrialResult& r) {
+    arm_sim::Scene s = scene;
+    for (size_t i = 0; i < s.objects.size() && i < r.final_world_T_object.size(); ++i)
+      s.objects[i].world_T_object = r.final_world_T_object[i];
+    return s;
+  };
+  auto render = [&](const arm_sim::Scene& s, const Eigen::VectorXd& q, const std::vector<arm_sim::RenderItem>& extra) {
+    arm_sim::SceneRenderOptions o;
+    if (q.size() > 0) {
+      o.robot = &looks;
+      o.robot_q = q;
+    }
+    o.extra_items = extra;
+    const arm_sim::RgbdFrame f = arm_sim::render_scene(s, cam, view, o);
+    return image_io::RgbImage{f.width, f.height, f.rgb};
+  };
+  const Eigen::VectorXd none;
+  image_io::write_png(
+      path, image_io::hstack({render(scene, arm.plan.q_pregrasp, {}), render(scene, arm.plan.approach.waypoints().back(), {}),
+                              render(after(arm.trial), arm.trial.final_q, {}),
+                              render(after(floating), none,
+                                     hand.items(floating.final_world_T_hand, {floating.final_finger_q_m[0], floating.final_finger_q_m[1]}))},
+                             {"arm: pregrasp", "arm: grasp", std::string("arm after: ") + arm_sim::outcome_name(arm.trial.outcome),
+                              std::string("floating after: ") + arm_sim::outcome_name(floating.outcome)}));
 }
 
 }  // namespace
@@ -33,6 +72,8 @@ int main(int argc, char** argv) {
   std::string kind = "pile", out_path = "grasp_agreement.jsonl";
   int first_seed = 1, seeds = 5, objects = 10, grasps_per_scene = 8;
   bool resume = false;
+  std::string pictures_dir;
+  int picture_count = 4;
   app.add_option("--kind", kind, "pile | packed | single")->check(CLI::IsMember({"pile", "packed", "single"}));
   app.add_option("--first-seed", first_seed);
   app.add_option("--seeds", seeds, "scenes: seeds first-seed .. first-seed + seeds - 1")->check(CLI::PositiveNumber);
@@ -40,7 +81,10 @@ int main(int argc, char** argv) {
   app.add_option("--grasps", grasps_per_scene, "sampled grasps on each scene's target")->check(CLI::PositiveNumber);
   app.add_option("--out", out_path, "JSON Lines, one grasp per line");
   app.add_flag("--resume", resume, "keep the grasps already in --out and run the missing ones");
+  app.add_option("--pictures", pictures_dir, "folder for PNGs of executed grasps (arm pregrasp | grasp | after | floating after)");
+  app.add_option("--picture-count", picture_count, "PNGs of the first N grasps the arm executed in this run");
   CLI11_PARSE(app, argc, argv);
+  if (!pictures_dir.empty()) std::filesystem::create_directories(pictures_dir);
 
   std::set<std::pair<int, int>> done;
   std::vector<json> rows;
@@ -65,6 +109,9 @@ int main(int argc, char** argv) {
   arm_sim::WorldConfig cfg;
   cfg.urdf_path = std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf";
   arm_sim::ArmWorld world(cfg);
+  const arm_sim::RobotAppearance looks(world.robot());
+  const arm_sim::HandAppearance hand(world.robot().description(), arm_sim::GraspTrialOptions{}.hand_link);
+  int pictures = 0;
   const arm_sim::SceneKind scene_kind = kind == "pile"     ? arm_sim::SceneKind::kPile
                                         : kind == "packed" ? arm_sim::SceneKind::kPacked
                                                            : arm_sim::SceneKind::kSingle;
@@ -98,6 +145,11 @@ int main(int argc, char** argv) {
                       {"target_lift_m", arm.trial.target_lift_m}, {"simulated_s", arm.trial.simulated_s},
                       {"transit_s", arm.transit_s}, {"cpu_s", arm.trial.cpu_s}, {"wall_s", arm_wall},
                       {"max_tracking_error_rad", arm.trial.max_tracking_error_rad}};
+        if (!pictures_dir.empty() && pictures < picture_count) {
+          ++pictures;
+          write_picture(pictures_dir + "/" + kind + "_seed" + std::to_string(seed) + "_grasp" + std::to_string(k) + ".png", world,
+                        looks, hand, g, arm, floating);
+        }
       }
       std::fprintf(stderr, "[%s seed %d grasp %d] floating %s (%.2f s cpu) | arm %s (%.2f s wall)\n", kind.c_str(), seed, k,
                    row["floating"]["outcome"].get<std::string>().c_str(), floating.cpu_s,

@@ -191,6 +191,7 @@ GraspExecution ArmWorld::execute_grasp(const std::vector<Pose>& candidates, doub
     out.executed_index = static_cast<int>(i);
     out.transit_s = move.simulated_s;
     out.trial = run_arm_grasp_trial(*scene_, *robot_, plan, g, trial);
+    out.plan = plan;
     out.simulated_s = out.transit_s + out.trial.simulated_s;
     break;
   }

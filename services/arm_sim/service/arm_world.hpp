@@ -58,6 +58,7 @@ struct CameraMoveResult {
 struct GraspExecution {
   int executed_index = -1;        ///< -1: none reachable (or the list was empty)
   GraspTrialResult trial;         ///< valid when executed_index >= 0
+  ArmGraspPlan plan;              ///< the executed candidate's joint paths
   std::string reason;             ///< why nothing ran
   std::vector<std::string> skipped;  ///< why each earlier candidate was passed over
   double transit_s = 0;           ///< simulated move from the current configuration to the pregrasp

@@ -348,6 +348,7 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   r.final_world_T_hand = robot::from_simtk(hand_mb.getBodyTransform(s));
   r.final_finger_q_m[0] = f1.getOneQ(s, 0);
   r.final_finger_q_m[1] = f2.getOneQ(s, 0);
+  if (arm) r.final_q = arm_ctrl->q(s);
   r.cpu_s = cpu_seconds() - cpu0;
 
   if (decided_fail) {

@@ -86,6 +86,7 @@ struct GraspTrialResult {
   std::vector<Pose> final_world_T_object;
   Pose final_world_T_hand = Pose::Identity();
   double final_finger_q_m[2] = {0.0, 0.0};
+  Eigen::VectorXd final_q;        ///< full arm only: the arm's configuration at the end (RobotModel q order)
 };
 
 /// The trial's schedule, seconds from the start at the pregrasp: approach until t_approach, close
