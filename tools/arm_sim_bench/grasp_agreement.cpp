@@ -33,11 +33,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // The arm at the pregrasp, at the grasp, after the lift and hold; then the floating hand's end
 // state. Seen from across the table (the robot's far side), 20 degrees above the grasp.
 void write_picture(const std::string& path, const arm_sim::ArmWorld& world, const arm_sim::RobotAppearance& looks,
-                   const arm_sim::HandAppearance& hand, const Pose& grasp,
+                   const arm_sim::HandAppearance& hand, const arm_sim::GraspCandidate& grasp,
                    const arm_sim::GraspExecution& arm, const arm_sim::GraspTrialResult& floating) {
   const arm_sim::Scene& scene = *world.scene();
   const auto cam = camera::PinholeCamera::from_horizontal_fov(400, 300, 70.0 * M_PI / 180.0);
-  const Eigen::Vector3d look = grasp.translation() + Eigen::Vector3d(0, 0, 0.12);
+  const Eigen::Vector3d look = grasp.world_T_tcp.translation() + Eigen::Vector3d(0, 0, 0.12);
   const Pose view = geometry::look_at(look + 0.75 * Eigen::Vector3d(std::cos(0.35), 0.0, std::sin(0.35)), look);
   auto after = [&](const arm_sim::GraspTrialResult& r) {
     arm_sim::Scene s = scene;
@@ -130,9 +130,10 @@ int main(int argc, char** argv) {
     const auto grasps = arm_sim::sample_antipodal_grasps(scene, scene.target_id, so);
     for (int k = 0; k < static_cast<int>(grasps.size()); ++k) {
       if (done.count({seed, k})) continue;
-      const geometry::Pose& g = grasps[k].world_T_tcp;
+      // Fingers pre-shaped to the sampled width + 2 cm, as arm_sim does for a request's width.
+      const arm_sim::GraspCandidate g{grasps[k].world_T_tcp, arm_sim::preshape_opening(grasps[k].width_m)};
       json row = {{"kind", kind}, {"seed", seed}, {"grasp", k}, {"target_family", arm_sim::family_name(scene.object(scene.target_id).model.family)}};
-      const arm_sim::GraspTrialResult floating = arm_sim::run_floating_grasp_trial(scene, world.robot().description(), {g});
+      const arm_sim::GraspTrialResult floating = arm_sim::run_floating_grasp_trial(scene, world.robot().description(), g);
       row["floating"] = {{"outcome", arm_sim::outcome_name(floating.outcome)}, {"final_width_m", floating.final_width_m},
                          {"target_lift_m", floating.target_lift_m}, {"simulated_s", floating.simulated_s}, {"cpu_s", floating.cpu_s}};
       const auto t_arm = std::chrono::steady_clock::now();

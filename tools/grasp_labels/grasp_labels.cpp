@@ -34,11 +34,12 @@ json pose_json(const Pose& T) {
   return {{"position", vec(T.translation())}, {"quaternion_wxyz", json::array({q.w(), q.x(), q.y(), q.z()})}};
 }
 
-json label_json(int index, const arm_sim::SampledGrasp& g, const arm_sim::GraspTrialResult& r) {
+json label_json(int index, const arm_sim::SampledGrasp& g, double opening_m, const arm_sim::GraspTrialResult& r) {
   return {{"type", "label"},
           {"index", index},
           {"world_T_tcp", pose_json(g.world_T_tcp)},
           {"object_width_m", g.width_m},
+          {"opening_m", opening_m},
           {"contact_a", vec(g.contact_a)},
           {"contact_b", vec(g.contact_b)},
           {"outcome", arm_sim::outcome_name(r.outcome)},
@@ -95,8 +96,8 @@ json read_existing(const std::string& path, std::set<int>* done) {
 }
 
 void write_grasp_picture(const std::string& path, const arm_sim::Scene& scene, const arm_sim::HandAppearance& hand,
-                         const Pose& tcp_T_hand, const arm_sim::SampledGrasp& g, const arm_sim::GraspTrialResult& r,
-                         double pregrasp_m) {
+                         const Pose& tcp_T_hand, const arm_sim::SampledGrasp& g, double finger_open_m,
+                         const arm_sim::GraspTrialResult& r, double pregrasp_m) {
   const auto cam = camera::PinholeCamera::from_horizontal_fov(400, 300, 60.0 * M_PI / 180.0);
   const Eigen::Vector3d centre = 0.5 * (g.contact_a + g.contact_b);
   // Looking along the hand's y axis (both fingers in view below the palm), from 15 deg above.
@@ -117,8 +118,8 @@ void write_grasp_picture(const std::string& path, const arm_sim::Scene& scene, c
   arm_sim::Scene after = scene;
   for (size_t i = 0; i < after.objects.size() && i < r.final_world_T_object.size(); ++i)
     after.objects[i].world_T_object = r.final_world_T_object[i];
-  image_io::write_png(path, image_io::hstack({render(scene, pre * tcp_T_hand, 0.04, 0.04),
-                                              render(scene, g.world_T_tcp * tcp_T_hand, 0.04, 0.04),
+  image_io::write_png(path, image_io::hstack({render(scene, pre * tcp_T_hand, finger_open_m, finger_open_m),
+                                              render(scene, g.world_T_tcp * tcp_T_hand, finger_open_m, finger_open_m),
                                               render(after, r.final_world_T_hand, r.final_finger_q_m[0], r.final_finger_q_m[1])},
                                              {"pregrasp", "grasp (open)", std::string("after: ") + arm_sim::outcome_name(r.outcome)}));
 }
@@ -130,6 +131,7 @@ int run(int argc, char** argv) {
   int objects = 10, target = -1, candidates = 64, pictures = 0, limit = -1;
   bool resume = false;
   std::string clutter = "target-only";
+  double opening_margin = 0.02;
   app.add_option("--kind", kind, "scene kind")->check(CLI::IsMember({"pile", "packed", "single"}));
   app.add_option("--seed", seed, "scene seed");
   app.add_option("--objects", objects, "objects in pile/packed scenes")->check(CLI::Range(1, 30));
@@ -143,6 +145,8 @@ int run(int argc, char** argv) {
                  "other objects in the trial: target-only (fixed obstacles, fast), hand-path (objects in the hand's path "
                  "free, slow), all-free (reference, minutes per trial)")
       ->check(CLI::IsMember({"target-only", "hand-path", "all-free"}));
+  app.add_option("--opening-margin", opening_margin,
+                 "fingers open to the candidate's width + this (m) before the approach, as arm_sim does; < 0: full stroke");
   app.add_option("--pictures", pictures_dir, "folder for PNGs of grasps before and after execution");
   app.add_option("--picture-count", pictures, "PNGs of the first N candidates labelled in this run");
   CLI11_PARSE(app, argc, argv);
@@ -180,7 +184,8 @@ int run(int argc, char** argv) {
                  {"sampling", {{"method", "antipodal"}, {"seed", grasp_seed}, {"requested", candidates},
                                {"sampled", grasps.size()}}},
                  {"trial", {{"pregrasp_m", trial.pregrasp_m}, {"lift_m", trial.lift_m},
-                            {"finger_force_n", trial.finger_force_n}, {"clutter", clutter}}}};
+                            {"finger_force_n", trial.finger_force_n}, {"clutter", clutter},
+                            {"opening_margin_m", opening_margin}}}};
   std::set<int> done;
   const bool exists = std::filesystem::exists(out) && std::filesystem::file_size(out) > 0;
   if (exists && !resume) throw std::runtime_error(out + " exists: pass --resume to continue it, or choose another --out");
@@ -207,8 +212,10 @@ int run(int argc, char** argv) {
   for (size_t i = 0; i < grasps.size(); ++i) {
     if (done.count(static_cast<int>(i))) continue;
     if (limit >= 0 && ran >= limit) break;
-    const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(scene, robot, {grasps[i].world_T_tcp}, trial);
-    file << label_json(static_cast<int>(i), grasps[i], r).dump() << '\n' << std::flush;
+    const arm_sim::GraspCandidate candidate{grasps[i].world_T_tcp, opening_margin < 0 ? 2 * arm_sim::kFingerStrokeM
+                                                                                      : arm_sim::preshape_opening(grasps[i].width_m, opening_margin)};
+    const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(scene, robot, candidate, trial);
+    file << label_json(static_cast<int>(i), grasps[i], candidate.opening_m, r).dump() << '\n' << std::flush;
     ++counts[static_cast<int>(r.outcome)];
     ++ran;
     cpu += r.cpu_s;
@@ -217,7 +224,8 @@ int run(int argc, char** argv) {
                  r.fingers_on_target, r.closed_width_m, r.final_width_m, r.free_objects, r.support_objects, r.cpu_s, ran / cpu);
     if (!pictures_dir.empty() && ran <= pictures) {
       const std::string png = pictures_dir + "/grasp_" + std::to_string(i) + "_" + arm_sim::outcome_name(r.outcome) + ".png";
-      write_grasp_picture(png, scene, hand_looks, hand_T_tcp.inverse(Eigen::Isometry), grasps[i], r, trial.pregrasp_m);
+      write_grasp_picture(png, scene, hand_looks, hand_T_tcp.inverse(Eigen::Isometry), grasps[i], 0.5 * candidate.opening_m, r,
+                          trial.pregrasp_m);
     }
   }
   std::printf("labelled %d candidates in this run (%zu sampled, %zu before): success %d, drop %d, fail %d; %.2f s CPU, "

@@ -171,12 +171,15 @@ std::optional<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::Gras
                                                   episode_id_ + "')");
   if (!(std::isfinite(req.lift_height_m()) && req.lift_height_m() >= 0 && req.lift_height_m() <= 0.3))
     return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "lift_height_m must be in [0, 0.3] (0: default 0.10 m)");
-  std::vector<Pose> poses;
+  std::vector<GraspCandidate> poses;
   for (size_t i = 0; i < req.candidates().size(); ++i) {
     const auto& g = req.candidates()[i];
     if (const std::string why = msg_convert::validate_pose(g.pose()); !why.empty())
       return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "candidate " + std::to_string(i) + ": " + why);
-    poses.push_back(msg_convert::to_pose(g.pose()));
+    if (!std::isfinite(g.width_m()) || g.width_m() < 0)
+      return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "candidate " + std::to_string(i) + ": width_m must be finite and >= 0 (0: unknown)");
+    // The fingers open to the predicted width + 2 cm (the full stroke when it is unknown).
+    poses.push_back({msg_convert::to_pose(g.pose()), preshape_opening(g.width_m())});
   }
   GraspExecution ex;
   try {

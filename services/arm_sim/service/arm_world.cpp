@@ -88,6 +88,10 @@ std::vector<Eigen::VectorXd> ArmWorld::free_path_to(const Eigen::VectorXd& q, st
   // Through the ready configuration (hand high above the table), fingers as they are.
   Eigen::VectorXd ready = ready_configuration(*robot_);
   for (const auto& f : GraspTrialOptions{}.finger_joints) ready[robot_->q_index(f)] = q_[robot_->q_index(f)];
+  if ((ready - q_).cwiseAbs().maxCoeff() < 1e-3) {  // already there: the same path
+    *why = "the path is blocked: " + direct.describe();
+    return {};
+  }
   const robot::CollisionReport via = check_path({q_, ready, q});
   if (!via.collides) return {q_, ready, q};
   *why = "every path is blocked: directly, " + direct.describe() + "; through the ready configuration, " + via.describe();
@@ -154,7 +158,7 @@ CameraMoveResult ArmWorld::move_camera(const Pose& world_T_camera, bool capture)
   return out;
 }
 
-GraspExecution ArmWorld::execute_grasp(const std::vector<Pose>& candidates, double lift_m) {
+GraspExecution ArmWorld::execute_grasp(const std::vector<GraspCandidate>& candidates, double lift_m) {
   if (!scene_) throw WorldError(WorldError::Kind::kFailedPrecondition, "no scene yet: send a scene reset first");
   const auto t0 = std::chrono::steady_clock::now();
   GraspExecution out;
@@ -165,7 +169,7 @@ GraspExecution ArmWorld::execute_grasp(const std::vector<Pose>& candidates, doub
   GraspTrialOptions trial;
   if (lift_m > 0) trial.lift_m = lift_m;
   for (size_t i = 0; i < candidates.size(); ++i) {
-    const GraspCandidate g{candidates[i]};
+    const GraspCandidate& g = candidates[i];
     auto skip = [&](const std::string& why) { out.skipped.push_back("candidate " + std::to_string(i) + ": " + why); };
     const ArmGraspPlan plan = plan_arm_grasp(*robot_, q_, g, trial);
     if (!plan.ok()) {
@@ -174,6 +178,18 @@ GraspExecution ArmWorld::execute_grasp(const std::vector<Pose>& candidates, doub
     }
     std::string why;
     std::vector<Eigen::VectorXd> transit = free_path_to(plan.q_pregrasp, &why);
+    if (transit.empty() && !plan.descent.empty()) {
+      // Into clutter: to a point farther back on the approach line, then straight down it.
+      const robot::CollisionReport down = check_path(plan.descent);
+      std::string why_start;
+      if (down.collides) {
+        why += "; descending along the approach, " + down.describe();
+      } else if (transit = free_path_to(plan.descent.front(), &why_start); !transit.empty()) {
+        transit.insert(transit.end(), plan.descent.begin() + 1, plan.descent.end());
+      } else {
+        why += "; to the start of the descent along the approach: " + why_start;
+      }
+    }
     if (transit.empty()) {
       skip("to the pregrasp: " + why);
       continue;

@@ -82,13 +82,13 @@ class ArmWorld {
   /// Throws WorldError: kFailedPrecondition before any reset, kInvalidArgument outside the workspace.
   CameraMoveResult move_camera(const Pose& world_T_camera, bool capture);
 
-  /// Executes the first candidate (world_T_tcp) the arm can run: IK along the approach and the
+  /// Executes the first candidate (tcp pose, finger opening) the arm can run: IK along the approach and the
   /// lift (plan_arm_grasp), a collision-free path from the current configuration to the pregrasp,
   /// and the arm's links clear of the scene along the approach and the lift. The move to the
   /// pregrasp is simulated (arm only), then the grasp by the whole arm in the scene's contact
   /// physics (run_arm_grasp_trial) on a copy of the scene: afterwards the scene and the arm are
   /// as they were. Throws WorldError before any reset.
-  GraspExecution execute_grasp(const std::vector<Pose>& candidates, double lift_m);
+  GraspExecution execute_grasp(const std::vector<GraspCandidate>& candidates, double lift_m);
 
   /// Renders the current scene from any pose (pictures, tests); does not move the arm.
   RgbdFrame render(const Pose& world_T_camera) const;

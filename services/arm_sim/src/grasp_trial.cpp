@@ -56,15 +56,15 @@ struct Box {
   Eigen::Vector3d lo, hi;
 };
 
-// Bounds of each collision shape of the hand subtree with the fingers open, in the tcp frame.
-std::vector<Box> hand_boxes_in_tcp(const robot::RobotDescription& robot, int hand, const Pose& hand_T_tcp) {
+// Bounds of each collision shape of the hand subtree with each finger at finger_q, in the tcp frame.
+std::vector<Box> hand_boxes_in_tcp(const robot::RobotDescription& robot, int hand, const Pose& hand_T_tcp, double finger_q) {
   std::vector<Box> boxes;
   std::vector<Pose> hand_T_link(robot.links.size(), Pose::Identity());
   for (int l : robot.subtree_links(hand)) {
     if (l != hand) {
       const auto& j = robot.joints[robot.links[l].parent_joint];
       Pose T = hand_T_link[j.parent_link] * j.parent_T_joint;
-      if (j.type == robot::JointType::kPrismatic) T.translate(j.upper * j.axis);  // open
+      if (j.type == robot::JointType::kPrismatic) T.translate(std::min(j.upper, finger_q) * j.axis);
       hand_T_link[l] = T;
     }
     for (const auto& shape : robot.links[l].collisions) {
@@ -140,6 +140,11 @@ std::vector<Role> object_roles(const Scene& scene, const std::vector<Box>& hand_
 
 }  // namespace
 
+double preshape_opening(double width_m, double margin_m) {
+  const double full = 2 * kFingerStrokeM;
+  return width_m > 0 && std::isfinite(width_m) ? std::min(full, width_m + margin_m) : full;
+}
+
 const char* outcome_name(GraspOutcome o) {
   switch (o) {
     case GraspOutcome::kSuccess: return "success";
@@ -168,6 +173,9 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
     hand_T_tcp = robot.joints[robot.links[l].parent_joint].parent_T_joint * hand_T_tcp;
   }
   const Pose world_T_hand = grasp.world_T_tcp * hand_T_tcp.inverse(Eigen::Isometry);
+  if (!(grasp.opening_m > 0) || !std::isfinite(grasp.opening_m))
+    throw std::invalid_argument("run_floating_grasp_trial: the opening must be positive");
+  const double finger_open = std::min(kFingerStrokeM, 0.5 * grasp.opening_m);
 
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter(system);
@@ -180,7 +188,7 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   add_table_surface(matter, scene.table);
   const Eigen::Vector3d up_F = Rg.transpose() * Eigen::Vector3d::UnitZ();  // F has the hand's (= grasp's) axes
   const std::vector<Role> roles =
-      object_roles(scene, hand_boxes_in_tcp(robot, hand, hand_T_tcp), grasp.world_T_tcp, o);
+      object_roles(scene, hand_boxes_in_tcp(robot, hand, hand_T_tcp, finger_open), grasp.world_T_tcp, o);
   // bodies[i] is valid for free objects only.
   std::vector<std::optional<SimTK::MobilizedBody::Free>> bodies(scene.objects.size());
   GraspTrialResult r;
@@ -242,9 +250,9 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
     for (int i = 0; i < 3; ++i) hand_mb.setOneQ(state, i, pregrasp[i]);
     ctrl->hand_q_goal = pregrasp;
   }
-  f1.setOneQ(state, 0, 0.04);
-  f2.setOneQ(state, 0, 0.04);
-  finger_q_goal = 0.04;
+  f1.setOneQ(state, 0, finger_open);
+  f2.setOneQ(state, 0, finger_open);
+  finger_q_goal = finger_open;
 
   SimTK::CPodesIntegrator integ(system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
   integ.setAccuracy(o.accuracy);
@@ -391,14 +399,14 @@ GraspTrialResult run_arm_grasp_trial(const Scene& scene, const robot::RobotModel
 }
 
 ArmGraspPlan plan_arm_grasp(const robot::RobotModel& model, const Eigen::VectorXd& q_seed, const GraspCandidate& grasp,
-                            const GraspTrialOptions& o) {
+                            const GraspTrialOptions& o, double descent_m) {
   ArmGraspPlan plan;
   const int tcp = model.description().link_index(o.tcp_link);
   const Pose& g = grasp.world_T_tcp;
   const Eigen::Vector3d approach = g.linear().col(2);
   // Fingers open in every waypoint (the tracker drives the fingers separately anyway).
   auto open = [&](Eigen::VectorXd q) {
-    for (const auto& f : o.finger_joints) q[model.q_index(f)] = 0.04;
+    for (const auto& f : o.finger_joints) q[model.q_index(f)] = std::min(kFingerStrokeM, 0.5 * grasp.opening_m);
     return q;
   };
   robot::IkOptions ik;
@@ -441,6 +449,15 @@ ArmGraspPlan plan_arm_grasp(const robot::RobotModel& model, const Eigen::VectorX
   const int lift_steps = std::max(1, static_cast<int>(std::ceil(o.lift_m / 0.01)));
   if (!line(start, g.translation(), approach_steps, plan.q_pregrasp, "approach", &approach_q)) return plan;
   if (!line(g.translation(), lifted, lift_steps, approach_q.back(), "lift", &lift_q)) return plan;
+  // The descent, computed outward from the pregrasp (continuous with it), then reversed.
+  if (descent_m > 0) {
+    const int steps = std::max(1, static_cast<int>(std::ceil(descent_m / 0.01)));
+    if (line(start, start - descent_m * approach, steps, plan.q_pregrasp, "descent", &plan.descent))
+      std::reverse(plan.descent.begin(), plan.descent.end());
+    else
+      plan.descent.clear();
+    plan.reason.clear();
+  }
   using Timing = robot::JointTrajectory::Timing;
   plan.approach = robot::JointTrajectory(approach_q, GraspSchedule::t_approach, Timing::kLinear);
   plan.lift = robot::JointTrajectory(lift_q, GraspSchedule::t_lift - GraspSchedule::t_close, Timing::kLinear);

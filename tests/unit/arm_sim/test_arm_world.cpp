@@ -92,7 +92,7 @@ TEST_F(ArmWorldTest, GivenGraspCandidatesThenTheFirstExecutableOneRunsAndTheWorl
   far.translation() = Eigen::Vector3d(1.4, 0, 0.05);
   const auto hash = world.scene()->pose_hash();
   const Eigen::VectorXd q0 = world.q();
-  const GraspExecution ex = world.execute_grasp({far, top}, 0.0);
+  const GraspExecution ex = world.execute_grasp({{far}, {top}}, 0.0);
   std::printf("grasp of a %s: candidate %d, %s (%s), transit %.2f s, %.2f s simulated in %.2f s wall\n",
               family_name(o.model.family), ex.executed_index, outcome_name(ex.trial.outcome), ex.trial.detail.c_str(),
               ex.transit_s, ex.simulated_s, ex.wall_s);
@@ -104,7 +104,7 @@ TEST_F(ArmWorldTest, GivenGraspCandidatesThenTheFirstExecutableOneRunsAndTheWorl
   EXPECT_EQ(world.scene()->pose_hash(), hash);
   EXPECT_TRUE(world.q() == q0);
 
-  const GraspExecution none = world.execute_grasp({far}, 0.0);
+  const GraspExecution none = world.execute_grasp({{far}}, 0.0);
   EXPECT_EQ(none.executed_index, -1);
   EXPECT_NE(none.reason.find("pregrasp unreachable"), std::string::npos) << none.reason;
   EXPECT_EQ(world.execute_grasp({}, 0.0).reason, "the candidate list is empty");
@@ -119,7 +119,7 @@ TEST_F(ArmWorldTest, GivenAGraspThatWouldPutTheWristIntoTheTableThenItIsSkipped)
   side.linear().col(0) = Eigen::Vector3d(0, 1, 0);   // closing along y
   side.linear().col(1) = side.linear().col(2).cross(side.linear().col(0));
   side.translation() = Eigen::Vector3d(0.5, 0.25, 0.01);
-  const GraspExecution ex = world.execute_grasp({side}, 0.0);
+  const GraspExecution ex = world.execute_grasp({{side}}, 0.0);
   std::printf("side grasp at the table: %d %s\n", ex.executed_index, ex.reason.c_str());
   EXPECT_EQ(ex.executed_index, -1);
   EXPECT_NE(ex.reason.find("table"), std::string::npos) << ex.reason;

@@ -96,6 +96,19 @@ TEST_F(FloatingGrasp, GivenClutterThenTheTargetOnlyTrialMatchesTheFullSimulation
   EXPECT_EQ(gap.outcome, GraspOutcome::kFail) << gap.detail;
 }
 
+TEST_F(FloatingGrasp, GivenAPreshapedOpeningThenItMustClearTheObject) {
+  EXPECT_DOUBLE_EQ(preshape_opening(0.04), 0.06);
+  EXPECT_DOUBLE_EQ(preshape_opening(0.07), 0.08);  // at most the stroke
+  EXPECT_DOUBLE_EQ(preshape_opening(0.0), 0.08);   // unknown width: full stroke
+  const Pose grasp = top_down({0.5, 0.0, 0.025});
+  const GraspTrialResult fits = run_floating_grasp_trial(scene, robot, {grasp, preshape_opening(0.04)});
+  EXPECT_EQ(fits.outcome, GraspOutcome::kSuccess) << fits.detail;
+  // Pre-shaped 6 cm around the 4 cm box: the same grasp as with the fingers wide open.
+  const GraspTrialResult wide = run_floating_grasp_trial(scene, robot, {grasp});
+  EXPECT_NEAR(fits.final_width_m, wide.final_width_m, 1e-3);
+  EXPECT_THROW(run_floating_grasp_trial(scene, robot, {grasp, 0.0}), std::invalid_argument);
+}
+
 TEST_F(FloatingGrasp, GivenANonRigidPoseThenItThrows) {
   Pose bad = top_down({0.5, 0, 0.02});
   bad.linear() *= 1.5;
@@ -117,6 +130,11 @@ TEST_F(ArmGrasp, GivenATopDownGraspOfTheBoxThenTheArmLiftsItLikeTheFloatingHand)
   const GraspCandidate grasp{top_down({0.5, 0.0, 0.025})};
   const ArmGraspPlan plan = plan_arm_grasp(model, ready(), grasp);
   ASSERT_TRUE(plan.ok()) << plan.reason;
+  EXPECT_DOUBLE_EQ(plan.q_pregrasp[model.q_index("panda_finger_joint1")], 0.04);  // full stroke by default
+  const ArmGraspPlan preshaped = plan_arm_grasp(model, ready(), {grasp.world_T_tcp, 0.06});
+  ASSERT_TRUE(preshaped.ok()) << preshaped.reason;
+  EXPECT_DOUBLE_EQ(preshaped.q_pregrasp[model.q_index("panda_finger_joint2")], 0.03);
+  EXPECT_DOUBLE_EQ(preshaped.approach.waypoints().back()[model.q_index("panda_finger_joint1")], 0.03);
   // The plan's ends are the pregrasp, grasp and lifted tcp poses.
   const int tcp = model.description().link_index("panda_tcp");
   EXPECT_LT((model.link_pose(plan.q_pregrasp, tcp).translation() - Eigen::Vector3d(0.5, 0, 0.075)).norm(), 1e-3);

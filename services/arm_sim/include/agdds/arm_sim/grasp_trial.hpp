@@ -18,10 +18,20 @@
 
 namespace agdds::arm_sim {
 
-/// A grasp: the pose of the tool-centre-point frame (approach axis z, closing axis x).
+/// Finger travel of the panda_like hand: each finger 0 (closed) .. 0.04 m, opening = the sum.
+constexpr double kFingerStrokeM = 0.04;
+
+/// A grasp: the pose of the tool-centre-point frame (approach axis z, closing axis x) and how
+/// wide the fingers open before the approach (clamped to the stroke).
 struct GraspCandidate {
   Pose world_T_tcp = Pose::Identity();
+  double opening_m = 2 * kFingerStrokeM;
 };
+
+/// Pre-shaped opening for an object `width_m` thick between the fingers: width + margin, at most
+/// the full stroke; the full stroke when the width is unknown (<= 0). Narrower fingers sweep less
+/// of the clutter around the target on the way in.
+double preshape_opening(double width_m, double margin_m = 0.02);
 
 struct GraspTrialOptions {
   std::string hand_link = "panda_hand";
@@ -100,6 +110,10 @@ struct ArmGraspPlan {
   Eigen::VectorXd q_pregrasp;       ///< RobotModel q order, fingers open
   robot::JointTrajectory approach;  ///< pregrasp -> grasp at constant speed over the approach phase
   robot::JointTrajectory lift;      ///< grasp -> lifted at constant speed over the lift phase
+  /// Joint waypoints of a straight descent along the approach axis from `descent_m` farther back
+  /// down to the pregrasp (1 cm apart): a way into clutter when the direct move is blocked. Empty
+  /// when IK has no continuous solution there.
+  std::vector<Eigen::VectorXd> descent;
   std::string reason;               ///< why there is no plan
   bool ok() const { return !approach.empty() && !lift.empty(); }
 };
@@ -108,7 +122,7 @@ struct ArmGraspPlan {
 /// approach and the lift in 1 cm steps, each from the previous solution. No plan (reason set) when
 /// a pose is unreachable or the solution jumps between IK branches (> 0.2 rad between steps).
 ArmGraspPlan plan_arm_grasp(const robot::RobotModel& model, const Eigen::VectorXd& q_seed, const GraspCandidate& grasp,
-                            const GraspTrialOptions& options = {});
+                            const GraspTrialOptions& options = {}, double descent_m = 0.10);
 
 /// Runs one trial. Preconditions: the scene has a target; the description has the hand, tcp and
 /// finger joints named in options. Throws std::invalid_argument otherwise or for a non-rigid pose.
