@@ -299,12 +299,14 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
                             {"reached", true},
                             {"camera_position_m", {p.x(), p.y(), p.z()}},
                             {"position_error_m", r.reply->position_error_m()},
+                            {"arm_motion_s", r.reply->motion_time_s()},
                             {"valid_depth_ratio", double(valid) / (w * h)},
                             {"target_pixels", target_px},
                             {"time_s", since(t)}});
-      char line[160];
-      std::snprintf(line, sizeof(line), "view %zu/%zu captured: %dx%d, %.0f%% valid depth, %zu target pixels (%.1f s)",
-                    v + 1, views.size(), w, h, 100.0 * valid / (w * h), target_px, since(t));
+      char line[200];
+      std::snprintf(line, sizeof(line),
+                    "view %zu/%zu captured: %dx%d, %.0f%% valid depth, %zu target pixels (arm moved %.1f s simulated; %.1f s)",
+                    v + 1, views.size(), w, h, 100.0 * valid / (w * h), target_px, r.reply->motion_time_s(), since(t));
       progress.report(msg::PHASE_CAPTURE, captured, o.fixed_views, line);
     }
     report["views"] = views_json;
@@ -341,12 +343,13 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
   md << "# Episode " << o.episode_id << "\n\n"
      << "Scene: " << o.scene_kind << ", seed " << o.seed << ", " << report["scene"].value("objects", json::array()).size()
      << " objects, target " << report["scene"].value("target_object_id", -1) << ", hash "
-     << report["scene"].value("hash", std::string("-")) << "\n\n| view | reached | valid depth | target px | camera error (mm) |\n|---:|---|---:|---:|---:|\n";
+     << report["scene"].value("hash", std::string("-")) << "\n\n| view | reached | valid depth | target px | camera error (mm) | arm move (s, simulated) |\n|---:|---|---:|---:|---:|---:|\n";
   for (const auto& v : report.value("views", json::array()))
     md << "| " << v["view_id"] << " | " << (v["reached"].get<bool>() ? "yes" : "no") << " | "
        << (v.contains("valid_depth_ratio") ? std::to_string(int(100 * v["valid_depth_ratio"].get<double>())) + " %" : "-")
        << " | " << v.value("target_pixels", 0) << " | "
-       << (v.contains("position_error_m") ? std::to_string(1000 * v["position_error_m"].get<double>()) : "-") << " |\n";
+       << (v.contains("position_error_m") ? std::to_string(1000 * v["position_error_m"].get<double>()) : "-") << " | "
+       << (v.contains("arm_motion_s") ? std::to_string(v["arm_motion_s"].get<double>()) : "-") << " |\n";
   if (report.contains("map")) {
     const json& m = report["map"];
     char line[256];
