@@ -248,6 +248,21 @@ TEST_F(ArmSimContract, GraspOutcomesOnASingleObject) {
   auto nan = grasp_->call(nan_req, Millis(10000));
   ASSERT_TRUE(nan);
   EXPECT_EQ(nan.reply->reply().status(), msg::STATUS_INVALID_ARGUMENT);
+
+  // A predicted width pre-shapes the fingers (width + 2 cm); a negative one is refused.
+  msg::GraspExecuteRequest sized;
+  sized.episode_id("ep1");
+  sized.candidates().resize(1);
+  sized.candidates()[0].pose(msg_convert::to_msg(top_down_grasp(object)));
+  sized.candidates()[0].width_m(std::min(object.extent_m().x(), object.extent_m().y()));
+  auto preshaped = grasp_->call(sized, Millis(120000));
+  ASSERT_TRUE(preshaped.ok()) << preshaped.error;
+  EXPECT_EQ(preshaped.reply->outcome(), msg::GRASP_SUCCESS) << preshaped.reply->details();
+  sized.candidates()[0].width_m(-0.01);
+  auto negative = grasp_->call(sized, Millis(10000));
+  ASSERT_TRUE(negative);
+  EXPECT_EQ(negative.reply->reply().status(), msg::STATUS_INVALID_ARGUMENT);
+  EXPECT_NE(negative.reply->reply().reason().to_string().find("width_m"), std::string::npos);
 }
 
 // In clutter the trial simulates the target with its touching neighbours fixed (docs/arm_sim.md):
