@@ -131,7 +131,7 @@ int run(int argc, char** argv) {
   int objects = 10, target = -1, candidates = 64, pictures = 0, limit = -1;
   bool resume = false;
   std::string clutter = "target-only";
-  double opening_margin = 0.02;
+  double opening_margin = 0.02, accuracy = arm_sim::GraspTrialOptions{}.accuracy;
   app.add_option("--kind", kind, "scene kind")->check(CLI::IsMember({"pile", "packed", "single"}));
   app.add_option("--seed", seed, "scene seed");
   app.add_option("--objects", objects, "objects in pile/packed scenes")->check(CLI::Range(1, 30));
@@ -147,6 +147,8 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"target-only", "hand-path", "all-free"}));
   app.add_option("--opening-margin", opening_margin,
                  "fingers open to the candidate's width + this (m) before the approach, as arm_sim does; < 0: full stroke");
+  app.add_option("--accuracy", accuracy, "integrator relative accuracy of the trials (speed against fidelity)")
+      ->check(CLI::Range(1e-4, 0.5));
   app.add_option("--pictures", pictures_dir, "folder for PNGs of grasps before and after execution");
   app.add_option("--picture-count", pictures, "PNGs of the first N candidates labelled in this run");
   CLI11_PARSE(app, argc, argv);
@@ -172,6 +174,7 @@ int run(int argc, char** argv) {
   const std::vector<arm_sim::SampledGrasp> grasps = arm_sim::sample_antipodal_grasps(scene, scene.target_id, sampling);
   arm_sim::GraspTrialOptions trial;
   using Clutter = arm_sim::GraspTrialOptions::Clutter;
+  trial.accuracy = accuracy;
   trial.clutter = clutter == "all-free" ? Clutter::kAllFree : clutter == "hand-path" ? Clutter::kHandPath : Clutter::kTargetOnly;
 
   json header = {{"type", "header"},
@@ -185,7 +188,7 @@ int run(int argc, char** argv) {
                                {"sampled", grasps.size()}}},
                  {"trial", {{"pregrasp_m", trial.pregrasp_m}, {"lift_m", trial.lift_m},
                             {"finger_force_n", trial.finger_force_n}, {"clutter", clutter},
-                            {"opening_margin_m", opening_margin}}}};
+                            {"opening_margin_m", opening_margin}, {"accuracy", accuracy}}}};
   std::set<int> done;
   const bool exists = std::filesystem::exists(out) && std::filesystem::file_size(out) > 0;
   if (exists && !resume) throw std::runtime_error(out + " exists: pass --resume to continue it, or choose another --out");
