@@ -11,20 +11,6 @@
 
 namespace agdds::arm_sim {
 
-Eigen::VectorXd ready_configuration(const robot::RobotModel& model) {
-  Eigen::VectorXd q = model.neutral_q();
-  const double ready[7] = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
-  for (int j = 0; j < 7; ++j) {
-    const std::string name = "panda_joint" + std::to_string(j + 1);
-    try {
-      q(model.q_index(name)) = ready[j];
-    } catch (const std::out_of_range&) {
-      // Another arm: keep its neutral configuration for this joint.
-    }
-  }
-  return q;
-}
-
 ArmWorld::ArmWorld(WorldConfig config) : config_(std::move(config)) {
   if (const std::string why = config_.camera.validate(); !why.empty())
     throw std::invalid_argument("camera: " + why);

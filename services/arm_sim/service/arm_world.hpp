@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "agdds/arm_sim/arm_motion.hpp"
 #include "agdds/arm_sim/grasp_trial.hpp"
 #include "agdds/arm_sim/rgbd_renderer.hpp"
 #include "agdds/arm_sim/scene.hpp"
@@ -116,8 +117,5 @@ class ArmWorld {
   /// `why` set when both are blocked.
   std::vector<Eigen::VectorXd> free_path_to(const Eigen::VectorXd& q, std::string* why) const;
 };
-
-/// The arm's "ready" configuration (Panda-like: elbow up, hand pointing down over the table).
-Eigen::VectorXd ready_configuration(const robot::RobotModel& model);
 
 }  // namespace agdds::arm_sim

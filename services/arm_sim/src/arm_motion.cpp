@@ -1,11 +1,26 @@
 #include "agdds/arm_sim/arm_motion.hpp"
 
 #include <ctime>
+#include <string>
 #include <stdexcept>
 
 #include "arm_control.hpp"
 
 namespace agdds::arm_sim {
+
+Eigen::VectorXd ready_configuration(const robot::RobotModel& model) {
+  Eigen::VectorXd q = model.neutral_q();
+  const double ready[7] = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
+  for (int j = 0; j < 7; ++j) {
+    const std::string name = "panda_joint" + std::to_string(j + 1);
+    try {
+      q(model.q_index(name)) = ready[j];
+    } catch (const std::out_of_range&) {
+      // Another arm: keep its neutral configuration for this joint.
+    }
+  }
+  return q;
+}
 
 robot::JointTrajectory timed_joint_path(const robot::RobotModel& model, std::vector<Eigen::VectorXd> waypoints,
                                         double velocity_fraction, double max_acceleration) {

@@ -13,10 +13,8 @@ using geometry::Pose;
 class ArmMotion : public ::testing::Test {
  protected:
   robot::RobotModel model = robot::RobotModel::from_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
-  Eigen::VectorXd ready() const {
-    Eigen::VectorXd q = model.neutral_q();
-    const double r[7] = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
-    for (int j = 0; j < 7; ++j) q[model.q_index("panda_joint" + std::to_string(j + 1))] = r[j];
+  Eigen::VectorXd ready() const {  // fingers open
+    Eigen::VectorXd q = ready_configuration(model);
     q[model.q_index("panda_finger_joint1")] = q[model.q_index("panda_finger_joint2")] = 0.04;
     return q;
   }

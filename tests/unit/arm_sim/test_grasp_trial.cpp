@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "agdds/arm_sim/arm_motion.hpp"
 #include "agdds/arm_sim/grasp_trial.hpp"
 #include "agdds/robot/robot_model.hpp"
 
@@ -118,12 +119,7 @@ TEST_F(FloatingGrasp, GivenANonRigidPoseThenItThrows) {
 class ArmGrasp : public FloatingGrasp {
  protected:
   robot::RobotModel model = robot::RobotModel::from_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
-  Eigen::VectorXd ready() const {
-    Eigen::VectorXd q = model.neutral_q();
-    const double r[7] = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
-    for (int j = 0; j < 7; ++j) q[model.q_index("panda_joint" + std::to_string(j + 1))] = r[j];
-    return q;
-  }
+  Eigen::VectorXd ready() const { return ready_configuration(model); }
 };
 
 TEST_F(ArmGrasp, GivenATopDownGraspOfTheBoxThenTheArmLiftsItLikeTheFloatingHand) {

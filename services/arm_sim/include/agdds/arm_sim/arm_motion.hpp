@@ -34,6 +34,10 @@ struct ArmMotionResult {
 ArmMotionResult simulate_arm_motion(const robot::RobotModel& model, const robot::JointTrajectory& trajectory,
                                     const ArmMotionOptions& options = {});
 
+/// The arm's "ready" configuration (Panda-like: elbow up, hand pointing down over the table);
+/// joints the arm does not have by the panda_joint1..7 names keep the neutral configuration.
+Eigen::VectorXd ready_configuration(const robot::RobotModel& model);
+
 /// A rest-to-rest trajectory through `waypoints` at a fraction of the URDF velocity limits and at
 /// most `max_acceleration` rad/s^2 (at least 0.2 s).
 robot::JointTrajectory timed_joint_path(const robot::RobotModel& model, std::vector<Eigen::VectorXd> waypoints,
