@@ -55,7 +55,9 @@ void ArmTracker::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialV
     for (size_t k = 0; k < body_.size(); ++k) {
       if (finger_[k]) continue;
       const SimTK::MobilizedBody& mb = matter_.getMobilizedBody(body_[k]);
-      const double t = tau[mb.getFirstUIndex(s)] + damping_[k] * mb.getOneU(s, 0);
+      const double K = gains_.min_stiffness_nm_per_rad, D = 2.0 * std::sqrt(K * 0.02);
+      const double t = tau[mb.getFirstUIndex(s)] + damping_[k] * mb.getOneU(s, 0) + K * (d.q[k] - mb.getOneQ(s, 0)) +
+                       D * (d.qd[k] - mb.getOneU(s, 0));
       mb.applyOneMobilityForce(s, SimTK::MobilizerUIndex(0), std::clamp(t, -effort_[k], effort_[k]), mobility_forces);
     }
   }

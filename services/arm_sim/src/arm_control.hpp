@@ -17,6 +17,14 @@ struct ArmControlGains {
   /// 30 rad/s makes the hand about as stiff as the floating hand's 3000 N/m.
   double omega_rad_s = 30.0;
   double finger_force_n = 20.0;  ///< closing force limit per finger
+  /// Every arm joint at least this stiff (N m/rad) against disturbances, with damping
+  /// 2 sqrt(K * 0.02 kg m^2) on top of the computed-torque feedback: on its own that feedback is
+  /// M_jj * omega^2, only 10-40 N m/rad at the light wrist joints, and contact in clutter turned
+  /// the hand by up to 0.2 rad where the floating hand keeps its orientation exactly. With 1000
+  /// (a stiff position-controlled arm) the largest tracking error on pile seed 5's grasps fell from
+  /// 0.18 to 0.05 rad and 4 of its 5 executed grasps matched the floating trial (3 without); on
+  /// seed 1, 8 of 8 (7 of 8 with 300).
+  double min_stiffness_nm_per_rad = 1000.0;
 };
 
 /// Force-limited position control of one finger (goal and q in m, u in m/s): the grasp's squeeze.
