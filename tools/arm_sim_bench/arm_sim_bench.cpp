@@ -1,6 +1,7 @@
 // arm_sim_bench: render time of a 320x240 RGB-D frame of a 10-object pile (goal <= 20 ms on one
 // core), with and without the robot in view, the CPU time of settling the pile, camera-view IK and
-// the floating-gripper trial rate on sampled grasps (target alone and inside the pile).
+// the floating-gripper trial rate on sampled grasps (target alone and inside the pile), and the
+// path check and simulated arm move of camera moves.
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -10,10 +11,12 @@
 #include <cstdio>
 #include <vector>
 
+#include "agdds/arm_sim/arm_motion.hpp"
 #include "agdds/arm_sim/grasp_sampling.hpp"
 #include "agdds/arm_sim/grasp_trial.hpp"
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
+#include "agdds/robot/collision_check.hpp"
 #include "agdds/robot/inverse_kinematics.hpp"
 
 using namespace agdds;
@@ -79,9 +82,14 @@ int main(int argc, char** argv) {
   // radius U[0.3, 0.5], polar U[0, pi/3], azimuth U[pi/8, 15 pi/8] about the workspace centre.
   std::mt19937 rng(static_cast<std::mt19937::result_type>(seed));
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  std::vector<double> ik_ms;
-  int reachable = 0;
+  std::vector<double> ik_ms, check_ms, move_ms;
+  double moved_s = 0.0;
+  int reachable = 0, free_paths = 0;
   const int views = 100;
+  std::vector<robot::Obstacle> obstacles;
+  for (const auto& o : scene.objects) obstacles.push_back(robot::Obstacle::from_mesh(o.id, o.model.render_mesh, o.world_T_object));
+  const robot::CollisionChecker checker(model, obstacles);
+  const Eigen::VectorXd ready = arm_sim::ready_configuration(model);
   for (int i = 0; i < views; ++i) {
     const double r = 0.3 + 0.2 * U(rng), th = M_PI / 3 * U(rng), ph = M_PI / 8 + 14 * M_PI / 8 * U(rng);
     const Eigen::Vector3d eye = scene.workspace_centre_m + r * Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
@@ -89,9 +97,28 @@ int main(int argc, char** argv) {
     const robot::IkResult ik = robot::solve_ik(model, "camera_link", geometry::look_at(eye, scene.workspace_centre_m));
     ik_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     reachable += ik.reachable;
+    if (!ik.reachable) continue;
+    // The camera move as arm_sim runs it: check the direct joint path, then simulate it.
+    const auto t1 = std::chrono::steady_clock::now();
+    const bool free = !checker.check_path({ready, ik.q}).collides;
+    const auto t2 = std::chrono::steady_clock::now();
+    check_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    if (!free || move_ms.size() >= 20) continue;
+    ++free_paths;
+    const arm_sim::ArmMotionResult m = arm_sim::simulate_arm_motion(model, arm_sim::timed_joint_path(model, {ready, ik.q}));
+    move_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t2).count());
+    moved_s += m.simulated_s;
   }
   std::printf("camera-view IK (17 seeds max): median %.2f ms, max %.2f ms, reachable %d/%d\n", median(ik_ms),
               *std::max_element(ik_ms.begin(), ik_ms.end()), reachable, views);
+  if (!check_ms.empty() && !move_ms.empty()) {
+    double move_total = 0;
+    for (double m : move_ms) move_total += m;
+    std::printf("path check ready -> view (0.02 rad steps, 10 objects): median %.2f ms, max %.2f ms; simulated moves: %zu, "
+                "median %.1f ms CPU, %.1f s simulated in %.2f s = %.1fx real time\n",
+                median(check_ms), *std::max_element(check_ms.begin(), check_ms.end()), move_ms.size(), median(move_ms),
+                moved_s, move_total / 1000, moved_s / (move_total / 1000));
+  }
 
   // Floating-gripper trials on sampled antipodal candidates (what agdds_label_grasps runs): the
   // pile's target alone on the table, then inside the pile (target free, touching neighbours
