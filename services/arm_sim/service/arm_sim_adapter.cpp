@@ -148,10 +148,13 @@ std::optional<msg::CameraMoveReply> ArmSimAdapter::on_camera_move(const msg::Cam
   for (int i = 0; i < 7 && i < r.q.size(); ++i) rep.joint_positions_rad()[i] = r.q(i);
   rep.motion_time_s(r.motion_time_s);
   if (!r.reached) {
+    spdlog::info("camera move {} view {}: not reached: {}", episode_id_, req.view_id(), r.reason);
     rep.reply().status(msg::STATUS_UNREACHABLE);
     rep.reply().reason(("camera pose unreachable: " + r.reason).substr(0, 255));
     return rep;
   }
+  spdlog::info("camera move {} view {}: reached{} in {:.2f} s simulated, off by {:.2f} mm", episode_id_, req.view_id(),
+               r.via_retreat ? " through the ready configuration" : "", r.motion_time_s, 1000 * r.position_error_m);
   if (r.frame) {
     msg::RgbdFrame f = to_frame_msg(*r.frame, world_.camera(), r.achieved_world_T_camera);
     f.header().seq(++frame_seq_);
