@@ -20,6 +20,7 @@
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
 #include "agdds/image_io/image_io.hpp"
+#include "arm_world.hpp"
 
 namespace agdds {
 namespace {
@@ -34,8 +35,11 @@ json pose_json(const Pose& T) {
   return {{"position", vec(T.translation())}, {"quaternion_wxyz", json::array({q.w(), q.x(), q.y(), q.z()})}};
 }
 
-json label_json(int index, const arm_sim::SampledGrasp& g, double opening_m, const arm_sim::GraspTrialResult& r) {
+json label_json(int index, const arm_sim::SampledGrasp& g, double opening_m, const arm_sim::GraspTrialResult& r,
+               const std::string& arm_reason) {
   return {{"type", "label"},
+          {"arm_executable", arm_reason.empty()},
+          {"arm_reason", arm_reason},
           {"index", index},
           {"world_T_tcp", pose_json(g.world_T_tcp)},
           {"object_width_m", g.width_m},
@@ -179,7 +183,7 @@ int run(int argc, char** argv) {
 
   json header = {{"type", "header"},
                  {"tool", "agdds_label_grasps"},
-                 {"format", 1},
+                 {"format", 2},
                  {"scene", {{"kind", scene.kind}, {"seed", seed}, {"objects_requested", so.object_count},
                             {"objects", scene.objects.size()}, {"target_id", scene.target_id},
                             {"target_family", arm_sim::family_name(scene.object(scene.target_id).model.family)},
@@ -210,7 +214,11 @@ int run(int argc, char** argv) {
   const arm_sim::HandAppearance hand_looks(robot, trial.hand_link);
   if (!pictures_dir.empty()) std::filesystem::create_directories(pictures_dir);
 
-  int counts[3] = {0, 0, 0}, ran = 0;
+  arm_sim::WorldConfig world_config;
+  world_config.urdf_path = std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf";
+  arm_sim::ArmWorld world(world_config);
+  world.set_scene(scene);
+  int counts[3] = {0, 0, 0}, ran = 0, arm_executable = 0;
   double cpu = 0;
   for (size_t i = 0; i < grasps.size(); ++i) {
     if (done.count(static_cast<int>(i))) continue;
@@ -218,7 +226,11 @@ int run(int argc, char** argv) {
     const arm_sim::GraspCandidate candidate{grasps[i].world_T_tcp, opening_margin < 0 ? 2 * arm_sim::kFingerStrokeM
                                                                                       : arm_sim::preshape_opening(grasps[i].width_m, opening_margin)};
     const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(scene, robot, candidate, trial);
-    file << label_json(static_cast<int>(i), grasps[i], candidate.opening_m, r).dump() << '\n' << std::flush;
+    // Can the arm execute it as arm_sim would (IK plan, free path to the pregrasp, arm clear of the
+    // scene)? The floating trial starts at the pregrasp and does not ask.
+    std::string arm_reason;
+    if (world.plan_grasp(candidate, trial.lift_m, &arm_reason)) ++arm_executable;
+    file << label_json(static_cast<int>(i), grasps[i], candidate.opening_m, r, arm_reason).dump() << '\n' << std::flush;
     ++counts[static_cast<int>(r.outcome)];
     ++ran;
     cpu += r.cpu_s;
@@ -231,8 +243,9 @@ int run(int argc, char** argv) {
                           trial.pregrasp_m);
     }
   }
-  std::printf("labelled %d candidates in this run (%zu sampled, %zu before): success %d, drop %d, fail %d; %.2f s CPU, "
-              "%.2f trials/s\n", ran, grasps.size(), done.size(), counts[0], counts[1], counts[2], cpu, ran > 0 ? ran / cpu : 0.0);
+  std::printf("labelled %d candidates in this run (%zu sampled, %zu before): success %d, drop %d, fail %d; executable by "
+              "the arm %d; %.2f s CPU, %.2f trials/s\n", ran, grasps.size(), done.size(), counts[0], counts[1], counts[2],
+              arm_executable, cpu, ran > 0 ? ran / cpu : 0.0);
   return 0;
 }
 

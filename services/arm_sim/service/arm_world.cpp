@@ -44,7 +44,13 @@ const Scene& ArmWorld::reset(SceneKind kind, uint32_t seed, int num_objects, int
                                                         std::to_string(s.objects.size()) + " objects)");
     s.target_id = target_id;
   }
-  scene_ = std::move(s);
+  return set_scene(std::move(s));
+}
+
+const Scene& ArmWorld::set_scene(Scene scene) {
+  if (scene.objects.empty()) throw WorldError(WorldError::Kind::kInvalidArgument, "the scene has no objects");
+  (void)scene.object(scene.target_id);  // std::out_of_range without a target
+  scene_ = std::move(scene);
   q_ = ready_configuration(*robot_);
   std::vector<robot::Obstacle> obstacles;
   for (const auto& o : scene_->objects)
@@ -144,6 +150,46 @@ CameraMoveResult ArmWorld::move_camera(const Pose& world_T_camera, bool capture)
   return out;
 }
 
+std::optional<ArmExecutionPlan> ArmWorld::plan_grasp(const GraspCandidate& g, double lift_m, std::string* why) const {
+  if (!scene_) throw WorldError(WorldError::Kind::kFailedPrecondition, "no scene yet: send a scene reset first");
+  GraspTrialOptions trial;
+  if (lift_m > 0) trial.lift_m = lift_m;
+  ArmExecutionPlan out;
+  out.grasp = plan_arm_grasp(*robot_, q_, g, trial);
+  if (!out.grasp.ok()) {
+    *why = out.grasp.reason;
+    return std::nullopt;
+  }
+  const ArmGraspPlan& plan = out.grasp;
+  std::string blocked;
+  out.transit = free_path_to(plan.q_pregrasp, &blocked);
+  if (out.transit.empty() && !plan.descent.empty()) {
+    // Into clutter: to a point farther back on the approach line, then straight down it.
+    const robot::CollisionReport down = check_path(plan.descent);
+    std::string why_start;
+    if (down.collides) {
+      blocked += "; descending along the approach, " + down.describe();
+    } else if (out.transit = free_path_to(plan.descent.front(), &why_start); !out.transit.empty()) {
+      out.transit.insert(out.transit.end(), plan.descent.begin() + 1, plan.descent.end());
+    } else {
+      blocked += "; to the start of the descent along the approach: " + why_start;
+    }
+  }
+  if (out.transit.empty()) {
+    *why = "to the pregrasp: " + blocked;
+    return std::nullopt;
+  }
+  // Along the approach and the lift only the arm's links are checked: the hand's contact with
+  // the objects is what the trial simulates.
+  std::vector<Eigen::VectorXd> grasp_path = plan.approach.waypoints();
+  grasp_path.insert(grasp_path.end(), plan.lift.waypoints().begin() + 1, plan.lift.waypoints().end());
+  if (const robot::CollisionReport c = clearance_check_->check_path(grasp_path, arm_links_); c.collides) {
+    *why = "approach and lift: " + c.describe();
+    return std::nullopt;
+  }
+  return out;
+}
+
 GraspExecution ArmWorld::execute_grasp(const std::vector<GraspCandidate>& candidates, double lift_m) {
   if (!scene_) throw WorldError(WorldError::Kind::kFailedPrecondition, "no scene yet: send a scene reset first");
   const auto t0 = std::chrono::steady_clock::now();
@@ -156,44 +202,18 @@ GraspExecution ArmWorld::execute_grasp(const std::vector<GraspCandidate>& candid
   if (lift_m > 0) trial.lift_m = lift_m;
   for (size_t i = 0; i < candidates.size(); ++i) {
     const GraspCandidate& g = candidates[i];
-    auto skip = [&](const std::string& why) { out.skipped.push_back("candidate " + std::to_string(i) + ": " + why); };
-    const ArmGraspPlan plan = plan_arm_grasp(*robot_, q_, g, trial);
-    if (!plan.ok()) {
-      skip(plan.reason);
-      continue;
-    }
     std::string why;
-    std::vector<Eigen::VectorXd> transit = free_path_to(plan.q_pregrasp, &why);
-    if (transit.empty() && !plan.descent.empty()) {
-      // Into clutter: to a point farther back on the approach line, then straight down it.
-      const robot::CollisionReport down = check_path(plan.descent);
-      std::string why_start;
-      if (down.collides) {
-        why += "; descending along the approach, " + down.describe();
-      } else if (transit = free_path_to(plan.descent.front(), &why_start); !transit.empty()) {
-        transit.insert(transit.end(), plan.descent.begin() + 1, plan.descent.end());
-      } else {
-        why += "; to the start of the descent along the approach: " + why_start;
-      }
-    }
-    if (transit.empty()) {
-      skip("to the pregrasp: " + why);
-      continue;
-    }
-    // Along the approach and the lift only the arm's links are checked: the hand's contact with
-    // the objects is what the trial simulates.
-    std::vector<Eigen::VectorXd> grasp_path = plan.approach.waypoints();
-    grasp_path.insert(grasp_path.end(), plan.lift.waypoints().begin() + 1, plan.lift.waypoints().end());
-    if (const robot::CollisionReport c = clearance_check_->check_path(grasp_path, arm_links_); c.collides) {
-      skip("approach and lift: " + c.describe());
+    std::optional<ArmExecutionPlan> plan = plan_grasp(g, lift_m, &why);
+    if (!plan) {
+      out.skipped.push_back("candidate " + std::to_string(i) + ": " + why);
       continue;
     }
     const ArmMotionResult move = simulate_arm_motion(
-        *robot_, timed_joint_path(*robot_, std::move(transit), config_.velocity_fraction, config_.max_acceleration));
+        *robot_, timed_joint_path(*robot_, std::move(plan->transit), config_.velocity_fraction, config_.max_acceleration));
     out.executed_index = static_cast<int>(i);
     out.transit_s = move.simulated_s;
-    out.trial = run_arm_grasp_trial(*scene_, *robot_, plan, g, trial);
-    out.plan = plan;
+    out.trial = run_arm_grasp_trial(*scene_, *robot_, plan->grasp, g, trial);
+    out.plan = plan->grasp;
     out.simulated_s = out.transit_s + out.trial.simulated_s;
     break;
   }

@@ -67,6 +67,13 @@ struct GraspExecution {
   double wall_s = 0;              ///< of the whole request (planning included)
 };
 
+/// How the arm would execute one grasp: its joint paths for the grasp, and a collision-free path
+/// from the current configuration to the pregrasp.
+struct ArmExecutionPlan {
+  ArmGraspPlan grasp;
+  std::vector<Eigen::VectorXd> transit;  ///< joint waypoints, current configuration first
+};
+
 class ArmWorld {
  public:
   explicit ArmWorld(WorldConfig config);
@@ -75,6 +82,9 @@ class ArmWorld {
   /// Builds and settles a new seeded scene. `target_id` -1 keeps the generator's choice; another
   /// id must exist in the scene (kNotFound otherwise). Throws WorldError on bad arguments.
   const Scene& reset(SceneKind kind, uint32_t seed, int num_objects, int target_id);
+  /// Takes a scene built elsewhere (tools that generated it already); the arm goes to the ready
+  /// configuration. Throws WorldError on an empty scene, std::out_of_range without a target.
+  const Scene& set_scene(Scene scene);
 
   /// Moves the wrist camera to world_T_camera: inverse kinematics, a collision-checked joint path
   /// (direct, or through the ready configuration when the direct one is blocked), simulated by the
@@ -90,6 +100,11 @@ class ArmWorld {
   /// physics (run_arm_grasp_trial) on a copy of the scene: afterwards the scene and the arm are
   /// as they were. Throws WorldError before any reset.
   GraspExecution execute_grasp(const std::vector<GraspCandidate>& candidates, double lift_m);
+
+  /// What execute_grasp checks for one candidate, without running it: its plan and transit, or
+  /// nullopt with `why` (unreachable, a blocked path, the arm hitting the scene along the approach
+  /// or lift). Cheap (IK and geometric checks, ~10-50 ms): e.g. to mark labels the arm can execute.
+  std::optional<ArmExecutionPlan> plan_grasp(const GraspCandidate& candidate, double lift_m, std::string* why) const;
 
   /// Renders the current scene from any pose (pictures, tests); does not move the arm.
   RgbdFrame render(const Pose& world_T_camera) const;

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "agdds/geometry/se3.hpp"
+#include "agdds/arm_sim/scene_generation.hpp"
 #include "arm_world.hpp"
 
 namespace agdds::arm_sim {
@@ -104,10 +105,30 @@ TEST_F(ArmWorldTest, GivenGraspCandidatesThenTheFirstExecutableOneRunsAndTheWorl
   EXPECT_EQ(world.scene()->pose_hash(), hash);
   EXPECT_TRUE(world.q() == q0);
 
+  // The same checks without running: a plan whose transit starts where the arm is, or why not.
+  std::string why;
+  const auto plan = world.plan_grasp({top}, 0.0, &why);
+  ASSERT_TRUE(plan) << why;
+  EXPECT_TRUE(plan->transit.front() == world.q());
+  EXPECT_TRUE(plan->transit.back().isApprox(plan->grasp.q_pregrasp));
+  EXPECT_FALSE(world.plan_grasp({far}, 0.0, &why));
+  EXPECT_NE(why.find("pregrasp unreachable"), std::string::npos) << why;
+
   const GraspExecution none = world.execute_grasp({{far}}, 0.0);
   EXPECT_EQ(none.executed_index, -1);
   EXPECT_NE(none.reason.find("pregrasp unreachable"), std::string::npos) << none.reason;
   EXPECT_EQ(world.execute_grasp({}, 0.0).reason, "the candidate list is empty");
+}
+
+TEST_F(ArmWorldTest, GivenASceneBuiltElsewhereThenTheWorldTakesItAsItIs) {
+  SceneOptions opts;
+  opts.object_count = 4;
+  const Scene packed = generate_packed_scene(3, opts);
+  const Scene& s = world.set_scene(packed);
+  EXPECT_EQ(s.pose_hash(), packed.pose_hash());
+  EXPECT_TRUE(world.q() == ready_configuration(world.robot()));
+  Scene empty;
+  EXPECT_THROW(world.set_scene(empty), WorldError);
 }
 
 TEST_F(ArmWorldTest, GivenAGraspThatWouldPutTheWristIntoTheTableThenItIsSkipped) {

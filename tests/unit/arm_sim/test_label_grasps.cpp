@@ -63,6 +63,9 @@ TEST_F(LabelGrasps, GivenAnInterruptedRunThenResumingGivesTheSameLabelsAsOneRun)
     EXPECT_GE(a[i]["final_width_m"].get<double>(), 0.0);
     EXPECT_LE(a[i]["final_width_m"].get<double>(), 0.0801);
     EXPECT_EQ(a[i]["world_T_tcp"]["quaternion_wxyz"].size(), 4u);
+    // Whether the arm can execute it, with the reason when not.
+    ASSERT_TRUE(a[i]["arm_executable"].is_boolean());
+    EXPECT_EQ(a[i]["arm_executable"].get<bool>(), a[i]["arm_reason"].get<std::string>().empty()) << a[i]["arm_reason"];
   }
   // One before/after picture.
   int pngs = 0;
