@@ -1,7 +1,8 @@
 #pragma once
 // Grasp trials in the scene's contact physics: start 5 cm back along the approach axis with the
-// fingers open, approach, close with a force limit, lift, hold; outcome classes as in method.md
-// section 6. Two ways to move the hand, on one schedule and one outcome rule:
+// fingers open (to the candidate's opening), approach, close with a force limit, lift, hold;
+// outcome classes as in method.md section 6. Two ways to move the hand, on one schedule and one
+// outcome rule:
 //  - floating gripper: the robot's hand alone (no arm) on a position-controlled translation
 //    mobilizer. Fast: the ground truth for grasp labels.
 //  - full arm: the whole URDF arm welded at the origin, joint-controlled along IK paths
@@ -125,7 +126,8 @@ ArmGraspPlan plan_arm_grasp(const robot::RobotModel& model, const Eigen::VectorX
                             const GraspTrialOptions& options = {}, double descent_m = 0.10);
 
 /// Runs one trial. Preconditions: the scene has a target; the description has the hand, tcp and
-/// finger joints named in options. Throws std::invalid_argument otherwise or for a non-rigid pose.
+/// finger joints named in options. Throws std::invalid_argument otherwise, for a non-rigid pose or
+/// an opening that is not positive.
 GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::RobotDescription& robot,
                                           const GraspCandidate& grasp, const GraspTrialOptions& options = {});
 
