@@ -275,7 +275,8 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   std::vector<bool> is_hand_body(matter.getNumBodies(), false);
   for (int l : robot.subtree_links(hand))
     if (built.link_body[l].isValid()) is_hand_body[built.link_body[l]] = true;
-  auto record_contacts = [&](const SimTK::State& st) {
+  // Fingers (0-2) touching the target in `st`; ids of other objects the hand touches go to `others`.
+  auto fingers_on_target = [&](const SimTK::State& st, std::vector<int>* others) {
     std::vector<bool> finger_on(2, false);
     const SimTK::ContactSnapshot& snap = tracker.getActiveContacts(st);
     for (int c = 0; c < snap.getNumContacts(); ++c) {
@@ -289,12 +290,11 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
       if (scene.objects[obj].id == scene.target_id) {
         if (b1 == f1.getMobilizedBodyIndex()) finger_on[0] = true;
         if (b1 == f2.getMobilizedBodyIndex()) finger_on[1] = true;
-      } else if (std::find(r.touched_other_ids.begin(), r.touched_other_ids.end(), scene.objects[obj].id) ==
-                 r.touched_other_ids.end()) {
-        r.touched_other_ids.push_back(scene.objects[obj].id);
+      } else if (others && std::find(others->begin(), others->end(), scene.objects[obj].id) == others->end()) {
+        others->push_back(scene.objects[obj].id);
       }
     }
-    r.fingers_on_target = int(finger_on[0]) + int(finger_on[1]);
+    return int(finger_on[0]) + int(finger_on[1]);
   };
   std::vector<Eigen::Vector3d> start(scene.objects.size());
   for (size_t i = 0; i < start.size(); ++i) start[i] = scene.objects[i].world_T_object * scene.objects[i].model.bounds_centre_m;
@@ -304,6 +304,9 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   const SimTK::Vec3 lift(o.lift_m * up_F.x(), o.lift_m * up_F.y(), o.lift_m * up_F.z());
   constexpr double kClosedOnNothingM = 0.003;
   bool decided_fail = false, decided_drop = false, decided_pushed = false;
+  // After closing: the fingers hold something, by their opening or by touching the target (a thin
+  // wall squeezed below 3 mm: a bowl's 4 mm rim ended at 2.9-3.5 mm).
+  bool held = false;
   for (double t = 0.01; t <= t_end + 1e-9; t += 0.01) {
     // Set points for the tick ending at t (the arm's trajectories are functions of time already).
     if (t > t_approach && t <= t_close + 1e-9) finger_q_goal = 0.0;
@@ -326,8 +329,8 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
     const SimTK::State& s = integ.getState();
     if (arm) r.max_tracking_error_rad = std::max(r.max_tracking_error_rad, arm_ctrl->tracking_error(s));
     r.target_max_displacement_m = std::max(r.target_max_displacement_m, (centre_of(target_index) - start[target_index]).norm());
-    if (o.stop_when_decided && t > t_close + 5e-3 && r.closed_width_m >= kClosedOnNothingM &&
-        f1.getOneQ(s, 0) + f2.getOneQ(s, 0) < kClosedOnNothingM) {
+    if (o.stop_when_decided && t > t_close + 5e-3 && held && f1.getOneQ(s, 0) + f2.getOneQ(s, 0) < kClosedOnNothingM &&
+        fingers_on_target(s, nullptr) == 0) {
       // The fingers held something after closing and have now closed on nothing: whatever the
       // rest of the lift does, the outcome is Drop.
       decided_drop = true;
@@ -335,11 +338,12 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
     }
     if (std::abs(t - t_close) < 5e-3) {
       r.closed_width_m = f1.getOneQ(s, 0) + f2.getOneQ(s, 0);
-      record_contacts(s);
-      // Closed on nothing: the lift cannot make it a Success (the fingers only close further).
+      r.fingers_on_target = fingers_on_target(s, &r.touched_other_ids);
+      held = r.closed_width_m >= kClosedOnNothingM || r.fingers_on_target > 0;
+      // Closed on nothing (and not touching the target): the lift cannot make it a Success.
       // The target did not move: Fail; it was pushed 1 cm or more: Drop, which the rest of the
       // trial cannot change either (the displacement only grows). Pile grasps often end so.
-      if (o.stop_when_decided && r.closed_width_m < kClosedOnNothingM) {
+      if (o.stop_when_decided && !held) {
         (r.target_max_displacement_m < 0.01 ? decided_fail : decided_pushed) = true;
         break;
       }
@@ -369,10 +373,10 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   } else if (decided_drop) {
     r.outcome = GraspOutcome::kDrop;
     r.detail = "target lost: the fingers closed on nothing during the lift (stopped at " + std::to_string(r.simulated_s) + " s)";
-  } else if (r.target_lift_m > 0.5 * o.lift_m && r.final_width_m > kClosedOnNothingM) {
+  } else if (r.target_lift_m > 0.5 * o.lift_m && (r.final_width_m > kClosedOnNothingM || fingers_on_target(s, nullptr) > 0)) {
     r.outcome = GraspOutcome::kSuccess;
     r.detail = "target held " + std::to_string(r.target_lift_m) + " m above its start";
-  } else if (r.closed_width_m < kClosedOnNothingM && r.target_max_displacement_m < 0.01 && r.lifted_other_id < 0) {
+  } else if (!held && r.target_max_displacement_m < 0.01 && r.lifted_other_id < 0) {
     r.outcome = GraspOutcome::kFail;
     r.detail = "fingers closed on nothing";
   } else {

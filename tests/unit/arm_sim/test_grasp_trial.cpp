@@ -97,6 +97,28 @@ TEST_F(FloatingGrasp, GivenClutterThenTheTargetOnlyTrialMatchesTheFullSimulation
   EXPECT_EQ(gap.outcome, GraspOutcome::kFail) << gap.detail;
 }
 
+// A thin wall squeezed below the 3 mm "closed on nothing" width is still held: the fingers touch it.
+TEST_F(FloatingGrasp, GivenAThinPlateThenFingersSqueezingItBelowThreeMillimetresStillHoldIt) {
+  SceneObject plate = box_at(0, {0.5, 0.0, 0.0005});
+  std::vector<robot::TriangleMesh> parts{robot::make_box_mesh({0.003, 0.05, 0.04}, 3)};
+  for (auto& v : parts[0].vertices) v.z() += 0.02;
+  plate.model.parts = parts;
+  plate.model.render_mesh = parts[0];
+  plate.model.mass_kg = 0.02;
+  compute_mass_properties(parts, 0.02, &plate.model.com_m, &plate.model.inertia_com_kgm2);
+  plate.model.bounding_radius_m = 0.033;
+  Scene thin;
+  thin.objects = {plate};
+  thin.target_id = 0;
+  // A 3 mm plate standing on the table; the fingers close across it.
+  const GraspTrialResult r = run_floating_grasp_trial(thin, robot, {top_down({0.5, 0.0, 0.03}), preshape_opening(0.003)});
+  std::printf("thin plate: %s (%s), closed %.4f, final %.4f, fingers on target %d\n", outcome_name(r.outcome), r.detail.c_str(),
+              r.closed_width_m, r.final_width_m, r.fingers_on_target);
+  EXPECT_EQ(r.fingers_on_target, 2);
+  EXPECT_LT(r.final_width_m, 0.003);  // below the width that alone would say "nothing"
+  EXPECT_EQ(r.outcome, GraspOutcome::kSuccess) << r.detail;
+}
+
 TEST_F(FloatingGrasp, GivenAPreshapedOpeningThenItMustClearTheObject) {
   EXPECT_DOUBLE_EQ(preshape_opening(0.04), 0.06);
   EXPECT_DOUBLE_EQ(preshape_opening(0.07), 0.08);  // at most the stroke
