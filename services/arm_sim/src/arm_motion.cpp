@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "arm_control.hpp"
+#include "cpu_time.hpp"
 
 namespace agdds::arm_sim {
 
@@ -34,7 +35,7 @@ ArmMotionResult simulate_arm_motion(const robot::RobotModel& model, const robot:
   if (trajectory.empty() || trajectory.waypoints()[0].size() != model.dof())
     throw std::invalid_argument("simulate_arm_motion: trajectory size differs from the robot's " +
                                 std::to_string(model.dof()) + " joints");
-  const double cpu0 = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+  const double cpu0 = cpu_seconds();
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter(system);
   SimTK::GeneralForceSubsystem forces(system);
@@ -76,7 +77,7 @@ ArmMotionResult simulate_arm_motion(const robot::RobotModel& model, const robot:
   r.q_final = tracker->q(s);
   r.final_tracking_error_rad = tracker->tracking_error(s);
   r.simulated_s = s.getTime();
-  r.cpu_s = static_cast<double>(std::clock()) / CLOCKS_PER_SEC - cpu0;
+  r.cpu_s = cpu_seconds() - cpu0;
   return r;
 }
 

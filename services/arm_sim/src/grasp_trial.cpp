@@ -9,6 +9,7 @@
 #include "agdds/robot/inverse_kinematics.hpp"
 #include "arm_control.hpp"
 #include "contact_model.hpp"
+#include "cpu_time.hpp"
 
 namespace agdds::arm_sim {
 namespace {
@@ -49,8 +50,6 @@ class HandController : public SimTK::Force::Custom::Implementation {
   SimTK::Vec3 gravity_comp_F_;
   double finger_force_n_;
 };
-
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 struct Box {
   Eigen::Vector3d lo, hi;

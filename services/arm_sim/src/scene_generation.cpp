@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "cpu_time.hpp"
 #include "scene_settling.hpp"
 
 namespace agdds::arm_sim {
@@ -55,8 +56,6 @@ void check(const SceneOptions& o) {
   if (o.object_count < 1 || !(o.region_size_m > 0.05) || !(o.settle_with_box_s >= 0) || !(o.settle_without_box_s >= 0))
     throw std::invalid_argument("SceneOptions: need object_count >= 1, region_size_m > 0.05, settle times >= 0");
 }
-
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 }  // namespace
 
