@@ -39,12 +39,6 @@ void write_picture(const std::string& path, const arm_sim::ArmWorld& world, cons
   const auto cam = camera::PinholeCamera::from_horizontal_fov(400, 300, 70.0 * M_PI / 180.0);
   const Eigen::Vector3d look = grasp.world_T_tcp.translation() + Eigen::Vector3d(0, 0, 0.12);
   const Pose view = geometry::look_at(look + 0.75 * Eigen::Vector3d(std::cos(0.35), 0.0, std::sin(0.35)), look);
-  auto after = [&](const arm_sim::GraspTrialResult& r) {
-    arm_sim::Scene s = scene;
-    for (size_t i = 0; i < s.objects.size() && i < r.final_world_T_object.size(); ++i)
-      s.objects[i].world_T_object = r.final_world_T_object[i];
-    return s;
-  };
   auto render = [&](const arm_sim::Scene& s, const Eigen::VectorXd& q, const std::vector<arm_sim::RenderItem>& extra) {
     arm_sim::SceneRenderOptions o;
     if (q.size() > 0) {
@@ -58,8 +52,8 @@ void write_picture(const std::string& path, const arm_sim::ArmWorld& world, cons
   const Eigen::VectorXd none;
   image_io::write_png(
       path, image_io::hstack({render(scene, arm.plan.q_pregrasp, {}), render(scene, arm.plan.approach.waypoints().back(), {}),
-                              render(after(arm.trial), arm.trial.final_q, {}),
-                              render(after(floating), none,
+                              render(arm_sim::scene_after_trial(scene, arm.trial), arm.trial.final_q, {}),
+                              render(arm_sim::scene_after_trial(scene, floating), none,
                                      hand.items(floating.final_world_T_hand, {floating.final_finger_q_m[0], floating.final_finger_q_m[1]}))},
                              {"arm: pregrasp", "arm: grasp", std::string("arm after: ") + arm_sim::outcome_name(arm.trial.outcome),
                               std::string("floating after: ") + arm_sim::outcome_name(floating.outcome)}));

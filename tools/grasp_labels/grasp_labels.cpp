@@ -119,9 +119,7 @@ void write_grasp_picture(const std::string& path, const arm_sim::Scene& scene, c
   };
   Pose pre = g.world_T_tcp;
   pre.translation() -= pregrasp_m * g.world_T_tcp.linear().col(2);
-  arm_sim::Scene after = scene;
-  for (size_t i = 0; i < after.objects.size() && i < r.final_world_T_object.size(); ++i)
-    after.objects[i].world_T_object = r.final_world_T_object[i];
+  const arm_sim::Scene after = arm_sim::scene_after_trial(scene, r);
   image_io::write_png(path, image_io::hstack({render(scene, pre * tcp_T_hand, finger_open_m, finger_open_m),
                                               render(scene, g.world_T_tcp * tcp_T_hand, finger_open_m, finger_open_m),
                                               render(after, r.final_world_T_hand, r.final_finger_q_m[0], r.final_finger_q_m[1])},
@@ -239,7 +237,7 @@ int run(int argc, char** argv) {
                  r.fingers_on_target, r.closed_width_m, r.final_width_m, r.free_objects, r.support_objects, r.cpu_s, ran / cpu);
     if (!pictures_dir.empty() && ran <= pictures) {
       const std::string png = pictures_dir + "/grasp_" + std::to_string(i) + "_" + arm_sim::outcome_name(r.outcome) + ".png";
-      write_grasp_picture(png, scene, hand_looks, hand_T_tcp.inverse(Eigen::Isometry), grasps[i], 0.5 * candidate.opening_m, r,
+      write_grasp_picture(png, scene, hand_looks, hand_T_tcp.inverse(Eigen::Isometry), grasps[i], candidate.finger_q_m(), r,
                           trial.pregrasp_m);
     }
   }

@@ -174,7 +174,7 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   const Pose world_T_hand = grasp.world_T_tcp * hand_T_tcp.inverse(Eigen::Isometry);
   if (!(grasp.opening_m > 0) || !std::isfinite(grasp.opening_m))
     throw std::invalid_argument("run_floating_grasp_trial: the opening must be positive");
-  const double finger_open = std::min(kFingerStrokeM, 0.5 * grasp.opening_m);
+  const double finger_open = grasp.finger_q_m();
 
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter(system);
@@ -388,6 +388,13 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
 
 }  // namespace
 
+Scene scene_after_trial(const Scene& scene, const GraspTrialResult& result) {
+  Scene after = scene;
+  for (size_t i = 0; i < after.objects.size() && i < result.final_world_T_object.size(); ++i)
+    after.objects[i].world_T_object = result.final_world_T_object[i];
+  return after;
+}
+
 GraspTrialResult run_floating_grasp_trial(const Scene& scene, const robot::RobotDescription& robot,
                                           const GraspCandidate& grasp, const GraspTrialOptions& o) {
   return run_trial(scene, robot, grasp, o, nullptr, nullptr);
@@ -409,14 +416,15 @@ ArmGraspPlan plan_arm_grasp(const robot::RobotModel& model, const Eigen::VectorX
   const Eigen::Vector3d approach = g.linear().col(2);
   // Fingers open in every waypoint (the tracker drives the fingers separately anyway).
   auto open = [&](Eigen::VectorXd q) {
-    for (const auto& f : o.finger_joints) q[model.q_index(f)] = std::min(kFingerStrokeM, 0.5 * grasp.opening_m);
+    for (const auto& f : o.finger_joints) q[model.q_index(f)] = grasp.finger_q_m();
     return q;
   };
+  const Eigen::Vector3d start = g.translation() - o.pregrasp_m * approach;  // the pregrasp
   robot::IkOptions ik;
   ik.initial_q = q_seed;
   ik.random_seeds = 6;
   Pose pose = g;
-  pose.translation() = g.translation() - o.pregrasp_m * approach;
+  pose.translation() = start;
   robot::IkResult r = robot::solve_ik(model, tcp, pose, ik);
   if (!r.reachable) {
     plan.reason = "pregrasp unreachable: " + r.reason;
@@ -445,17 +453,14 @@ ArmGraspPlan plan_arm_grasp(const robot::RobotModel& model, const Eigen::VectorX
     }
     return true;
   };
+  auto cm_steps = [](double length_m) { return std::max(1, static_cast<int>(std::ceil(length_m / 0.01))); };
   std::vector<Eigen::VectorXd> approach_q, lift_q;
-  const Eigen::Vector3d start = g.translation() - o.pregrasp_m * approach;
   const Eigen::Vector3d lifted = g.translation() + Eigen::Vector3d(0, 0, o.lift_m);
-  const int approach_steps = std::max(1, static_cast<int>(std::ceil(o.pregrasp_m / 0.01)));
-  const int lift_steps = std::max(1, static_cast<int>(std::ceil(o.lift_m / 0.01)));
-  if (!line(start, g.translation(), approach_steps, plan.q_pregrasp, "approach", &approach_q)) return plan;
-  if (!line(g.translation(), lifted, lift_steps, approach_q.back(), "lift", &lift_q)) return plan;
+  if (!line(start, g.translation(), cm_steps(o.pregrasp_m), plan.q_pregrasp, "approach", &approach_q)) return plan;
+  if (!line(g.translation(), lifted, cm_steps(o.lift_m), approach_q.back(), "lift", &lift_q)) return plan;
   // The descent, computed outward from the pregrasp (continuous with it), then reversed.
   if (descent_m > 0) {
-    const int steps = std::max(1, static_cast<int>(std::ceil(descent_m / 0.01)));
-    if (line(start, start - descent_m * approach, steps, plan.q_pregrasp, "descent", &plan.descent))
+    if (line(start, start - descent_m * approach, cm_steps(descent_m), plan.q_pregrasp, "descent", &plan.descent))
       std::reverse(plan.descent.begin(), plan.descent.end());
     else
       plan.descent.clear();

@@ -27,6 +27,8 @@ constexpr double kFingerStrokeM = 0.04;
 struct GraspCandidate {
   Pose world_T_tcp = Pose::Identity();
   double opening_m = 2 * kFingerStrokeM;
+  /// Each finger's position at that opening (half of it, at most the stroke).
+  double finger_q_m() const { return opening_m < 2 * kFingerStrokeM ? 0.5 * opening_m : kFingerStrokeM; }
 };
 
 /// Pre-shaped opening for an object `width_m` thick between the fingers: width + margin, at most
@@ -124,6 +126,9 @@ struct ArmGraspPlan {
 /// a pose is unreachable or the solution jumps between IK branches (> 0.2 rad between steps).
 ArmGraspPlan plan_arm_grasp(const robot::RobotModel& model, const Eigen::VectorXd& q_seed, const GraspCandidate& grasp,
                             const GraspTrialOptions& options = {}, double descent_m = 0.10);
+
+/// The scene as a trial left it: its objects at result.final_world_T_object (pictures).
+Scene scene_after_trial(const Scene& scene, const GraspTrialResult& result);
 
 /// Runs one trial. Preconditions: the scene has a target; the description has the hand, tcp and
 /// finger joints named in options. Throws std::invalid_argument otherwise, for a non-rigid pose or
