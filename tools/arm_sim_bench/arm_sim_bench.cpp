@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   std::vector<double> ik_ms, check_ms, move_ms;
   double moved_s = 0.0;
-  int reachable = 0, free_paths = 0;
+  int reachable = 0;
   const int views = 100;
   std::vector<robot::Obstacle> obstacles;
   for (const auto& o : scene.objects) obstacles.push_back(robot::Obstacle::from_mesh(o.id, o.model.render_mesh, o.world_T_object));
@@ -104,7 +104,6 @@ int main(int argc, char** argv) {
     const auto t2 = std::chrono::steady_clock::now();
     check_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
     if (!free || move_ms.size() >= 20) continue;
-    ++free_paths;
     const arm_sim::ArmMotionResult m = arm_sim::simulate_arm_motion(model, arm_sim::timed_joint_path(model, {ready, ik.q}));
     move_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t2).count());
     moved_s += m.simulated_s;

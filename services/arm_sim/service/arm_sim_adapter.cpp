@@ -195,10 +195,10 @@ std::optional<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::Gras
   rep.executed_index(ex.executed_index);
   rep.wall_time_s(ex.wall_s);
   rep.lifted_object_id(-1);
+  for (const auto& why : ex.skipped) spdlog::info("grasp {}: skipped {}", episode_id_, why);
   if (ex.executed_index < 0) {
     rep.outcome(msg::GRASP_INVALID);
     rep.details(ex.reason.substr(0, 255));
-    for (const auto& why : ex.skipped) spdlog::info("grasp {}: skipped {}", episode_id_, why);
     return rep;
   }
   const GraspTrialResult& t = ex.trial;
@@ -217,7 +217,6 @@ std::optional<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::Gras
   std::string details = "arm execution: " + t.detail;
   if (!ex.skipped.empty()) details += "; " + std::to_string(ex.skipped.size()) + " earlier candidate(s) skipped, first: " + ex.skipped.front();
   rep.details(details.substr(0, 255));
-  for (const auto& why : ex.skipped) spdlog::info("grasp {}: skipped {}", episode_id_, why);
   spdlog::info("grasp {}: candidate {} of {} -> {} ({}), width {:.1f} mm, lift {:.1f} mm, {:.2f} s simulated in {:.2f} s",
                episode_id_, ex.executed_index, poses.size(), outcome_name(t.outcome), t.detail,
                1000 * t.final_width_m, 1000 * t.target_lift_m, ex.simulated_s, ex.wall_s);

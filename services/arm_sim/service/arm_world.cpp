@@ -68,6 +68,26 @@ const Scene& ArmWorld::set_scene(Scene scene) {
   return *scene_;
 }
 
+namespace {
+
+GraspTrialOptions trial_options(double lift_m) {
+  GraspTrialOptions trial;
+  if (lift_m > 0) trial.lift_m = lift_m;
+  return trial;
+}
+
+}  // namespace
+
+Eigen::VectorXd ArmWorld::with_current_fingers(Eigen::VectorXd q) const {
+  for (const auto& f : GraspTrialOptions{}.finger_joints) q[robot_->q_index(f)] = q_[robot_->q_index(f)];
+  return q;
+}
+
+ArmMotionResult ArmWorld::simulate_move(std::vector<Eigen::VectorXd> path) const {
+  return simulate_arm_motion(*robot_,
+                             timed_joint_path(*robot_, std::move(path), config_.velocity_fraction, config_.max_acceleration));
+}
+
 robot::CollisionReport ArmWorld::check_path(const std::vector<Eigen::VectorXd>& waypoints) const {
   robot::CollisionReport r = clearance_check_->check_path(waypoints, arm_links_);
   if (!r.collides) r = touch_check_->check_path(waypoints, hand_links_);
@@ -78,8 +98,7 @@ std::vector<Eigen::VectorXd> ArmWorld::free_path_to(const Eigen::VectorXd& q, st
   const robot::CollisionReport direct = check_path({q_, q});
   if (!direct.collides) return {q_, q};
   // Through the ready configuration (hand high above the table), fingers as they are.
-  Eigen::VectorXd ready = ready_configuration(*robot_);
-  for (const auto& f : GraspTrialOptions{}.finger_joints) ready[robot_->q_index(f)] = q_[robot_->q_index(f)];
+  const Eigen::VectorXd ready = with_current_fingers(ready_configuration(*robot_));
   if ((ready - q_).cwiseAbs().maxCoeff() < 1e-3) {  // already there: the same path
     *why = "the path is blocked: " + direct.describe();
     return {};
@@ -127,16 +146,14 @@ CameraMoveResult ArmWorld::move_camera(const Pose& world_T_camera, bool capture)
     return out;
   };
   if (!r.reachable) return refuse(r.reason);
-  Eigen::VectorXd goal = r.q;
-  for (const auto& f : GraspTrialOptions{}.finger_joints) goal[robot_->q_index(f)] = q_[robot_->q_index(f)];
+  const Eigen::VectorXd goal = with_current_fingers(r.q);
   if (const robot::CollisionReport at = check_path({goal}); at.collides)
     return refuse("at the camera pose the arm would collide: " + at.describe());
   std::string why;
   std::vector<Eigen::VectorXd> path = free_path_to(goal, &why);
   if (path.empty()) return refuse(why);
   out.via_retreat = path.size() > 2;
-  const ArmMotionResult motion =
-      simulate_arm_motion(*robot_, timed_joint_path(*robot_, std::move(path), config_.velocity_fraction, config_.max_acceleration));
+  const ArmMotionResult motion = simulate_move(std::move(path));
   q_ = motion.q_final;
   out.reached = true;
   out.q = q_;
@@ -152,10 +169,8 @@ CameraMoveResult ArmWorld::move_camera(const Pose& world_T_camera, bool capture)
 
 std::optional<ArmExecutionPlan> ArmWorld::plan_grasp(const GraspCandidate& g, double lift_m, std::string* why) const {
   if (!scene_) throw WorldError(WorldError::Kind::kFailedPrecondition, "no scene yet: send a scene reset first");
-  GraspTrialOptions trial;
-  if (lift_m > 0) trial.lift_m = lift_m;
   ArmExecutionPlan out;
-  out.grasp = plan_arm_grasp(*robot_, q_, g, trial);
+  out.grasp = plan_arm_grasp(*robot_, q_, g, trial_options(lift_m));
   if (!out.grasp.ok()) {
     *why = out.grasp.reason;
     return std::nullopt;
@@ -198,8 +213,7 @@ GraspExecution ArmWorld::execute_grasp(const std::vector<GraspCandidate>& candid
     out.reason = "the candidate list is empty";
     return out;
   }
-  GraspTrialOptions trial;
-  if (lift_m > 0) trial.lift_m = lift_m;
+  const GraspTrialOptions trial = trial_options(lift_m);
   for (size_t i = 0; i < candidates.size(); ++i) {
     const GraspCandidate& g = candidates[i];
     std::string why;
@@ -208,8 +222,7 @@ GraspExecution ArmWorld::execute_grasp(const std::vector<GraspCandidate>& candid
       out.skipped.push_back("candidate " + std::to_string(i) + ": " + why);
       continue;
     }
-    const ArmMotionResult move = simulate_arm_motion(
-        *robot_, timed_joint_path(*robot_, std::move(plan->transit), config_.velocity_fraction, config_.max_acceleration));
+    const ArmMotionResult move = simulate_move(std::move(plan->transit));
     out.executed_index = static_cast<int>(i);
     out.transit_s = move.simulated_s;
     out.trial = run_arm_grasp_trial(*scene_, *robot_, plan->grasp, g, trial);

@@ -126,6 +126,10 @@ class ArmWorld {
   std::optional<robot::CollisionChecker> clearance_check_, touch_check_;
   std::vector<std::string> arm_links_, hand_links_;  ///< links outside / inside the hand subtree
 
+  /// q with the fingers where they are now (moves do not open or close them).
+  Eigen::VectorXd with_current_fingers(Eigen::VectorXd q) const;
+  /// The joint path timed at the configured speed and simulated by the joint-controlled arm.
+  ArmMotionResult simulate_move(std::vector<Eigen::VectorXd> path) const;
   /// The first collision on the joint path (arm links with clearance, hand links touching), or free.
   robot::CollisionReport check_path(const std::vector<Eigen::VectorXd>& waypoints) const;
   /// A collision-free path from q_ to q: direct or through the ready configuration; empty with
