@@ -16,7 +16,7 @@
 #include "agdds/mapping/map_trainer.hpp"
 #include "agdds/msg_convert/map_convert.hpp"
 #include "agdds/splat/splat_renderer.hpp"
-#include "episode_views.hpp"
+#include "agdds/views/candidate_views.hpp"
 #include "frame_conversion.hpp"
 #include "map_pictures.hpp"
 
@@ -245,10 +245,7 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
                         std::to_string(d.target_object_id()) + " (" + target_family + "), hash " + hash);
 
     // 2. Fixed views, evenly spread over the reachable side of the target.
-    std::vector<double> azimuths;
-    for (int k = 0; k < o.fixed_views; ++k)
-      azimuths.push_back(M_PI / 2 + (o.fixed_views > 1 ? k * M_PI / (o.fixed_views - 1) : M_PI / 2));
-    const auto views = fixed_views(target, o.view_radius_m, o.view_polar_deg * M_PI / 180, azimuths);
+    const auto views = views::episode_fixed_views(target, o.fixed_views, o.view_radius_m, o.view_polar_deg * M_PI / 180);
     std::vector<image_io::RgbImage> sheet_rows;
     json views_json = json::array();
     captured_frames.clear();

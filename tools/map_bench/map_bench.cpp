@@ -23,7 +23,7 @@
 #include "agdds/image_io/image_io.hpp"
 #include "agdds/mapping/mapping_session.hpp"
 #include "arm_sim_adapter.hpp"
-#include "episode_views.hpp"
+#include "agdds/views/candidate_views.hpp"
 #include "frame_conversion.hpp"
 #include "map_pictures.hpp"
 
@@ -105,10 +105,10 @@ int main(int argc, char** argv) {
     const arm_sim::Scene scene = arm_sim::generate_pile_scene(static_cast<std::uint64_t>(s));
     const Eigen::Vector3d centre = scene.object(scene.target_id).world_T_object.translation();
     // The orchestrator's fixed views, two more from the other sides, and a held-out view between.
-    std::vector<geometry::Pose> poses = orchestrator::fixed_views(centre, 0.40, 35 * M_PI / 180, {M_PI / 2, 3 * M_PI / 2});
-    poses.push_back(orchestrator::sphere_view(centre, 0.45, 45 * M_PI / 180, M_PI));
-    poses.push_back(orchestrator::sphere_view(centre, 0.35, 30 * M_PI / 180, 0.25 * M_PI));
-    const geometry::Pose held_out_pose = orchestrator::sphere_view(centre, 0.42, 40 * M_PI / 180, 1.25 * M_PI);
+    std::vector<geometry::Pose> poses = views::fixed_views(centre, 0.40, 35 * M_PI / 180, {M_PI / 2, 3 * M_PI / 2});
+    poses.push_back(views::sphere_view(centre, 0.45, 45 * M_PI / 180, M_PI));
+    poses.push_back(views::sphere_view(centre, 0.35, 30 * M_PI / 180, 0.25 * M_PI));
+    const geometry::Pose held_out_pose = views::sphere_view(centre, 0.42, 40 * M_PI / 180, 1.25 * M_PI);
     auto convert = [&](const geometry::Pose& pose, const mapping::FrameConversionSettings& how) {
       const msg::RgbdFrame m = arm_sim::to_frame_msg(arm_sim::render_scene(scene, camera, pose), camera, pose);
       auto r = mapping::to_training_frame(m, how);

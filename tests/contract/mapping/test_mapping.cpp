@@ -19,7 +19,7 @@
 #include "agdds/splat/ply_io.hpp"
 #include "agdds/testing/contract_harness.hpp"
 #include "arm_sim_adapter.hpp"
-#include "episode_views.hpp"
+#include "agdds/views/candidate_views.hpp"
 #include "frame_conversion.hpp"
 
 namespace agdds {
@@ -90,7 +90,7 @@ class MappingContract : public ::testing::Test {
   }
   msg::RgbdFrame view(int k, const std::string& episode, std::uint32_t view_id) const {
     const double az[4] = {M_PI / 2, 3 * M_PI / 2, M_PI, 1.25 * M_PI};
-    return render(orchestrator::sphere_view(target(), 0.40, 35 * M_PI / 180, az[k]), episode, view_id);
+    return render(views::sphere_view(target(), 0.40, 35 * M_PI / 180, az[k]), episode, view_id);
   }
 
   // The FrameStatus for (episode, view_id) published after this call.
@@ -205,7 +205,7 @@ TEST_F(MappingContract, ViewsGiveVersionedMapsWithFisherAndAHeldOutPsnrFloor) {
   }
 
   // The published map renders a view it was never trained on close to the camera image.
-  const geometry::Pose held_out_pose = orchestrator::sphere_view(target(), 0.42, 40 * M_PI / 180, 1.0 * M_PI);
+  const geometry::Pose held_out_pose = views::sphere_view(target(), 0.42, 40 * M_PI / 180, 1.0 * M_PI);
   auto held = mapping::to_training_frame(render(held_out_pose, "ep1", 99));
   ASSERT_TRUE(std::holds_alternative<mapping::TrainingFrame>(held));
   const auto& h = std::get<mapping::TrainingFrame>(held);

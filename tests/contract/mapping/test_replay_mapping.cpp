@@ -13,7 +13,7 @@
 #include "agdds/dds/request_reply.hpp"
 #include "agdds/msg_convert/convert.hpp"
 #include "agdds/testing/contract_harness.hpp"
-#include "episode_views.hpp"
+#include "agdds/views/candidate_views.hpp"
 
 namespace agdds {
 namespace {
@@ -77,7 +77,7 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
     Eigen::Vector3d target(0.5, 0, 0);
     for (const auto& ob : d.reply->objects())
       if (ob.object_id() == d.reply->target_object_id()) target = msg_convert::to_eigen(ob.pose().position());
-    const auto views = orchestrator::fixed_views(target, 0.40, 35 * M_PI / 180, {M_PI / 2, 3 * M_PI / 2});
+    const auto views = views::fixed_views(target, 0.40, 35 * M_PI / 180, {M_PI / 2, 3 * M_PI / 2});
     for (std::uint32_t v = 0; v < views.size(); ++v) {
       msg::CameraMoveRequest move;
       move.episode_id("replay-ep");

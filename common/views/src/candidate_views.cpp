@@ -1,8 +1,9 @@
-#include "episode_views.hpp"
+#include "agdds/views/candidate_views.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
-namespace agdds::orchestrator {
+namespace agdds::views {
 
 geometry::Pose sphere_view(const Eigen::Vector3d& centre, double radius_m, double polar_rad, double azimuth_rad) {
   const Eigen::Vector3d dir(std::sin(polar_rad) * std::cos(azimuth_rad), std::sin(polar_rad) * std::sin(azimuth_rad),
@@ -19,6 +20,14 @@ std::vector<geometry::Pose> fixed_views(const Eigen::Vector3d& centre, double ra
   return out;
 }
 
+std::vector<geometry::Pose> episode_fixed_views(const Eigen::Vector3d& centre, int count, double radius_m,
+                                                double polar_rad) {
+  if (count < 1) throw std::invalid_argument("episode_fixed_views: count must be >= 1");
+  std::vector<double> azimuths;
+  for (int k = 0; k < count; ++k) azimuths.push_back(M_PI / 2 + (count > 1 ? k * M_PI / (count - 1) : M_PI / 2));
+  return fixed_views(centre, radius_m, polar_rad, azimuths);
+}
+
 std::vector<geometry::Pose> sample_candidate_views(const Eigen::Vector3d& centre, int count, std::mt19937& rng) {
   std::uniform_real_distribution<double> radius(0.3, 0.5), polar(0.0, M_PI / 3), azimuth(M_PI / 8, 15 * M_PI / 8);
   std::vector<geometry::Pose> out;
@@ -29,4 +38,4 @@ std::vector<geometry::Pose> sample_candidate_views(const Eigen::Vector3d& centre
   return out;
 }
 
-}  // namespace agdds::orchestrator
+}  // namespace agdds::views

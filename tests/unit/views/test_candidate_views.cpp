@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "episode_views.hpp"
+#include "agdds/views/candidate_views.hpp"
 
-namespace agdds::orchestrator {
+namespace agdds::views {
 namespace {
 
 const Eigen::Vector3d kCentre(0.5, 0.05, 0.03);
@@ -18,7 +18,7 @@ void expect_looks_at_centre(const geometry::Pose& T, double radius) {
   EXPECT_NEAR(T.linear().determinant(), 1.0, 1e-9);
 }
 
-TEST(EpisodeViews, SphereViewPlacesTheCameraAtPolarAndAzimuth) {
+TEST(CandidateViews, SphereViewPlacesTheCameraAtPolarAndAzimuth) {
   const geometry::Pose T = sphere_view(kCentre, 0.4, M_PI / 6, M_PI / 2);
   expect_looks_at_centre(T, 0.4);
   const Eigen::Vector3d d = T.translation() - kCentre;
@@ -27,13 +27,13 @@ TEST(EpisodeViews, SphereViewPlacesTheCameraAtPolarAndAzimuth) {
   EXPECT_LT(T.linear().col(1).z(), 0.0) << "image down must point downwards in the world";
 }
 
-TEST(EpisodeViews, StraightAboveIsWellDefined) {
+TEST(CandidateViews, StraightAboveIsWellDefined) {
   const geometry::Pose T = sphere_view(kCentre, 0.3, 0.0, 0.0);
   EXPECT_LT((T.translation() - (kCentre + Eigen::Vector3d(0, 0, 0.3))).norm(), 1e-12);
   EXPECT_NEAR(T.linear().determinant(), 1.0, 1e-9);
 }
 
-TEST(EpisodeViews, CandidatesFollowTheReferenceRangesAndAreSeeded) {
+TEST(CandidateViews, CandidatesFollowTheReferenceRangesAndAreSeeded) {
   std::mt19937 a(7), b(7);
   const auto views = sample_candidate_views(kCentre, 192, a);
   const auto again = sample_candidate_views(kCentre, 192, b);
@@ -55,5 +55,16 @@ TEST(EpisodeViews, CandidatesFollowTheReferenceRangesAndAreSeeded) {
   }
 }
 
+TEST(CandidateViews, EpisodeFixedViewsSpreadOverTheRobotsSide) {
+  const auto two = episode_fixed_views(kCentre, 2, 0.4, 35 * M_PI / 180);
+  ASSERT_EQ(two.size(), 2u);
+  expect_looks_at_centre(two[0], 0.4);
+  EXPECT_GT(two[0].translation().y() - kCentre.y(), 0.39 * std::sin(35 * M_PI / 180)) << "first at azimuth pi/2 (+y)";
+  EXPECT_LT(two[1].translation().y() - kCentre.y(), -0.39 * std::sin(35 * M_PI / 180)) << "second at 3 pi/2 (-y)";
+  const auto one = episode_fixed_views(kCentre, 1, 0.4, 35 * M_PI / 180);
+  EXPECT_LT(one[0].translation().x(), kCentre.x()) << "a single view at azimuth pi, on the robot's side";
+  EXPECT_THROW(episode_fixed_views(kCentre, 0, 0.4, 0.5), std::invalid_argument);
+}
+
 }  // namespace
-}  // namespace agdds::orchestrator
+}  // namespace agdds::views

@@ -1,1 +1,0 @@
-agdds_unit_test(NAME test_episode_views SOURCES test_episode_views.cpp LIBS agdds_episode_views)

@@ -1,0 +1,1 @@
+agdds_unit_test(NAME test_candidate_views SOURCES test_candidate_views.cpp LIBS agdds_views)
