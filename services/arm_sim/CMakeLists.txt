@@ -11,6 +11,7 @@ add_library(agdds_arm_sim
   src/arm_motion.cpp
   src/grasp_trial.cpp
   src/grasp_sampling.cpp
+  src/grasp_precheck.cpp
   src/scene_generation.cpp
   src/rgbd_renderer.cpp
   src/scene_rendering.cpp)

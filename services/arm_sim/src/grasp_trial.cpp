@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "agdds/arm_sim/grasp_precheck.hpp"
 #include "agdds/robot/inverse_kinematics.hpp"
 #include "arm_control.hpp"
 #include "contact_model.hpp"
@@ -58,14 +59,8 @@ struct Box {
 // Bounds of each collision shape of the hand subtree with each finger at finger_q, in the tcp frame.
 std::vector<Box> hand_boxes_in_tcp(const robot::RobotDescription& robot, int hand, const Pose& hand_T_tcp, double finger_q) {
   std::vector<Box> boxes;
-  std::vector<Pose> hand_T_link(robot.links.size(), Pose::Identity());
+  const std::vector<Pose> hand_T_link = hand_link_poses(robot, hand, finger_q);
   for (int l : robot.subtree_links(hand)) {
-    if (l != hand) {
-      const auto& j = robot.joints[robot.links[l].parent_joint];
-      Pose T = hand_T_link[j.parent_link] * j.parent_T_joint;
-      if (j.type == robot::JointType::kPrismatic) T.translate(std::min(j.upper, finger_q) * j.axis);
-      hand_T_link[l] = T;
-    }
     for (const auto& shape : robot.links[l].collisions) {
       Box b{Eigen::Vector3d::Constant(1e9), Eigen::Vector3d::Constant(-1e9)};
       for (const auto& v : robot::make_shape_mesh(shape).vertices) {
