@@ -8,8 +8,8 @@ PACKAGES=(
   build-essential cmake pkg-config
   # DDS: runtime, type generator (a Java program), CLI tools (shm clean, discovery server)
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless fastdds-tools
-  # maths, geometry, images, physics, robot models
-  libeigen3-dev libopencv-dev libsimbody-dev liburdfdom-dev
+  # maths, geometry, point clouds, images, physics, robot models
+  libeigen3-dev libpcl-dev libopencv-dev libsimbody-dev liburdfdom-dev
   # small helpers
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libzstd-dev liblz4-dev
   # tests

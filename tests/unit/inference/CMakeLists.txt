@@ -1,0 +1,1 @@
+agdds_unit_test(NAME test_map_point_set SOURCES test_map_point_set.cpp LIBS agdds_inference)
