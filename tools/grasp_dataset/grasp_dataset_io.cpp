@@ -1,0 +1,182 @@
+#include "grasp_dataset_io.hpp"
+
+#include <zstd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace agdds::grasp_dataset {
+
+using nlohmann::json;
+
+std::vector<json> read_shard(const std::string& path, bool repair) {
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot open " + path);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::vector<json> records;
+  std::size_t pos = 0;
+  while (pos < bytes.size()) {
+    const char* frame = bytes.data() + pos;
+    const std::size_t left = bytes.size() - pos;
+    const std::size_t frame_size = ZSTD_findFrameCompressedSize(frame, left);
+    const unsigned long long content = ZSTD_isError(frame_size) ? ZSTD_CONTENTSIZE_ERROR : ZSTD_getFrameContentSize(frame, left);
+    std::string text;
+    bool ok = !ZSTD_isError(frame_size) && content != ZSTD_CONTENTSIZE_ERROR && content != ZSTD_CONTENTSIZE_UNKNOWN;
+    if (ok) {
+      text.resize(content);
+      const std::size_t n = ZSTD_decompress(text.data(), text.size(), frame, frame_size);
+      ok = !ZSTD_isError(n) && n == content;
+    }
+    json j;
+    if (ok) {
+      try {
+        j = json::parse(text);
+      } catch (const json::exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) {
+      // Only the last frame may be broken (the writer died while appending it).
+      const bool is_last = ZSTD_isError(frame_size) || pos + frame_size >= bytes.size();
+      if (!is_last) throw std::runtime_error(path + ": corrupt record " + std::to_string(records.size() + 1));
+      if (repair) std::filesystem::resize_file(path, pos);
+      break;
+    }
+    records.push_back(std::move(j));
+    pos += frame_size;
+  }
+  return records;
+}
+
+void append_record(const std::string& path, const json& record) {
+  const std::string text = record.dump();
+  std::string out(ZSTD_compressBound(text.size()), '\0');
+  const std::size_t n = ZSTD_compress(out.data(), out.size(), text.data(), text.size(), 9);
+  if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
+  std::ofstream f(path, std::ios::binary | std::ios::app);
+  f.write(out.data(), static_cast<std::streamsize>(n));
+  f.flush();
+  if (!f) throw std::runtime_error("cannot append to " + path);
+}
+
+MapPoints select_map_points(const splat::GaussianMap& map, const Eigen::Vector3d& origin_world, double radius_m,
+                            double min_opacity) {
+  MapPoints p;
+  p.origin_world = origin_world;
+  std::vector<int> keep;
+  const Eigen::Vector3f o = origin_world.cast<float>();
+  for (int i = 0; i < map.size(); ++i) {
+    const float opacity = 1.0f / (1.0f + std::exp(-map.opacity_logits(i)));
+    if (opacity <= min_opacity) continue;
+    if ((map.means.row(i).transpose() - o).norm() > radius_m) continue;
+    keep.push_back(i);
+  }
+  p.offsets_m.resize(3, static_cast<int>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    const int i = keep[k];
+    p.offsets_m.col(static_cast<int>(k)) = map.means.row(i).transpose() - o;
+    p.target_prob.push_back(1.0f / (1.0f + std::exp(-map.target_logits(i))));
+    p.opacity.push_back(1.0f / (1.0f + std::exp(-map.opacity_logits(i))));
+  }
+  return p;
+}
+
+namespace {
+constexpr double kPositionQuantumM = 1e-4;
+
+std::uint8_t to_u8(float v) { return static_cast<std::uint8_t>(std::lround(std::min(1.0f, std::max(0.0f, v)) * 255.0f)); }
+}  // namespace
+
+json encode_map_points(const MapPoints& p) {
+  const int n = static_cast<int>(p.offsets_m.cols());
+  std::vector<std::uint8_t> xyz(6 * static_cast<std::size_t>(n)), target(n), opacity(n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const long q = std::lround(p.offsets_m(k, i) / kPositionQuantumM);
+      if (q < -32768 || q > 32767) throw std::invalid_argument("map point farther than 3.27 m from the origin");
+      const auto v = static_cast<std::uint16_t>(static_cast<std::int16_t>(q));
+      xyz[6 * i + 2 * k] = static_cast<std::uint8_t>(v & 0xff);  // little endian
+      xyz[6 * i + 2 * k + 1] = static_cast<std::uint8_t>(v >> 8);
+    }
+    target[i] = to_u8(p.target_prob[i]);
+    opacity[i] = to_u8(p.opacity[i]);
+  }
+  return {{"origin", {p.origin_world.x(), p.origin_world.y(), p.origin_world.z()}},
+          {"count", n},
+          {"position_quantum_m", kPositionQuantumM},
+          {"xyz_int16_base64", base64_encode(xyz.data(), xyz.size())},
+          {"target_u8_base64", base64_encode(target.data(), target.size())},
+          {"opacity_u8_base64", base64_encode(opacity.data(), opacity.size())}};
+}
+
+MapPoints decode_map_points(const json& j) {
+  MapPoints p;
+  const auto o = j.at("origin");
+  p.origin_world = Eigen::Vector3d(o.at(0).get<double>(), o.at(1).get<double>(), o.at(2).get<double>());
+  const int n = j.at("count").get<int>();
+  const double quantum = j.at("position_quantum_m").get<double>();
+  const auto xyz = base64_decode(j.at("xyz_int16_base64").get<std::string>());
+  const auto target = base64_decode(j.at("target_u8_base64").get<std::string>());
+  const auto opacity = base64_decode(j.at("opacity_u8_base64").get<std::string>());
+  if (n < 0 || xyz.size() != 6 * static_cast<std::size_t>(n) || target.size() != static_cast<std::size_t>(n) ||
+      opacity.size() != static_cast<std::size_t>(n))
+    throw std::runtime_error("map points: sizes do not match count " + std::to_string(n));
+  p.offsets_m.resize(3, n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<std::int16_t>(static_cast<std::uint16_t>(xyz[6 * i + 2 * k] | (xyz[6 * i + 2 * k + 1] << 8)));
+      p.offsets_m(k, i) = static_cast<float>(v * quantum);
+    }
+    p.target_prob.push_back(target[i] / 255.0f);
+    p.opacity.push_back(opacity[i] / 255.0f);
+  }
+  return p;
+}
+
+namespace {
+constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+}
+
+std::string base64_encode(const std::uint8_t* data, std::size_t size) {
+  std::string out;
+  out.reserve(4 * ((size + 2) / 3));
+  for (std::size_t i = 0; i < size; i += 3) {
+    const std::uint32_t b = (data[i] << 16) | (i + 1 < size ? data[i + 1] << 8 : 0) | (i + 2 < size ? data[i + 2] : 0);
+    out += kAlphabet[(b >> 18) & 63];
+    out += kAlphabet[(b >> 12) & 63];
+    out += i + 1 < size ? kAlphabet[(b >> 6) & 63] : '=';
+    out += i + 2 < size ? kAlphabet[b & 63] : '=';
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> base64_decode(const std::string& text) {
+  if (text.size() % 4 != 0) throw std::runtime_error("base64: length is not a multiple of 4");
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    if (c == '+') return 62;
+    if (c == '/') return 63;
+    throw std::runtime_error(std::string("base64: bad character '") + c + "'");
+  };
+  std::vector<std::uint8_t> out;
+  out.reserve(text.size() / 4 * 3);
+  for (std::size_t i = 0; i < text.size(); i += 4) {
+    const int pad = (text[i + 3] == '=') + (text[i + 2] == '=');
+    const std::uint32_t b = (value(text[i]) << 18) | (value(text[i + 1]) << 12) |
+                            (pad >= 2 ? 0 : value(text[i + 2]) << 6) | (pad >= 1 ? 0 : value(text[i + 3]));
+    out.push_back(static_cast<std::uint8_t>(b >> 16));
+    if (pad < 2) out.push_back(static_cast<std::uint8_t>((b >> 8) & 0xff));
+    if (pad < 1) out.push_back(static_cast<std::uint8_t>(b & 0xff));
+  }
+  return out;
+}
+
+}  // namespace agdds::grasp_dataset

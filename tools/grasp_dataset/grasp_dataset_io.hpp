@@ -1,0 +1,46 @@
+#pragma once
+// The grasp dataset on disk (docs/grasp_dataset.md): shard files of JSON records, each record one
+// independent zstd frame appended to the file, so a shard is readable (zstdcat | jq) and
+// committable at any moment, and an interrupted run loses at most the record being written.
+// The first record of a shard is its header (tool settings); then one record per scene.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "agdds/splat/gaussian_map.hpp"
+
+namespace agdds::grasp_dataset {
+
+/// Reads every complete record of a shard. A truncated or corrupt last frame (the writer was
+/// killed) is dropped; with `repair` the file is cut back to the last complete frame so appending
+/// stays valid. Throws std::runtime_error when a frame in the middle is corrupt or not JSON.
+std::vector<nlohmann::json> read_shard(const std::string& path, bool repair = false);
+
+/// Appends one record (one zstd frame) and flushes it to the file.
+void append_record(const std::string& path, const nlohmann::json& record);
+
+/// The Gaussians of a map that the grasp model may see, stored compactly: every Gaussian with
+/// opacity > min_opacity whose mean lies within radius_m of `origin_world`; positions relative to
+/// the origin quantised to 0.1 mm (int16), target probability and opacity to 1/255 (uint8).
+struct MapPoints {
+  Eigen::Vector3d origin_world = Eigen::Vector3d::Zero();
+  Eigen::Matrix3Xf offsets_m;          ///< position - origin, one column per Gaussian
+  std::vector<float> target_prob;      ///< sigmoid(target logit)
+  std::vector<float> opacity;          ///< sigmoid(opacity logit)
+};
+
+MapPoints select_map_points(const splat::GaussianMap& map, const Eigen::Vector3d& origin_world, double radius_m,
+                            double min_opacity = 0.2);
+/// {"origin", "count", "xyz_int16_base64", "target_u8_base64", "opacity_u8_base64"}.
+nlohmann::json encode_map_points(const MapPoints& points);
+/// The inverse of encode_map_points (values quantised). Throws std::runtime_error on bad data.
+MapPoints decode_map_points(const nlohmann::json& j);
+
+std::string base64_encode(const std::uint8_t* data, std::size_t size);
+std::vector<std::uint8_t> base64_decode(const std::string& text);
+
+}  // namespace agdds::grasp_dataset
