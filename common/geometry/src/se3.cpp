@@ -11,6 +11,8 @@ Eigen::Matrix3d hat(const Eigen::Vector3d& w) {
 }
 }  // namespace
 
+Eigen::Matrix3d so3_hat(const Eigen::Vector3d& w) { return hat(w); }
+
 Eigen::Matrix3d so3_exp(const Eigen::Vector3d& omega) {
   const double theta = omega.norm();
   if (theta < 1e-12) return Eigen::Matrix3d::Identity() + hat(omega);
@@ -22,8 +24,7 @@ Eigen::Vector3d so3_log(const Eigen::Matrix3d& R) {
   return aa.axis() * aa.angle();
 }
 
-// Left Jacobian of SO(3), used to couple translation and rotation in the se(3) exponential.
-static Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& omega) {
+Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& omega) {
   const double theta = omega.norm();
   const Eigen::Matrix3d W = hat(omega);
   if (theta < 1e-6) return Eigen::Matrix3d::Identity() + 0.5 * W + W * W / 6.0;
@@ -31,6 +32,19 @@ static Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& omega) {
   return Eigen::Matrix3d::Identity() + (1.0 - std::cos(theta)) / t2 * W +
          (theta - std::sin(theta)) / (t2 * theta) * W * W;
 }
+
+Eigen::Matrix3d so3_right_jacobian(const Eigen::Vector3d& omega) { return so3_left_jacobian(-omega); }
+
+Eigen::Matrix3d so3_left_jacobian_inverse(const Eigen::Vector3d& omega) {
+  const double theta = omega.norm();
+  const Eigen::Matrix3d W = hat(omega);
+  // Series 1/t^2 - (1 + cos t) / (2 t sin t) = 1/12 + t^2/720 + ... below 1e-4.
+  const double b = theta < 1e-4 ? 1.0 / 12.0 + theta * theta / 720.0
+                                : 1.0 / (theta * theta) - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
+  return Eigen::Matrix3d::Identity() - 0.5 * W + b * W * W;
+}
+
+Eigen::Matrix3d so3_right_jacobian_inverse(const Eigen::Vector3d& omega) { return so3_left_jacobian_inverse(-omega); }
 
 Pose se3_exp(const Eigen::Matrix<double, 6, 1>& xi) {
   const Eigen::Vector3d v = xi.head<3>();

@@ -14,6 +14,22 @@ Eigen::Matrix3d so3_exp(const Eigen::Vector3d& omega);
 /// Logarithm of SO(3): rotation matrix -> rotation vector with angle in [0, pi].
 Eigen::Vector3d so3_log(const Eigen::Matrix3d& R);
 
+/// Skew-symmetric matrix of w: so3_hat(w) * x = w.cross(x).
+Eigen::Matrix3d so3_hat(const Eigen::Vector3d& w);
+
+/// Left Jacobian of SO(3): so3_exp(omega + d) ~= so3_exp(so3_left_jacobian(omega) * d) * so3_exp(omega)
+/// to first order in d. Also couples translation and rotation in se3_exp (t = J_l(omega) v).
+Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& omega);
+
+/// Right Jacobian of SO(3): so3_exp(omega + d) ~= so3_exp(omega) * so3_exp(so3_right_jacobian(omega) * d).
+/// Equals so3_left_jacobian(-omega).
+Eigen::Matrix3d so3_right_jacobian(const Eigen::Vector3d& omega);
+
+/// Inverses of the two Jacobians (closed form). Precondition: |omega| < 2 pi (they are singular there);
+/// no check, callers pass logarithms (|omega| <= pi).
+Eigen::Matrix3d so3_left_jacobian_inverse(const Eigen::Vector3d& omega);
+Eigen::Matrix3d so3_right_jacobian_inverse(const Eigen::Vector3d& omega);
+
 /// Exponential map of se(3) with xi = (v, omega): translation part first, rotation part last.
 Pose se3_exp(const Eigen::Matrix<double, 6, 1>& xi);
 
