@@ -8,6 +8,7 @@ add_library(agdds_inference
   src/grasp_energy_model.cpp
   src/grasp_model_file.cpp
   src/langevin.cpp
+  src/grasp_sampling.cpp
   src/grasp_entropy.cpp)
 target_include_directories(agdds_inference PUBLIC include PRIVATE src)
 target_link_libraries(agdds_inference PUBLIC agdds_grasp agdds_splat Eigen3::Eigen

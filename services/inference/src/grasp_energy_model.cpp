@@ -106,7 +106,7 @@ GraspEnergyModel::GraspEnergyModel(const GraspEnergyArchitecture& architecture, 
 }
 
 ScenePointIndex GraspEnergyModel::make_index(const ScenePoints& points) const {
-  return ScenePointIndex(points, architecture_.largest_cutoff_m());
+  return ScenePointIndex(points, 0.5 * architecture_.largest_cutoff_m());
 }
 
 GraspLogits GraspEnergyModel::forward(const ScenePointIndex& index, const Pose& g, double sigma,
@@ -129,9 +129,9 @@ GraspLogits GraspEnergyModel::forward(const ScenePointIndex& index, const Pose& 
       const PointSet set = static_cast<PointSet>(s);
       double* density = ws.densities.data() + (i * 2 + s) * R;
       index.for_each_near(set, q, largest_c2, [&](int column, const Eigen::Vector3d& p, double d2) {
-        ws.pairs.push_back({i, column, set, q - p, d2});
         // exp(-d2 / (2 r^2)) for r = largest / 2^m is the largest radius' value to the power 4^m.
         double gauss = std::exp(-d2 * inv_two_r2);
+        ws.pairs.push_back({i, column, set, q - p, d2, gauss});
         double c2 = largest_c2;
         for (int m = R - 1; m >= 0; --m) {
           const double u = d2 / c2;
@@ -207,7 +207,7 @@ void GraspEnergyModel::backward(const ScenePointIndex& index, const Pose& g, dou
   for (const auto& pr : ws.pairs) {
     const double* d_density = ws.d_input.data() + (pr.query * 2 + static_cast<int>(pr.set)) * R;
     double r2 = largest_r * largest_r, c2 = largest_c2;
-    double gauss = std::exp(-pr.d2 / (2.0 * r2));
+    double gauss = pr.largest_gauss;
     double d_d2 = 0.0;
     for (int m = R - 1; m >= 0; --m) {
       const double u = pr.d2 / c2;

@@ -12,7 +12,7 @@ namespace {
 
 TEST(ScenePointIndex, VisitsExactlyThePointsWithinTheCutoff) {
   const ScenePoints s = test::synthetic_scene(300, 300);
-  const ScenePointIndex index(s, 0.04);
+  const ScenePointIndex index(s, 0.02);  // the largest cutoff allowed: 2 cells
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-0.1, 0.1);
   for (int trial = 0; trial < 200; ++trial) {

@@ -7,7 +7,7 @@
 //   1. The 30 gripper query points x_i (agdds/grasp/gripper.hpp) are moved by g: q_i = R x_i + t.
 //   2. At each q_i, for the target and the background points and each of 3 radii r (5, 10, 20 mm):
 //      density = sum_j k_r(|q_i - p_j|^2), k_r(d2) = exp(-d2 / (2 r^2)) (1 - d2 / c_r^2)^2 for
-//      d2 < c_r^2 (c_r = cutoff_factor r; the taper makes k_r smooth at the cutoff), squashed
+//      d2 < c_r^2 (c_r = 1.5 r; the taper makes k_r smooth at the cutoff), squashed
 //      with log1p. 30 x 2 x 3 = 180 features.
 //   3. The approach axis R e_z (3 features) and a noise embedding of sigma
 //      (log sigma, sin/cos(2^k log sigma), k < noise_frequency_count).
@@ -44,7 +44,7 @@ struct GraspEnergyArchitecture {
   int query_point_count = 30;            ///< must equal grasp::gripper_query_points_tcp().cols()
   double kernel_radius_m = 0.005;        ///< smallest kernel radius; the others double it each time
   int kernel_radius_count = 3;           ///< 5, 10, 20 mm
-  double kernel_cutoff_factor = 2.0;     ///< kernel support radius = factor x radius
+  double kernel_cutoff_factor = 1.5;     ///< kernel support radius = factor x radius (30 mm at 20 mm)
   int noise_frequency_count = 3;         ///< sin/cos pairs of the noise embedding
   int hidden_units = 128;                ///< both hidden layers
   ProbabilityHead head = ProbabilityHead::kUnnormalized;
@@ -75,6 +75,7 @@ class GraspEnergyWorkspace {
     PointSet set;
     Eigen::Vector3d offset;  // q - p
     double d2;
+    double largest_gauss;  // exp(-d2 / (2 r^2)) of the largest radius
   };
   std::vector<Pair> pairs;
   Eigen::Matrix3Xd query_points;  // q_i of the last forward

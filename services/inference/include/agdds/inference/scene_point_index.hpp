@@ -1,7 +1,8 @@
 #pragma once
 // A uniform grid over the scene points, built once per ScenePoints, so that the model's kernel
-// densities at a query point visit only the 27 cells around it (cell size = the largest kernel
-// cutoff). Points are stored cell by cell for locality, with their column in ScenePoints.
+// densities at a query point visit only the 5 x 5 x 5 cells around it (cell size = half the
+// largest kernel cutoff). Points are stored cell by cell for locality, with their column in
+// ScenePoints.
 
 #include <algorithm>
 #include <cmath>
@@ -16,14 +17,15 @@ enum class PointSet { kTarget = 0, kBackground = 1 };
 
 class ScenePointIndex {
  public:
-  /// Indexes both point sets of `points` with cells of `cell_size_m`.
+  /// Indexes both point sets of `points` with cells of `cell_size_m` (= half the largest radius
+  /// that for_each_near will be asked for).
   /// Preconditions (std::invalid_argument): cell_size_m > 0 and finite; every point finite.
   /// Either set may be empty. The grid covers the bounding box of all points; when that would
   /// need more than 2^21 cells the cells are enlarged (still correct, only slower).
   ScenePointIndex(const ScenePoints& points, double cell_size_m);
 
   /// Calls visit(column, point, d2) for every point of `set` with |point - q|^2 < cutoff2_m2, where
-  /// column is its column in ScenePoints. Precondition: cutoff2 <= cell_size^2 (not checked inside).
+  /// column is its column in ScenePoints. Precondition: cutoff2 <= (2 cell_size)^2 (not checked inside).
   /// Visits in a fixed order (cell by cell, then storage order), so sums are reproducible.
   template <typename Visit>
   void for_each_near(PointSet set, const Eigen::Vector3d& q, double cutoff2_m2, Visit&& visit) const {
@@ -32,10 +34,10 @@ class ScenePointIndex {
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       const double c = (q(a) - origin_(a)) / cell_size_m_;
-      if (!(c > -1.0 && c < dims_[a] + 1.0)) return;  // also rejects NaN
+      if (!(c > -2.0 && c < dims_[a] + 2.0)) return;  // also rejects NaN
       const int ci = static_cast<int>(std::floor(c));
-      lo[a] = std::max(ci - 1, 0);
-      hi[a] = std::min(ci + 1, dims_[a] - 1);
+      lo[a] = std::max(ci - 2, 0);
+      hi[a] = std::min(ci + 2, dims_[a] - 1);
       if (lo[a] > hi[a]) return;
     }
     for (int z = lo[2]; z <= hi[2]; ++z)

@@ -1,0 +1,154 @@
+// grasp_model_bench: how long the grasp model's numeric core takes on this machine (the model is
+// untrained: timings only). Prints markdown tables.
+
+#include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include "agdds/grasp/gripper.hpp"
+#include "agdds/grasp/se3_noise.hpp"
+#include "agdds/inference/grasp_entropy.hpp"
+#include "agdds/inference/grasp_sampling.hpp"
+#include "agdds/splat/thread_pool.hpp"
+
+using namespace agdds;
+using namespace agdds::inference;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+// A 6 x 4 x 10 cm box-shaped target on a table, with a neighbouring object 9 cm away: the target
+// points on the box surface, the background on the table (within 12 cm) and the neighbour.
+ScenePoints synthetic_scene(int target_count, int background_count, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ScenePoints s;
+  s.centre_world = Eigen::Vector3d(0.5, 0.0, 0.05);
+  const Eigen::Vector3d half(0.03, 0.02, 0.05);
+  s.target.resize(3, target_count);
+  for (int i = 0; i < target_count; ++i) {
+    Eigen::Vector3d p(u(rng) * half.x(), u(rng) * half.y(), u(rng) * half.z());
+    const int face = i % 3;
+    p(face) = (u(rng) > 0 ? 1.0 : -1.0) * half(face);
+    s.target.col(i) = p;
+  }
+  s.background.resize(3, background_count);
+  for (int i = 0; i < background_count; ++i) {
+    if (i % 3 == 2) {  // neighbour: a 4 cm cube surface centred 9 cm along +x
+      Eigen::Vector3d p(u(rng), u(rng), u(rng));
+      p(i % 2) = p(i % 2) > 0 ? 1.0 : -1.0;
+      s.background.col(i) = Eigen::Vector3d(0.09, 0.0, -0.03) + 0.02 * p;
+    } else {
+      s.background.col(i) = Eigen::Vector3d(0.12 * u(rng), 0.12 * u(rng), -0.05);
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("grasp_model_bench: timings of the grasp model (forward + gradient, Langevin, entropy gradient)");
+  int threads = 2, samples = 512, steps = 100, fit_steps = 50, target_points = 512, background_points = 512;
+  int hidden = 128;
+  std::vector<int> scaling = {128, 256, 512, 1024};
+  app.add_option("--threads", threads, "pool threads")->check(CLI::PositiveNumber);
+  app.add_option("--samples", samples, "Langevin samples N")->check(CLI::PositiveNumber);
+  app.add_option("--steps", steps, "annealed steps T")->check(CLI::NonNegativeNumber);
+  app.add_option("--fit-steps", fit_steps, "noise-free steps T_fit")->check(CLI::NonNegativeNumber);
+  app.add_option("--target-points", target_points)->check(CLI::NonNegativeNumber);
+  app.add_option("--background-points", background_points)->check(CLI::NonNegativeNumber);
+  app.add_option("--hidden-units", hidden)->check(CLI::PositiveNumber);
+  app.add_option("--scaling", scaling, "sample counts for the growth table");
+  bool no_scaling = false;
+  app.add_flag("--no-scaling", no_scaling, "skip the growth table");
+  CLI11_PARSE(app, argc, argv);
+
+  GraspEnergyArchitecture arch;
+  arch.hidden_units = hidden;
+  const GraspEnergyModel model(arch, 1);
+  const ScenePoints points = synthetic_scene(target_points, background_points, 7);
+  auto t0 = std::chrono::steady_clock::now();
+  const ScenePointIndex index = model.make_index(points);
+  const double index_s = seconds_since(t0);
+
+  std::printf("# grasp_model_bench\n\nmodel: %d parameters (%d inputs, 2 x %d hidden, SiLU), head %s; points %d target + %d background; "
+              "index built in %.1f us\n\n", model.parameter_count(), arch.input_size(), arch.hidden_units,
+              to_string(arch.head), target_points, background_points, 1e6 * index_s);
+
+  // 1. One grasp on one core: grasps at the target (every kernel busy) and at the sampler's start.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Pose> near, start;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d approach = Eigen::Vector3d(0.5 * n(rng), 0.5 * n(rng), -1.0).normalized();
+    near.push_back(grasp::make_tcp_frame(0.02 * Eigen::Vector3d(n(rng), n(rng), n(rng)), approach,
+                                         Eigen::Vector3d(n(rng), n(rng), n(rng))));
+    Pose g = Pose::Identity();
+    g.linear() = grasp::uniform_rotation(rng);
+    g.translation() = 0.125 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    start.push_back(g);
+  }
+  GraspEnergyWorkspace ws(arch);
+  std::printf("## One grasp, one core\n\n| grasps | forward (us) | forward + dE_S/dpose (us) |\n|---|---|---|\n");
+  for (const auto& [name, set] : {std::pair<const char*, const std::vector<Pose>*>{"at the target (2 cm)", &near},
+                                  {"sampler start (12.5 cm spread)", &start}}) {
+    double sink = 0.0;
+    for (int rep = 0; rep < 2; ++rep) {  // second round timed (warm caches)
+      t0 = std::chrono::steady_clock::now();
+      for (const Pose& g : *set) sink += evaluate_grasp(model, index, g, 0.05, false, ws).head.energy_success;
+      const double fwd = seconds_since(t0) / set->size();
+      t0 = std::chrono::steady_clock::now();
+      for (const Pose& g : *set) sink += evaluate_grasp(model, index, g, 0.05, true, ws).d_energy_success_d_pose(0);
+      const double both = seconds_since(t0) / set->size();
+      if (rep == 1) std::printf("| %s | %.1f | %.1f |\n", name, 1e6 * fwd, 1e6 * both);
+    }
+    if (sink == 12345.678) std::printf(" ");
+  }
+
+  // 2. Langevin and 3. the entropy gradient, on `threads` threads.
+  splat::ThreadPool pool(threads);
+  LangevinSettings settings;
+  settings.annealed_steps = steps;
+  settings.fit_steps = fit_steps;
+  auto run = [&](int count, double& sample_s, double& entropy_s, double& eta) {
+    settings.sample_count = count;
+    auto t = std::chrono::steady_clock::now();
+    const LangevinResult r = sample_grasps(model, index, settings, pool);
+    sample_s = seconds_since(t);
+    t = std::chrono::steady_clock::now();
+    const GraspEntropyGradient e = grasp_entropy_gradient(model, points, index, r.grasps, r.final_sigma, pool);
+    entropy_s = seconds_since(t);
+    eta = e.eta;
+  };
+  double sample_s = 0, entropy_s = 0, eta = 0;
+  run(samples, sample_s, entropy_s, eta);
+  const double evaluations = double(samples) * (steps + fit_steps + 1);
+  std::printf("\n## Sampling and entropy gradient, %d threads\n\n", threads);
+  std::printf("| N | T + T_fit | Langevin (s) | per grasp step, all threads (us) | entropy gradient over %d points (s) | eta |\n|---|---|---|---|---|---|\n",
+              target_points + background_points);
+  std::printf("| %d | %d + %d | %.3f | %.2f | %.4f | %.4f |\n", samples, steps, fit_steps, sample_s, 1e6 * sample_s / evaluations,
+              entropy_s, eta);
+  if (!no_scaling && !scaling.empty()) {
+    std::printf("\n## Growth with N (%d threads, T + T_fit = %d + %d)\n\n| N | Langevin (s) | entropy gradient (s) |\n|---|---|---|\n",
+                threads, steps, fit_steps);
+    for (int count : scaling) {
+      run(count, sample_s, entropy_s, eta);
+      std::printf("| %d | %.3f | %.4f |\n", count, sample_s, entropy_s);
+    }
+  }
+  std::printf("\npeak resident memory: %.1f MB\n", peak_rss_mb());
+  return 0;
+}
