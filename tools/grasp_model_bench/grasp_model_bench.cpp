@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <random>
 
@@ -21,6 +22,17 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
 double peak_rss_mb() {
@@ -102,18 +114,26 @@ int main(int argc, char** argv) {
     start.push_back(g);
   }
   GraspEnergyWorkspace ws(arch);
-  std::printf("## One grasp, one core\n\n| grasps | forward (us) | forward + dE_S/dpose (us) |\n|---|---|---|\n");
+  std::printf("## One grasp, one core\n\nwall clock, and this thread's CPU time in brackets (the machine is shared).\n\n"
+              "| grasps | pairs within the cutoff | forward (us) | forward + dE_S/dpose (us) |\n|---|---|---|---|\n");
   for (const auto& [name, set] : {std::pair<const char*, const std::vector<Pose>*>{"at the target (2 cm)", &near},
                                   {"sampler start (12.5 cm spread)", &start}}) {
-    double sink = 0.0;
+    double sink = 0.0, pairs = 0.0;
     for (int rep = 0; rep < 2; ++rep) {  // second round timed (warm caches)
       t0 = std::chrono::steady_clock::now();
-      for (const Pose& g : *set) sink += evaluate_grasp(model, index, g, 0.05, false, ws).head.energy_success;
-      const double fwd = seconds_since(t0) / set->size();
+      double c0 = thread_cpu_seconds();
+      for (const Pose& g : *set) {
+        sink += evaluate_grasp(model, index, g, 0.05, false, ws).head.energy_success;
+        pairs += ws.pair_count();
+      }
+      const double fwd = seconds_since(t0) / set->size(), fwd_cpu = (thread_cpu_seconds() - c0) / set->size();
       t0 = std::chrono::steady_clock::now();
+      c0 = thread_cpu_seconds();
       for (const Pose& g : *set) sink += evaluate_grasp(model, index, g, 0.05, true, ws).d_energy_success_d_pose(0);
-      const double both = seconds_since(t0) / set->size();
-      if (rep == 1) std::printf("| %s | %.1f | %.1f |\n", name, 1e6 * fwd, 1e6 * both);
+      const double both = seconds_since(t0) / set->size(), both_cpu = (thread_cpu_seconds() - c0) / set->size();
+      if (rep == 1)
+        std::printf("| %s | %.0f | %.1f (%.1f) | %.1f (%.1f) |\n", name, pairs / (2.0 * set->size()), 1e6 * fwd, 1e6 * fwd_cpu,
+                    1e6 * both, 1e6 * both_cpu);
     }
     if (sink == 12345.678) std::printf(" ");
   }
@@ -123,30 +143,35 @@ int main(int argc, char** argv) {
   LangevinSettings settings;
   settings.annealed_steps = steps;
   settings.fit_steps = fit_steps;
+  double sample_cpu_s = 0, entropy_cpu_s = 0;
   auto run = [&](int count, double& sample_s, double& entropy_s, double& eta) {
     settings.sample_count = count;
     auto t = std::chrono::steady_clock::now();
+    double c = process_cpu_seconds();
     const LangevinResult r = sample_grasps(model, index, settings, pool);
     sample_s = seconds_since(t);
+    sample_cpu_s = process_cpu_seconds() - c;
     t = std::chrono::steady_clock::now();
+    c = process_cpu_seconds();
     const GraspEntropyGradient e = grasp_entropy_gradient(model, points, index, r.grasps, r.final_sigma, pool);
     entropy_s = seconds_since(t);
+    entropy_cpu_s = process_cpu_seconds() - c;
     eta = e.eta;
   };
   double sample_s = 0, entropy_s = 0, eta = 0;
   run(samples, sample_s, entropy_s, eta);
   const double evaluations = double(samples) * (steps + fit_steps + 1);
-  std::printf("\n## Sampling and entropy gradient, %d threads\n\n", threads);
-  std::printf("| N | T + T_fit | Langevin (s) | per grasp step, all threads (us) | entropy gradient over %d points (s) | eta |\n|---|---|---|---|---|---|\n",
+  std::printf("\n## Sampling and entropy gradient, %d threads\n\nwall clock; process CPU time (all threads) in brackets.\n\n", threads);
+  std::printf("| N | T + T_fit | Langevin (s) | wall per grasp step (us) | entropy gradient over %d points (s) | eta |\n|---|---|---|---|---|---|\n",
               target_points + background_points);
-  std::printf("| %d | %d + %d | %.3f | %.2f | %.4f | %.4f |\n", samples, steps, fit_steps, sample_s, 1e6 * sample_s / evaluations,
-              entropy_s, eta);
+  std::printf("| %d | %d + %d | %.3f (%.3f) | %.2f | %.4f (%.4f) | %.4f |\n", samples, steps, fit_steps, sample_s, sample_cpu_s,
+              1e6 * sample_s / evaluations, entropy_s, entropy_cpu_s, eta);
   if (!no_scaling && !scaling.empty()) {
     std::printf("\n## Growth with N (%d threads, T + T_fit = %d + %d)\n\n| N | Langevin (s) | entropy gradient (s) |\n|---|---|---|\n",
                 threads, steps, fit_steps);
     for (int count : scaling) {
       run(count, sample_s, entropy_s, eta);
-      std::printf("| %d | %.3f | %.4f |\n", count, sample_s, entropy_s);
+      std::printf("| %d | %.3f (%.3f) | %.4f (%.4f) |\n", count, sample_s, sample_cpu_s, entropy_s, entropy_cpu_s);
     }
   }
   std::printf("\npeak resident memory: %.1f MB\n", peak_rss_mb());

@@ -70,7 +70,7 @@ GraspEnergyWorkspace::GraspEnergyWorkspace(const GraspEnergyArchitecture& a) {
   densities.resize(Q * 2 * a.kernel_radius_count);
   input.resize(D);
   d_input.resize(D);
-  for (Eigen::VectorXd* v : {&z1, &h1, &z2, &h2, &d_z1, &d_h1, &d_z2}) v->resize(H);
+  for (Eigen::VectorXd* v : {&z1, &s1, &h1, &z2, &s2, &h2, &d_z1, &d_h1, &d_z2}) v->resize(H);
 }
 
 GraspEnergyModel::GraspEnergyModel(const GraspEnergyArchitecture& architecture, std::uint64_t seed)
@@ -159,10 +159,16 @@ GraspLogits GraspEnergyModel::forward(const ScenePointIndex& index, const Pose& 
   const Eigen::Map<const Eigen::VectorXd> b1(P + L.b1(), L.H), b2(P + L.b2(), L.H), b3(P + L.b3(), 2);
   ws.z1.noalias() = W1 * ws.input;
   ws.z1 += b1;
-  for (int k = 0; k < L.H; ++k) ws.h1(k) = ws.z1(k) * sigmoid(ws.z1(k));
+  for (int k = 0; k < L.H; ++k) {
+    ws.s1(k) = sigmoid(ws.z1(k));
+    ws.h1(k) = ws.z1(k) * ws.s1(k);
+  }
   ws.z2.noalias() = W2 * ws.h1;
   ws.z2 += b2;
-  for (int k = 0; k < L.H; ++k) ws.h2(k) = ws.z2(k) * sigmoid(ws.z2(k));
+  for (int k = 0; k < L.H; ++k) {
+    ws.s2(k) = sigmoid(ws.z2(k));
+    ws.h2(k) = ws.z2(k) * ws.s2(k);
+  }
   const Eigen::Vector2d out = W3 * ws.h2 + b3;
   return {out(0), out(1)};
 }
@@ -179,12 +185,12 @@ void GraspEnergyModel::backward(const ScenePointIndex& index, const Pose& g, dou
   // MLP, last layer first. silu'(z) = s (1 + z (1 - s)), s = sigmoid(z).
   ws.d_z2.noalias() = W3.transpose() * d_out;
   for (int k = 0; k < L.H; ++k) {
-    const double s = sigmoid(ws.z2(k));
+    const double s = ws.s2(k);
     ws.d_z2(k) *= s * (1.0 + ws.z2(k) * (1.0 - s));
   }
   ws.d_h1.noalias() = W2.transpose() * ws.d_z2;
   for (int k = 0; k < L.H; ++k) {
-    const double s = sigmoid(ws.z1(k));
+    const double s = ws.s1(k);
     ws.d_z1(k) = ws.d_h1(k) * s * (1.0 + ws.z1(k) * (1.0 - s));
   }
   if (sinks.parameters) {

@@ -67,6 +67,8 @@ struct GraspLogits {
 class GraspEnergyWorkspace {
  public:
   explicit GraspEnergyWorkspace(const GraspEnergyArchitecture& architecture);
+  /// (query point, scene point) pairs inside the largest cutoff in the last forward (cost measure).
+  int pair_count() const { return static_cast<int>(pairs.size()); }
 
  private:
   friend class GraspEnergyModel;
@@ -81,7 +83,7 @@ class GraspEnergyWorkspace {
   Eigen::Matrix3Xd query_points;  // q_i of the last forward
   Eigen::Vector3d approach;
   Eigen::VectorXd densities;      // raw sums, per (query, set, radius) as the feature order
-  Eigen::VectorXd input, z1, h1, z2, h2;
+  Eigen::VectorXd input, z1, s1, h1, z2, s2, h2;  // s = sigmoid(z), h = z s
   Eigen::VectorXd d_input, d_z1, d_h1, d_z2;
 };
 
