@@ -166,6 +166,17 @@ int main(int argc, char** argv) {
               target_points + background_points);
   std::printf("| %d | %d + %d | %.3f (%.3f) | %.2f | %.4f (%.4f) | %.4f |\n", samples, steps, fit_steps, sample_s, sample_cpu_s,
               1e6 * sample_s / evaluations, entropy_s, entropy_cpu_s, eta);
+  {
+    // A trained model pulls the samples onto the target, where each step sees ~10x the pairs:
+    // the same run started within 2 cm of the centre approximates that regime.
+    const double keep = settings.initial_translation_sigma_m;
+    settings.initial_translation_sigma_m = 0.02;
+    double s2 = 0, e2 = 0, eta2 = 0;
+    run(samples, s2, e2, eta2);
+    std::printf("| %d, started at the target (2 cm) | %d + %d | %.3f (%.3f) | %.2f | %.4f (%.4f) | %.4f |\n", samples, steps,
+                fit_steps, s2, sample_cpu_s, 1e6 * s2 / evaluations, e2, entropy_cpu_s, eta2);
+    settings.initial_translation_sigma_m = keep;
+  }
   if (!no_scaling && !scaling.empty()) {
     std::printf("\n## Growth with N (%d threads, T + T_fit = %d + %d)\n\n| N | Langevin (s) | entropy gradient (s) |\n|---|---|---|\n",
                 threads, steps, fit_steps);
