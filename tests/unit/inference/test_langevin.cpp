@@ -116,3 +116,29 @@ TEST(Langevin, BadSettingsAndNonFiniteEnergiesAreRefused) {
 
 }  // namespace
 }  // namespace agdds::inference
+
+#include "agdds/inference/grasp_sampling.hpp"
+#include "inference_test_scenes.hpp"
+
+namespace agdds::inference {
+namespace {
+
+TEST(Langevin, GivenTheGraspModelThenSamplesAreTheSameForOneAndTwoThreads) {
+  const GraspEnergyModel m(GraspEnergyArchitecture{}, 5);
+  const ScenePoints s = test::synthetic_scene(256, 256);
+  const ScenePointIndex index = m.make_index(s);
+  LangevinSettings settings;
+  settings.sample_count = 16;
+  settings.annealed_steps = 10;
+  settings.fit_steps = 5;
+  splat::ThreadPool one(1), two(2);
+  const LangevinResult a = sample_grasps(m, index, settings, one), b = sample_grasps(m, index, settings, two);
+  for (int i = 0; i < settings.sample_count; ++i) {
+    EXPECT_EQ(a.grasps[i].matrix(), b.grasps[i].matrix());
+    EXPECT_EQ(a.energies[i], b.energies[i]);
+    EXPECT_TRUE(std::isfinite(a.energies[i]));
+  }
+}
+
+}  // namespace
+}  // namespace agdds::inference
