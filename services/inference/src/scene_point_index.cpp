@@ -22,15 +22,13 @@ ScenePointIndex::ScenePointIndex(const ScenePoints& points, double cell_size_m) 
   }
   if (!(lo.x() <= hi.x())) lo = hi = Eigen::Vector3d::Zero();  // no points at all
   cell_size_m_ = cell_size_m;
-  auto dims_for = [&](double cell) {
-    long total = 1;
-    for (int a = 0; a < 3; ++a) {
-      dims_[a] = static_cast<int>(std::floor((hi(a) - lo(a)) / cell)) + 1;
-      total *= dims_[a];
-    }
+  auto cells_for = [&](double cell) {  // in double: far-apart points must not overflow an int
+    double total = 1.0;
+    for (int a = 0; a < 3; ++a) total *= std::floor((hi(a) - lo(a)) / cell) + 1.0;
     return total;
   };
-  while (dims_for(cell_size_m_) > (1L << 21)) cell_size_m_ *= 2.0;
+  while (cells_for(cell_size_m_) > double(1L << 21)) cell_size_m_ *= 2.0;
+  for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::floor((hi(a) - lo(a)) / cell_size_m_)) + 1;
   origin_ = lo;
   const int cells = dims_[0] * dims_[1] * dims_[2];
   for (int s = 0; s < 2; ++s) {

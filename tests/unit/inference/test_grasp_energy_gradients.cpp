@@ -90,6 +90,32 @@ TEST(GraspEnergyGradients, PoseGradientOfTheSuccessEnergyMatchesCentralDifferenc
   }
 }
 
+TEST(GraspEnergyGradients, PoseGradientsOfTheFailureEnergyAndOfPSuccessMatchCentralDifferences) {
+  GraspEnergyModel m(small_architecture(), 6);
+  m.mutable_parameters()(m.log_temperature_index()) = -0.3;
+  const ScenePoints s = test::synthetic_scene(128, 128);
+  const ScenePointIndex index = m.make_index(s);
+  GraspEnergyWorkspace ws(m.architecture());
+  const double h = 1e-6;
+  for (const Pose& g : test::grasps_near_target(3, 10)) {
+    const GraspEvaluation e = evaluate_grasp(m, index, g, kSigma, false, ws);
+    Vector6d d_energy_failure = Vector6d::Zero(), d_p_success = Vector6d::Zero();
+    LogitGradientSinks sinks;
+    sinks.pose = &d_energy_failure;
+    m.backward(index, g, e.head.d_energy_failure_d_a[0], e.head.d_energy_failure_d_a[1], ws, sinks);
+    sinks.pose = &d_p_success;
+    m.backward(index, g, e.head.d_p_success_d_a[0], e.head.d_p_success_d_a[1], ws, sinks);
+    for (int k = 0; k < 6; ++k) {
+      Vector6d d = Vector6d::Zero();
+      d(k) = h;
+      const GraspHeadOutput p = evaluate_grasp(m, index, grasp::apply_grasp_step(g, d, 1.0), kSigma, false, ws).head;
+      const GraspHeadOutput n = evaluate_grasp(m, index, grasp::apply_grasp_step(g, -d, 1.0), kSigma, false, ws).head;
+      expect_close(d_energy_failure(k), (p.energy_failure - n.energy_failure) / (2 * h), d_energy_failure.norm(), "E_F");
+      expect_close(d_p_success(k), (p.p_success - n.p_success) / (2 * h), d_p_success.norm(), "p_S");
+    }
+  }
+}
+
 TEST(GraspEnergyGradients, PointGradientsMatchCentralDifferences) {
   const GraspEnergyModel m(small_architecture(), 4);
   const ScenePoints s = test::synthetic_scene(64, 64);

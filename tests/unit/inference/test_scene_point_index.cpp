@@ -43,6 +43,18 @@ TEST(ScenePointIndex, EmptySetsAndFarQueriesVisitNothing) {
   EXPECT_EQ(visits, 0);
 }
 
+TEST(ScenePointIndex, GivenPointsKilometresApartThenCellsGrowAndQueriesStayExact) {
+  ScenePoints s = test::synthetic_scene(20, 20);
+  s.background.col(0) = Eigen::Vector3d(3000.0, -2000.0, 1000.0);
+  const ScenePointIndex index(s, 0.02);
+  EXPECT_GT(index.cell_size_m(), 0.02);
+  std::set<int> seen;
+  index.for_each_near(PointSet::kBackground, s.background.col(0), 1e-6, [&](int column, const Eigen::Vector3d&, double) {
+    seen.insert(column);
+  });
+  EXPECT_EQ(seen, std::set<int>{0});
+}
+
 TEST(ScenePointIndex, NonFinitePointIsRefused) {
   ScenePoints s = test::synthetic_scene(10, 10);
   s.background(1, 3) = NAN;
