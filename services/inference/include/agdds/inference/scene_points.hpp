@@ -1,5 +1,7 @@
 #pragma once
-// What the grasp model sees of the map.
+// What the grasp model is conditioned on (docs/method.md, grasp model): points taken from the
+// Gaussian means of the map. Filled by the map -> points extraction; gradients of the model with
+// respect to these columns flow back to the selected Gaussians' means.
 
 #include <Eigen/Core>
 
@@ -10,4 +12,4 @@ struct ScenePoints {
   Eigen::Matrix3Xd target;      ///< target points relative to centre_world, one per column (<= 512)
   Eigen::Matrix3Xd background;  ///< background points near the target, same frame (<= 512)
 };
-}  // namespace agdds::inference
+}
