@@ -73,23 +73,6 @@ struct Settings {
   }
 };
 
-/// Which scene a seed makes: 70 % piles of 4-10 objects, 20 % packed (4-8), 10 % single objects.
-struct SceneChoice {
-  std::string kind;
-  int objects = 1;
-};
-
-/// Training split by seed: 0-7 train, 8 validation, 9 test (the last digit of the seed).
-const char* split_of(std::uint64_t seed) { return seed % 10 == 9 ? "test" : seed % 10 == 8 ? "validation" : "train"; }
-
-SceneChoice scene_choice(std::uint64_t seed) {
-  std::mt19937 rng(static_cast<std::uint32_t>(seed * 2654435761u + 12345u));
-  const double u = std::uniform_real_distribution<double>(0, 1)(rng);
-  if (u < 0.7) return {"pile", std::uniform_int_distribution<int>(4, 10)(rng)};
-  if (u < 0.9) return {"packed", std::uniform_int_distribution<int>(4, 8)(rng)};
-  return {"single", 1};
-}
-
 struct Candidate {
   std::string source;
   arm_sim::GraspCandidate grasp;
@@ -212,7 +195,7 @@ mapping::TrainingFrame training_frame(const arm_sim::RgbdFrame& f, const camera:
 
 json run_scene(std::uint64_t seed, const Settings& s, const robot::RobotDescription& robot, arm_sim::ArmWorld& world) {
   const auto t_scene = Clock::now();
-  const SceneChoice choice = scene_choice(seed);
+  const grasp_dataset::SceneChoice choice = grasp_dataset::scene_choice(seed);
   arm_sim::SceneOptions so;
   so.object_count = choice.objects;
   arm_sim::SettleReport settle;
@@ -223,7 +206,7 @@ json run_scene(std::uint64_t seed, const Settings& s, const robot::RobotDescript
   world.set_scene(scene);
   const auto& target = scene.object(scene.target_id);
   const Eigen::Vector3d centre = target.world_T_object * target.model.bounds_centre_m;
-  json rec = {{"type", "scene"}, {"seed", seed}, {"split", split_of(seed)}, {"kind", scene.kind}, {"objects", scene.objects.size()},
+  json rec = {{"type", "scene"}, {"seed", seed}, {"split", grasp_dataset::split_of(seed)}, {"kind", scene.kind}, {"objects", scene.objects.size()},
               {"target_id", scene.target_id}, {"target_family", arm_sim::family_name(target.model.family)},
               {"pose_hash", std::to_string(scene.pose_hash())},
               {"target_centre", {centre.x(), centre.y(), centre.z()}}, {"settle_cpu_s", settle.cpu_s}};
@@ -335,8 +318,8 @@ int run(int argc, char** argv) {
     throw std::runtime_error("--seeds must be FIRST:END with END > FIRST, e.g. 0:10");
   if (list) {
     for (std::uint64_t seed = first; seed < end; ++seed) {
-      const SceneChoice c = scene_choice(seed);
-      std::printf("%llu %s %d %s\n", (unsigned long long)seed, c.kind.c_str(), c.objects, split_of(seed));
+      const grasp_dataset::SceneChoice c = grasp_dataset::scene_choice(seed);
+      std::printf("%llu %s %d %s\n", (unsigned long long)seed, c.kind.c_str(), c.objects, grasp_dataset::split_of(seed));
     }
     return 0;
   }

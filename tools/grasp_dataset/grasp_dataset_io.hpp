@@ -15,6 +15,17 @@
 
 namespace agdds::grasp_dataset {
 
+/// Which scene a seed makes: 70 % piles of 4-10 objects, 20 % packed (4-8), 10 % single objects
+/// (kind "pile", "packed" or "single"; a single object is a pile of one).
+struct SceneChoice {
+  std::string kind;
+  int objects = 1;
+};
+SceneChoice scene_choice(std::uint64_t seed);
+
+/// The split a scene seed belongs to, by its last digit: 0-7 "train", 8 "validation", 9 "test".
+const char* split_of(std::uint64_t seed);
+
 /// Reads every complete record of a shard. A truncated or corrupt last frame (the writer was
 /// killed) is dropped; with `repair` the file is cut back to the last complete frame so appending
 /// stays valid. Throws std::runtime_error when a frame in the middle is corrupt or not JSON.
