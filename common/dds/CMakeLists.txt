@@ -1,5 +1,5 @@
 # The DDS layer every binary uses: participants from our XML profiles, typed readers/writers,
-# request/reply, service status and lifecycle.
+# request/reply, service status and lifecycle, and the service kit (ServiceRuntime) every service is built on.
 
 # The default participant profile and the QoS classes are compiled into every binary (from the one
 # copy of each in deploy/profiles), so a binary copied elsewhere still stays on loopback.
@@ -21,6 +21,6 @@ add_library(agdds_dds
   src/cli.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_profile.cpp)
 target_include_directories(agdds_dds PUBLIC include)
-target_link_libraries(agdds_dds PUBLIC agdds_msgs fastrtps fastcdr spdlog::spdlog Threads::Threads CLI11::CLI11
-                                PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(agdds_dds PUBLIC agdds_msgs agdds_expected fastrtps fastcdr spdlog::spdlog Threads::Threads CLI11::CLI11
+                                nlohmann_json::nlohmann_json)
 target_compile_definitions(agdds_dds PRIVATE AGDDS_DEPLOY_DIR="${AGDDS_DEPLOY_DIR}")

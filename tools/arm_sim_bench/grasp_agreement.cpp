@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < grasps_per_scene; ++k) all_done = all_done && done.count({seed, k});
     if (all_done) continue;
     const auto t_scene = std::chrono::steady_clock::now();
-    const arm_sim::Scene& scene = world.reset(scene_kind, static_cast<uint32_t>(seed), objects, -1);
+    const arm_sim::Scene& scene = *world.reset(scene_kind, static_cast<uint32_t>(seed), objects, -1).value();
     std::fprintf(stderr, "[%s seed %d] %zu objects, target %d (%s), settled in %.1f s\n", kind.c_str(), seed,
                  scene.objects.size(), scene.target_id, arm_sim::family_name(scene.object(scene.target_id).model.family),
                  seconds_since(t_scene));
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
       row["floating"] = {{"outcome", arm_sim::outcome_name(floating.outcome)}, {"final_width_m", floating.final_width_m},
                          {"target_lift_m", floating.target_lift_m}, {"simulated_s", floating.simulated_s}, {"cpu_s", floating.cpu_s}};
       const auto t_arm = std::chrono::steady_clock::now();
-      const arm_sim::GraspExecution arm = world.execute_grasp({g}, 0.0);
+      const arm_sim::GraspExecution arm = world.execute_grasp({g}, 0.0).value();
       const double arm_wall = seconds_since(t_arm);
       if (arm.executed_index < 0) {
         row["arm"] = {{"outcome", "invalid"}, {"reason", arm.reason}, {"wall_s", arm_wall}};

@@ -226,8 +226,9 @@ int run(int argc, char** argv) {
     const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(scene, robot, candidate, trial);
     // Can the arm execute it as arm_sim would (IK plan, free path to the pregrasp, arm clear of the
     // scene)? The floating trial starts at the pregrasp and does not ask.
-    std::string arm_reason;
-    if (world.plan_grasp(candidate, trial.lift_m, &arm_reason)) ++arm_executable;
+    const auto arm_plan = world.plan_grasp(candidate, trial.lift_m);
+    const std::string arm_reason = arm_plan ? std::string() : arm_plan.failure().reason;
+    if (arm_plan) ++arm_executable;
     file << label_json(static_cast<int>(i), grasps[i], candidate.opening_m, r, arm_reason).dump() << '\n' << std::flush;
     ++counts[static_cast<int>(r.outcome)];
     ++ran;

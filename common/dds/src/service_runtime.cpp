@@ -2,8 +2,6 @@
 
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
-
 #include "agdds/dds/shutdown.hpp"
 
 namespace agdds::dds {
@@ -14,13 +12,6 @@ ServiceRuntime::ServiceRuntime(const std::string& service_name, const DdsOptions
   node_ = std::make_unique<Node>(service_name, options);
   status_ = std::make_unique<StatusPublisher>(*node_, service_name, heartbeat_period);
   executor_ = std::make_unique<SerialExecutor>(max_pending);
-  describe_ = [this] {
-    nlohmann::json j{{"service", service_name_},
-                     {"pid", getpid()},
-                     {"domain_id", node_->domain_id()},
-                     {"dds_profile", node_->profile_source()}};
-    return j.dump();
-  };
   // Inline (no executor): lifecycle commands are answered even while a request runs.
   control_ = std::make_unique<Server<msg::ServiceCommandRequest, msg::ServiceCommandReply>>(
       *node_, topics::service_command_request(), topics::service_command_reply(),
@@ -29,10 +20,41 @@ ServiceRuntime::ServiceRuntime(const std::string& service_name, const DdsOptions
 }
 
 ServiceRuntime::~ServiceRuntime() {
+  stop_serving();
   control_.reset();
   executor_.reset();
   status_.reset();
   node_.reset();
+}
+
+void ServiceRuntime::stop_serving() {
+  std::vector<std::shared_ptr<void>> subscriptions, servers;
+  std::vector<WorkerEntry> workers;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    subscriptions.swap(subscriptions_);
+    workers.swap(workers_);
+    servers.swap(servers_);
+  }
+  subscriptions.clear();  // no new input from here on
+  for (auto& w : workers) w.stop();
+  workers.clear();
+  executor_->stop();  // lets the running request finish; pending ones are dropped
+  servers.clear();
+}
+
+std::string ServiceRuntime::describe() const {
+  nlohmann::json j{{"service", service_name_},
+                   {"pid", getpid()},
+                   {"domain_id", node_->domain_id()},
+                   {"dds_profile", node_->profile_source()}};
+  if (describe_fields_) j.update(describe_fields_());  // the service's own fields; base keys it repeats are its to set
+  return j.dump();
+}
+
+void ServiceRuntime::on_worker_failed(const std::string& what) {
+  spdlog::error("{}: worker job failed: {}", service_name_, what);
+  status_->record_error("internal error: " + what);
 }
 
 std::optional<msg::ServiceCommandReply> ServiceRuntime::on_command(const msg::ServiceCommandRequest& req) {
@@ -46,7 +68,7 @@ std::optional<msg::ServiceCommandReply> ServiceRuntime::on_command(const msg::Se
     case msg::COMMAND_PING:
       break;
     case msg::COMMAND_DESCRIBE: {
-      std::string info = describe_();
+      std::string info = describe();
       if (info.size() > 2047) info = info.substr(0, 2047);
       rep.info(info);
       break;
@@ -57,8 +79,7 @@ std::optional<msg::ServiceCommandReply> ServiceRuntime::on_command(const msg::Se
       request_shutdown();
       break;
     default:
-      rep.reply().status(msg::STATUS_INVALID_ARGUMENT);
-      rep.reply().reason("unknown command " + std::to_string(static_cast<int>(req.command())));
+      set_failure(rep.reply(), Failure::invalid_argument("unknown command " + std::to_string(static_cast<int>(req.command()))));
   }
   return rep;
 }
@@ -68,9 +89,9 @@ int ServiceRuntime::run() {
   wait_for_shutdown();
   spdlog::info("{}: stopping{}", service_name_,
                shutdown_signal() ? " on signal " + std::to_string(shutdown_signal()) : std::string());
-  status_->set_state(msg::SERVICE_STOPPING);
+  status_->set_state(msg::SERVICE_STOPPING);  // final: nothing sets another state after it
   control_->reply_writer().wait_for_acknowledgments(Millis(500));
-  executor_->stop();  // lets the running request finish; pending ones are dropped
+  stop_serving();
   return 0;
 }
 

@@ -63,7 +63,7 @@ StatusPublisher::~StatusPublisher() {
 void StatusPublisher::set_state(msg::ServiceState state) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (state_ == state) return;
+    if (state_ == state || state_ == msg::SERVICE_STOPPING) return;
     state_ = state;
   }
   publish_now();
@@ -87,7 +87,7 @@ msg::ServiceStatus StatusPublisher::snapshot() const {
   s.service_name(service_name_);
   s.instance_id(instance_id_);
   s.state(state_);
-  s.last_error(last_error_.substr(0, 255));
+  s.last_error(fit_reason(last_error_));
   s.heartbeat_seq(heartbeat_seq_);
   s.pid(static_cast<uint32_t>(getpid()));
   s.uptime_s(1e-9 * static_cast<double>(monotonic_ns() - start_ns_));
@@ -115,20 +115,29 @@ void StatusPublisher::loop() {
   }
 }
 
-void StatusPublisher::on_request_started() {
+void StatusPublisher::on_work_started() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++running_requests_;
+    ++running_work_;
   }
   set_state(msg::SERVICE_BUSY);
 }
 
-void StatusPublisher::on_request_finished(msg::ReplyStatus status, const std::string& reason) {
+void StatusPublisher::on_work_finished() {
   bool idle;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    --running_requests_;
-    idle = running_requests_ <= 0;
+    --running_work_;
+    idle = running_work_ <= 0;
+  }
+  if (idle && state() == msg::SERVICE_BUSY) set_state(msg::SERVICE_READY);
+}
+
+void StatusPublisher::on_request_started() { on_work_started(); }
+
+void StatusPublisher::on_request_finished(msg::ReplyStatus status, const std::string& reason) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
     if (status == msg::STATUS_OK) {
       ++served_;
     } else {
@@ -136,7 +145,7 @@ void StatusPublisher::on_request_finished(msg::ReplyStatus status, const std::st
       last_error_ = std::string(to_string(status)) + ": " + reason;
     }
   }
-  if (idle && state() == msg::SERVICE_BUSY) set_state(msg::SERVICE_READY);
+  on_work_finished();
 }
 
 void StatusPublisher::on_request_refused_busy() {

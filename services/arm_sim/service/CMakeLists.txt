@@ -1,7 +1,7 @@
 # The arm_sim service: ArmWorld (scene + arm + camera, no DDS), its DDS adapter, and the main.
 add_library(agdds_arm_world arm_world.cpp)
 target_include_directories(agdds_arm_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agdds_arm_world PUBLIC agdds_arm_sim agdds_robot)
+target_link_libraries(agdds_arm_world PUBLIC agdds_arm_sim agdds_robot agdds_expected)
 
 add_library(agdds_arm_sim_dds arm_sim_adapter.cpp)
 target_link_libraries(agdds_arm_sim_dds PUBLIC agdds_arm_world agdds_dds agdds_msg_convert

@@ -11,27 +11,6 @@
 #include "agdds/msg_convert/validate.hpp"
 
 namespace agdds::arm_sim {
-namespace {
-
-msg::ReplyStatus to_status(WorldError::Kind k) {
-  switch (k) {
-    case WorldError::Kind::kInvalidArgument: return msg::STATUS_INVALID_ARGUMENT;
-    case WorldError::Kind::kNotFound: return msg::STATUS_NOT_FOUND;
-    case WorldError::Kind::kFailedPrecondition: return msg::STATUS_FAILED_PRECONDITION;
-    case WorldError::Kind::kUnreachable: return msg::STATUS_UNREACHABLE;
-  }
-  return msg::STATUS_INTERNAL;
-}
-
-template <class Rep>
-Rep refuse(msg::ReplyStatus status, const std::string& reason) {
-  Rep rep;
-  rep.reply().status(status);
-  rep.reply().reason(reason.substr(0, 255));
-  return rep;
-}
-
-}  // namespace
 
 msg::RgbdFrame to_frame_msg(const RgbdFrame& frame, const camera::PinholeCamera& camera, const Pose& world_T_camera) {
   msg::RgbdFrame m;
@@ -48,51 +27,53 @@ msg::RgbdFrame to_frame_msg(const RgbdFrame& frame, const camera::PinholeCamera&
 }
 
 ArmSimAdapter::ArmSimAdapter(dds::ServiceRuntime& runtime, WorldConfig config)
-    : runtime_(runtime), world_(std::move(config)), frames_(runtime.node(), dds::topics::rgbd_frames()) {
-  auto& node = runtime.node();
-  scene_server_ = std::make_unique<dds::Server<msg::SceneResetRequest, msg::SceneDescription>>(
-      node, dds::topics::scene_reset_request(), dds::topics::scene_reset_reply(),
-      [this](const msg::SceneResetRequest& r) { return on_scene_reset(r); }, &runtime.executor(), &runtime.status());
-  camera_server_ = std::make_unique<dds::Server<msg::CameraMoveRequest, msg::CameraMoveReply>>(
-      node, dds::topics::camera_move_request(), dds::topics::camera_move_reply(),
-      [this](const msg::CameraMoveRequest& r) { return on_camera_move(r); }, &runtime.executor(), &runtime.status());
-  grasp_server_ = std::make_unique<dds::Server<msg::GraspExecuteRequest, msg::GraspOutcome>>(
-      node, dds::topics::grasp_execute_request(), dds::topics::grasp_execute_reply(),
-      [this](const msg::GraspExecuteRequest& r) { return on_grasp_execute(r); }, &runtime.executor(), &runtime.status());
-  runtime.set_describe([this] {
-    const auto& c = world_.camera();
-    nlohmann::json j{{"service", "arm_sim"},
-                     {"camera", {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}}},
-                     {"robot", world_.robot().description().name},
-                     {"dof", world_.robot().dof()},
-                     {"episode_id", episode_id_}};
-    return j.dump();
-  });
+    : world_(std::move(config)), frames_(runtime.node(), dds::topics::rgbd_frames()) {
+  runtime.describe_with([this] { return describe(); });
+  runtime.serve<msg::SceneResetRequest, msg::SceneDescription>(
+      dds::topics::scene_reset_request(), dds::topics::scene_reset_reply(),
+      [this](const msg::SceneResetRequest& r) { return on_scene_reset(r); });
+  runtime.serve<msg::CameraMoveRequest, msg::CameraMoveReply>(
+      dds::topics::camera_move_request(), dds::topics::camera_move_reply(),
+      [this](const msg::CameraMoveRequest& r) { return on_camera_move(r); });
+  runtime.serve<msg::GraspExecuteRequest, msg::GraspOutcome>(
+      dds::topics::grasp_execute_request(), dds::topics::grasp_execute_reply(),
+      [this](const msg::GraspExecuteRequest& r) { return on_grasp_execute(r); });
 }
 
-ArmSimAdapter::~ArmSimAdapter() {
-  // No request may run while the servers and the world go away.
-  runtime_.executor().stop();
+nlohmann::json ArmSimAdapter::describe() const {
+  const auto& c = world_.camera();  // fixed at construction
+  std::lock_guard<std::mutex> lock(episode_mutex_);
+  return {{"camera", {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}}},
+          {"robot", world_.robot().description().name},
+          {"dof", world_.robot().dof()},
+          {"episode_id", episode_id_}};
 }
 
-std::optional<msg::SceneDescription> ArmSimAdapter::on_scene_reset(const msg::SceneResetRequest& req) {
+Expected<void> ArmSimAdapter::check_episode(const std::string& episode_id) const {
+  if (!world_.scene()) return Failure::failed_precondition("no scene yet: send a scene reset first");
+  if (episode_id != episode_id_)
+    return Failure::not_found("unknown episode '" + episode_id + "' (current: '" + episode_id_ + "')");
+  return {};
+}
+
+Expected<msg::SceneDescription> ArmSimAdapter::on_scene_reset(const msg::SceneResetRequest& req) {
   using Rep = msg::SceneDescription;
-  if (req.episode_id().size() == 0) return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "episode_id is empty");
+  if (req.episode_id().size() == 0) return Failure::invalid_argument("episode_id is empty");
   SceneKind kind;
   switch (req.kind()) {
     case msg::SCENE_PILE: kind = SceneKind::kPile; break;
     case msg::SCENE_PACKED: kind = SceneKind::kPacked; break;
     case msg::SCENE_SINGLE: kind = SceneKind::kSingle; break;
-    default: return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "unknown scene kind " + std::to_string(static_cast<int>(req.kind())));
+    default: return Failure::invalid_argument("unknown scene kind " + std::to_string(static_cast<int>(req.kind())));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const Scene* scene = nullptr;
-  try {
-    scene = &world_.reset(kind, req.seed(), static_cast<int>(req.num_objects()), req.target_object_id());
-  } catch (const WorldError& e) {
-    return refuse<Rep>(to_status(e.kind()), e.what());
+  const Expected<const Scene*> made = world_.reset(kind, req.seed(), static_cast<int>(req.num_objects()), req.target_object_id());
+  if (!made) return made.failure();
+  const Scene* scene = *made;
+  {
+    std::lock_guard<std::mutex> lock(episode_mutex_);
+    episode_id_ = req.episode_id().to_string();
   }
-  episode_id_ = req.episode_id().to_string();
   Rep rep;
   rep.episode_id(req.episode_id());
   rep.kind(req.kind());
@@ -124,20 +105,14 @@ std::optional<msg::SceneDescription> ArmSimAdapter::on_scene_reset(const msg::Sc
   return rep;
 }
 
-std::optional<msg::CameraMoveReply> ArmSimAdapter::on_camera_move(const msg::CameraMoveRequest& req) {
+Expected<msg::CameraMoveReply> ArmSimAdapter::on_camera_move(const msg::CameraMoveRequest& req) {
   using Rep = msg::CameraMoveReply;
-  if (!world_.scene()) return refuse<Rep>(msg::STATUS_FAILED_PRECONDITION, "no scene yet: send a scene reset first");
-  if (req.episode_id().to_string() != episode_id_)
-    return refuse<Rep>(msg::STATUS_NOT_FOUND, "unknown episode '" + req.episode_id().to_string() +
-                                                  "' (current: '" + episode_id_ + "')");
+  if (auto ok = check_episode(req.episode_id().to_string()); !ok) return ok.failure();
   if (const std::string why = msg_convert::validate_pose(req.target_camera_pose()); !why.empty())
-    return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "target_camera_" + why);
-  CameraMoveResult r;
-  try {
-    r = world_.move_camera(msg_convert::to_pose(req.target_camera_pose()), req.capture());
-  } catch (const WorldError& e) {
-    return refuse<Rep>(to_status(e.kind()), e.what());
-  }
+    return Failure::invalid_argument("target_camera_" + why);
+  Expected<CameraMoveResult> moved = world_.move_camera(msg_convert::to_pose(req.target_camera_pose()), req.capture());
+  if (!moved) return moved.failure();
+  const CameraMoveResult& r = *moved;
   Rep rep;
   rep.episode_id(req.episode_id());
   rep.view_id(req.view_id());
@@ -149,8 +124,7 @@ std::optional<msg::CameraMoveReply> ArmSimAdapter::on_camera_move(const msg::Cam
   rep.motion_time_s(r.motion_time_s);
   if (!r.reached) {
     spdlog::info("camera move {} view {}: not reached: {}", episode_id_, req.view_id(), r.reason);
-    rep.reply().status(msg::STATUS_UNREACHABLE);
-    rep.reply().reason(("camera pose unreachable: " + r.reason).substr(0, 255));
+    dds::set_failure(rep.reply(), Failure::unreachable("camera pose unreachable: " + r.reason));  // with the payload
     return rep;
   }
   spdlog::info("camera move {} view {}: reached{} in {:.2f} s simulated, off by {:.2f} mm", episode_id_, req.view_id(),
@@ -166,30 +140,24 @@ std::optional<msg::CameraMoveReply> ArmSimAdapter::on_camera_move(const msg::Cam
   return rep;
 }
 
-std::optional<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::GraspExecuteRequest& req) {
+Expected<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::GraspExecuteRequest& req) {
   using Rep = msg::GraspOutcome;
-  if (!world_.scene()) return refuse<Rep>(msg::STATUS_FAILED_PRECONDITION, "no scene yet: send a scene reset first");
-  if (req.episode_id().to_string() != episode_id_)
-    return refuse<Rep>(msg::STATUS_NOT_FOUND, "unknown episode '" + req.episode_id().to_string() + "' (current: '" +
-                                                  episode_id_ + "')");
+  if (auto ok = check_episode(req.episode_id().to_string()); !ok) return ok.failure();
   if (!(std::isfinite(req.lift_height_m()) && req.lift_height_m() >= 0 && req.lift_height_m() <= 0.3))
-    return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "lift_height_m must be in [0, 0.3] (0: default 0.10 m)");
+    return Failure::invalid_argument("lift_height_m must be in [0, 0.3] (0: default 0.10 m)");
   std::vector<GraspCandidate> poses;
   for (size_t i = 0; i < req.candidates().size(); ++i) {
     const auto& g = req.candidates()[i];
     if (const std::string why = msg_convert::validate_pose(g.pose()); !why.empty())
-      return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "candidate " + std::to_string(i) + ": " + why);
+      return Failure::invalid_argument("candidate " + std::to_string(i) + ": " + why);
     if (!std::isfinite(g.width_m()) || g.width_m() < 0)
-      return refuse<Rep>(msg::STATUS_INVALID_ARGUMENT, "candidate " + std::to_string(i) + ": width_m must be finite and >= 0 (0: unknown)");
+      return Failure::invalid_argument("candidate " + std::to_string(i) + ": width_m must be finite and >= 0 (0: unknown)");
     // The fingers open to the predicted width + 2 cm (the full stroke when it is unknown).
     poses.push_back({msg_convert::to_pose(g.pose()), preshape_opening(g.width_m())});
   }
-  GraspExecution ex;
-  try {
-    ex = world_.execute_grasp(poses, req.lift_height_m());
-  } catch (const WorldError& e) {
-    return refuse<Rep>(to_status(e.kind()), e.what());
-  }
+  Expected<GraspExecution> executed = world_.execute_grasp(poses, req.lift_height_m());
+  if (!executed) return executed.failure();
+  const GraspExecution& ex = *executed;
   Rep rep;
   rep.episode_id(req.episode_id());
   rep.executed_index(ex.executed_index);
@@ -198,7 +166,7 @@ std::optional<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::Gras
   for (const auto& why : ex.skipped) spdlog::info("grasp {}: skipped {}", episode_id_, why);
   if (ex.executed_index < 0) {
     rep.outcome(msg::GRASP_INVALID);
-    rep.details(ex.reason.substr(0, 255));
+    rep.details(dds::fit_reason(ex.reason));
     return rep;
   }
   const GraspTrialResult& t = ex.trial;
@@ -216,7 +184,7 @@ std::optional<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::Gras
   rep.transit_time_s(ex.transit_s);
   std::string details = "arm execution: " + t.detail;
   if (!ex.skipped.empty()) details += "; " + std::to_string(ex.skipped.size()) + " earlier candidate(s) skipped, first: " + ex.skipped.front();
-  rep.details(details.substr(0, 255));
+  rep.details(dds::fit_reason(details));
   spdlog::info("grasp {}: candidate {} of {} -> {} ({}), width {:.1f} mm, lift {:.1f} mm, {:.2f} s simulated in {:.2f} s",
                episode_id_, ex.executed_index, poses.size(), outcome_name(t.outcome), t.detail,
                1000 * t.final_width_m, 1000 * t.target_lift_m, ex.simulated_s, ex.wall_s);

@@ -1,11 +1,11 @@
 #pragma once
 // DDS adapter of arm_sim: scene reset, camera move and grasp execution requests in, replies and
-// RGB-D frames out.
-// All requests run one at a time on the runtime's executor; one arriving meanwhile gets BUSY.
+// RGB-D frames out. The service kit (ServiceRuntime::serve) runs the handlers one at a time on the
+// request thread; one arriving meanwhile gets BUSY.
 
-#include <memory>
+#include <mutex>
+#include <string>
 
-#include "agdds/dds/request_reply.hpp"
 #include "agdds/dds/service_runtime.hpp"
 #include "arm_world.hpp"
 
@@ -17,21 +17,22 @@ msg::RgbdFrame to_frame_msg(const RgbdFrame& frame, const camera::PinholeCamera&
 class ArmSimAdapter {
  public:
   ArmSimAdapter(dds::ServiceRuntime& runtime, WorldConfig config);
-  ~ArmSimAdapter();
 
  private:
-  std::optional<msg::SceneDescription> on_scene_reset(const msg::SceneResetRequest& req);
-  std::optional<msg::CameraMoveReply> on_camera_move(const msg::CameraMoveRequest& req);
-  std::optional<msg::GraspOutcome> on_grasp_execute(const msg::GraspExecuteRequest& req);
+  // Request thread.
+  Expected<msg::SceneDescription> on_scene_reset(const msg::SceneResetRequest& req);
+  Expected<msg::CameraMoveReply> on_camera_move(const msg::CameraMoveRequest& req);
+  Expected<msg::GraspOutcome> on_grasp_execute(const msg::GraspExecuteRequest& req);
+  /// A scene exists and `episode_id` is its episode.
+  Expected<void> check_episode(const std::string& episode_id) const;
+  // DDS listener thread (DESCRIBE).
+  nlohmann::json describe() const;
 
-  dds::ServiceRuntime& runtime_;
   ArmWorld world_;
+  mutable std::mutex episode_mutex_;  ///< episode_id_ is read by DESCRIBE while a request runs
   std::string episode_id_;
   uint64_t frame_seq_ = 0;
   dds::Writer<msg::RgbdFrame> frames_;
-  std::unique_ptr<dds::Server<msg::SceneResetRequest, msg::SceneDescription>> scene_server_;
-  std::unique_ptr<dds::Server<msg::CameraMoveRequest, msg::CameraMoveReply>> camera_server_;
-  std::unique_ptr<dds::Server<msg::GraspExecuteRequest, msg::GraspOutcome>> grasp_server_;
 };
 
 }  // namespace agdds::arm_sim

@@ -26,29 +26,31 @@ ArmWorld::ArmWorld(WorldConfig config) : config_(std::move(config)) {
 
 ArmWorld::~ArmWorld() = default;
 
-const Scene& ArmWorld::reset(SceneKind kind, uint32_t seed, int num_objects, int target_id) {
+namespace {
+const Failure kNoScene = Failure::failed_precondition("no scene yet: send a scene reset first");
+}  // namespace
+
+Expected<const Scene*> ArmWorld::reset(SceneKind kind, uint32_t seed, int num_objects, int target_id) {
   if (num_objects < 1 || num_objects > 30)
-    throw WorldError(WorldError::Kind::kInvalidArgument,
-                     "num_objects must be in 1..30, got " + std::to_string(num_objects));
+    return Failure::invalid_argument("num_objects must be in 1..30, got " + std::to_string(num_objects));
   SceneOptions opts;
   opts.object_count = kind == SceneKind::kSingle ? 1 : num_objects;
   Scene s = kind == SceneKind::kPile ? generate_pile_scene(seed, opts) : generate_packed_scene(seed, opts);
   if (kind == SceneKind::kSingle) s.kind = "single";
-  if (s.objects.empty()) throw WorldError(WorldError::Kind::kFailedPrecondition, "the generated scene is empty");
+  if (s.objects.empty()) return Failure::failed_precondition("the generated scene is empty");
   if (target_id >= 0) {
     bool found = false;
     for (const auto& o : s.objects) found = found || o.id == target_id;
     if (!found)
-      throw WorldError(WorldError::Kind::kNotFound, "target_object_id " + std::to_string(target_id) +
-                                                        " is not in the scene (it has " +
-                                                        std::to_string(s.objects.size()) + " objects)");
+      return Failure::not_found("target_object_id " + std::to_string(target_id) + " is not in the scene (it has " +
+                                std::to_string(s.objects.size()) + " objects)");
     s.target_id = target_id;
   }
-  return set_scene(std::move(s));
+  return &set_scene(std::move(s));
 }
 
 const Scene& ArmWorld::set_scene(Scene scene) {
-  if (scene.objects.empty()) throw WorldError(WorldError::Kind::kInvalidArgument, "the scene has no objects");
+  if (scene.objects.empty()) throw std::invalid_argument("set_scene: the scene has no objects");
   (void)scene.object(scene.target_id);  // std::out_of_range without a target
   scene_ = std::move(scene);
   q_ = ready_configuration(*robot_);
@@ -112,7 +114,7 @@ std::vector<Eigen::VectorXd> ArmWorld::free_path_to(const Eigen::VectorXd& q, st
 Pose ArmWorld::camera_pose() const { return robot_->link_pose(q_, camera_link_); }
 
 RgbdFrame ArmWorld::render(const Pose& world_T_camera) const {
-  if (!scene_) throw WorldError(WorldError::Kind::kFailedPrecondition, "no scene yet: send a scene reset first");
+  if (!scene_) throw std::logic_error("ArmWorld::render before any scene");
   SceneRenderOptions opts;
   if (config_.render_robot) {
     opts.robot = appearance_.get();
@@ -122,12 +124,11 @@ RgbdFrame ArmWorld::render(const Pose& world_T_camera) const {
   return render_scene(*scene_, config_.camera, world_T_camera, opts);
 }
 
-CameraMoveResult ArmWorld::move_camera(const Pose& world_T_camera, bool capture) {
-  if (!scene_) throw WorldError(WorldError::Kind::kFailedPrecondition, "no scene yet: send a scene reset first");
+Expected<CameraMoveResult> ArmWorld::move_camera(const Pose& world_T_camera, bool capture) {
+  if (!scene_) return kNoScene;
   const double reach = world_T_camera.translation().norm();
   if (reach > config_.max_reach_m || world_T_camera.translation().z() < scene_->table.top_z_m)
-    throw WorldError(WorldError::Kind::kInvalidArgument,
-                     "camera position (" + std::to_string(world_T_camera.translation().x()) + ", " +
+    return Failure::invalid_argument("camera position (" + std::to_string(world_T_camera.translation().x()) + ", " +
                          std::to_string(world_T_camera.translation().y()) + ", " +
                          std::to_string(world_T_camera.translation().z()) +
                          ") is outside the workspace (within " + std::to_string(config_.max_reach_m) +
@@ -167,14 +168,11 @@ CameraMoveResult ArmWorld::move_camera(const Pose& world_T_camera, bool capture)
   return out;
 }
 
-std::optional<ArmExecutionPlan> ArmWorld::plan_grasp(const GraspCandidate& g, double lift_m, std::string* why) const {
-  if (!scene_) throw WorldError(WorldError::Kind::kFailedPrecondition, "no scene yet: send a scene reset first");
+Expected<ArmExecutionPlan> ArmWorld::plan_grasp(const GraspCandidate& g, double lift_m) const {
+  if (!scene_) return kNoScene;
   ArmExecutionPlan out;
   out.grasp = plan_arm_grasp(*robot_, q_, g, trial_options(lift_m));
-  if (!out.grasp.ok()) {
-    *why = out.grasp.reason;
-    return std::nullopt;
-  }
+  if (!out.grasp.ok()) return Failure::unreachable(out.grasp.reason);
   const ArmGraspPlan& plan = out.grasp;
   std::string blocked;
   out.transit = free_path_to(plan.q_pregrasp, &blocked);
@@ -190,23 +188,18 @@ std::optional<ArmExecutionPlan> ArmWorld::plan_grasp(const GraspCandidate& g, do
       blocked += "; to the start of the descent along the approach: " + why_start;
     }
   }
-  if (out.transit.empty()) {
-    *why = "to the pregrasp: " + blocked;
-    return std::nullopt;
-  }
+  if (out.transit.empty()) return Failure::unreachable("to the pregrasp: " + blocked);
   // Along the approach and the lift only the arm's links are checked: the hand's contact with
   // the objects is what the trial simulates.
   std::vector<Eigen::VectorXd> grasp_path = plan.approach.waypoints();
   grasp_path.insert(grasp_path.end(), plan.lift.waypoints().begin() + 1, plan.lift.waypoints().end());
-  if (const robot::CollisionReport c = clearance_check_->check_path(grasp_path, arm_links_); c.collides) {
-    *why = "approach and lift: " + c.describe();
-    return std::nullopt;
-  }
+  if (const robot::CollisionReport c = clearance_check_->check_path(grasp_path, arm_links_); c.collides)
+    return Failure::unreachable("approach and lift: " + c.describe());
   return out;
 }
 
-GraspExecution ArmWorld::execute_grasp(const std::vector<GraspCandidate>& candidates, double lift_m) {
-  if (!scene_) throw WorldError(WorldError::Kind::kFailedPrecondition, "no scene yet: send a scene reset first");
+Expected<GraspExecution> ArmWorld::execute_grasp(const std::vector<GraspCandidate>& candidates, double lift_m) {
+  if (!scene_) return kNoScene;
   const auto t0 = std::chrono::steady_clock::now();
   GraspExecution out;
   if (candidates.empty()) {
@@ -216,10 +209,9 @@ GraspExecution ArmWorld::execute_grasp(const std::vector<GraspCandidate>& candid
   const GraspTrialOptions trial = trial_options(lift_m);
   for (size_t i = 0; i < candidates.size(); ++i) {
     const GraspCandidate& g = candidates[i];
-    std::string why;
-    std::optional<ArmExecutionPlan> plan = plan_grasp(g, lift_m, &why);
+    Expected<ArmExecutionPlan> plan = plan_grasp(g, lift_m);
     if (!plan) {
-      out.skipped.push_back("candidate " + std::to_string(i) + ": " + why);
+      out.skipped.push_back("candidate " + std::to_string(i) + ": " + plan.failure().reason);
       continue;
     }
     const ArmMotionResult move = simulate_move(std::move(plan->transit));

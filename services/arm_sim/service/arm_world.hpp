@@ -1,7 +1,8 @@
 #pragma once
 // The arm_sim world as the service sees it, without DDS: the current scene, the arm's joint
-// configuration, and the wrist camera. Requests become calls here; failures are WorldError with a
-// kind the adapter maps to a reply status.
+// configuration, and the wrist camera. Requests become calls here; what a request can get wrong
+// (before any scene, outside the workspace, an unknown target) comes back as a Failure with the
+// reply status; broken preconditions of tools (an empty scene given to set_scene) throw.
 
 #include <memory>
 #include <optional>
@@ -14,20 +15,11 @@
 #include "agdds/arm_sim/scene.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
 #include "agdds/camera/pinhole_camera.hpp"
+#include "agdds/expected/expected.hpp"
 #include "agdds/robot/collision_check.hpp"
 #include "agdds/robot/robot_model.hpp"
 
 namespace agdds::arm_sim {
-
-class WorldError : public std::runtime_error {
- public:
-  enum class Kind { kInvalidArgument, kNotFound, kFailedPrecondition, kUnreachable };
-  WorldError(Kind kind, const std::string& reason) : std::runtime_error(reason), kind_(kind) {}
-  Kind kind() const { return kind_; }
-
- private:
-  Kind kind_;
-};
 
 struct WorldConfig {
   std::string urdf_path;                      ///< the arm (must have links camera_link, panda_tcp)
@@ -80,33 +72,37 @@ class ArmWorld {
   ~ArmWorld();
 
   /// Builds and settles a new seeded scene. `target_id` -1 keeps the generator's choice; another
-  /// id must exist in the scene (kNotFound otherwise). Throws WorldError on bad arguments.
-  const Scene& reset(SceneKind kind, uint32_t seed, int num_objects, int target_id);
+  /// id must exist in the scene (NOT_FOUND otherwise); num_objects outside 1..30 is INVALID_ARGUMENT.
+  /// The pointer stays valid until the next reset/set_scene.
+  Expected<const Scene*> reset(SceneKind kind, uint32_t seed, int num_objects, int target_id);
   /// Takes a scene built elsewhere (tools that generated it already); the arm goes to the ready
-  /// configuration. Throws WorldError on an empty scene, std::out_of_range without a target.
+  /// configuration. Precondition (throws std::invalid_argument / std::out_of_range): the scene has
+  /// objects and its target.
   const Scene& set_scene(Scene scene);
 
   /// Moves the wrist camera to world_T_camera: inverse kinematics, a collision-checked joint path
   /// (direct, or through the ready configuration when the direct one is blocked), simulated by the
   /// joint-controlled arm; renders a frame at the pose reached when `capture`. The arm keeps its
-  /// configuration when the pose or every path is unreachable (reason says which).
-  /// Throws WorldError: kFailedPrecondition before any reset, kInvalidArgument outside the workspace.
-  CameraMoveResult move_camera(const Pose& world_T_camera, bool capture);
+  /// configuration when the pose or every path is unreachable (result.reason says which).
+  /// Failure: FAILED_PRECONDITION before any scene, INVALID_ARGUMENT outside the workspace.
+  Expected<CameraMoveResult> move_camera(const Pose& world_T_camera, bool capture);
 
   /// Executes the first candidate (tcp pose, finger opening) the arm can run: IK along the approach and the
   /// lift (plan_arm_grasp), a collision-free path from the current configuration to the pregrasp,
   /// and the arm's links clear of the scene along the approach and the lift. The move to the
   /// pregrasp is simulated (arm only), then the grasp by the whole arm in the scene's contact
   /// physics (run_arm_grasp_trial) on a copy of the scene: afterwards the scene and the arm are
-  /// as they were. Throws WorldError before any reset.
-  GraspExecution execute_grasp(const std::vector<GraspCandidate>& candidates, double lift_m);
+  /// as they were. Failure: FAILED_PRECONDITION before any scene.
+  Expected<GraspExecution> execute_grasp(const std::vector<GraspCandidate>& candidates, double lift_m);
 
-  /// What execute_grasp checks for one candidate, without running it: its plan and transit, or
-  /// nullopt with `why` (unreachable, a blocked path, the arm hitting the scene along the approach
-  /// or lift). Cheap (IK and geometric checks, ~10-50 ms): e.g. to mark labels the arm can execute.
-  std::optional<ArmExecutionPlan> plan_grasp(const GraspCandidate& candidate, double lift_m, std::string* why) const;
+  /// What execute_grasp checks for one candidate, without running it: its plan and transit, or an
+  /// UNREACHABLE Failure saying why (unreachable, a blocked path, the arm hitting the scene along
+  /// the approach or lift); FAILED_PRECONDITION before any scene. Cheap (IK and geometric checks,
+  /// ~10-50 ms): e.g. to mark labels the arm can execute.
+  Expected<ArmExecutionPlan> plan_grasp(const GraspCandidate& candidate, double lift_m) const;
 
   /// Renders the current scene from any pose (pictures, tests); does not move the arm.
+  /// Precondition (throws std::logic_error): a scene was set.
   RgbdFrame render(const Pose& world_T_camera) const;
 
   const Scene* scene() const { return scene_ ? &*scene_ : nullptr; }

@@ -35,31 +35,21 @@ MappingAdapter::MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfi
       progress_writer_(runtime.node(), dds::topics::mapping_progress()),
       status_writer_(runtime.node(), dds::topics::frame_status()) {
   if (!config_.export_dir.empty()) std::filesystem::create_directories(config_.export_dir);
-  worker_ = std::thread([this] { worker_loop(); });
-  scene_reader_ = std::make_unique<dds::Reader<msg::SceneDescription>>(
-      runtime.node(), dds::topics::scene_reset_reply(), [this](const msg::SceneDescription& s) { on_scene(s); });
-  frame_reader_ = std::make_unique<dds::Reader<msg::RgbdFrame>>(
-      runtime.node(), dds::topics::rgbd_frames(), [this](const msg::RgbdFrame& f) { on_frame(f); });
-  runtime.set_describe([this] { return describe(); });
+  runtime.describe_with([this] { return describe(); });
+  worker_ = &runtime.start_worker<TrainRequest>(
+      [this](const TrainRequest& r, const std::atomic<bool>& cancelled) { train(r, cancelled); },
+      [](const TrainRequest& running, const TrainRequest& newer) {
+        return newer.episode_generation != running.episode_generation;
+      });
+  runtime.subscribe<msg::SceneDescription>(dds::topics::scene_reset_reply(),
+                                           [this](const msg::SceneDescription& s) { on_scene(s); });
+  runtime.subscribe<msg::RgbdFrame>(dds::topics::rgbd_frames(), [this](const msg::RgbdFrame& f) { on_frame(f); });
 }
 
-MappingAdapter::~MappingAdapter() {
-  frame_reader_.reset();
-  scene_reader_.reset();
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-    cancel_ = true;
-  }
-  cv_.notify_all();
-  worker_.join();
-}
-
-std::string MappingAdapter::describe() const {
+nlohmann::json MappingAdapter::describe() const {
   std::lock_guard<std::mutex> lock(mutex_);
   const MappingSettings& s = config_.session;
-  return nlohmann::json{{"service", "mapping"},
-                        {"episode_id", episode_id_},
+  return nlohmann::json{{"episode_id", episode_id_},
                         {"accepted_views", accepted_views_.size()},
                         {"queued_views", queue_.size()},
                         {"trained_views", trained_views_},
@@ -71,12 +61,12 @@ std::string MappingAdapter::describe() const {
                           {"downsample", config_.conversion.downsample},
                           {"threads", s.trainer.thread_count},
                           {"voxel_size_m", s.init.voxel_size_m},
-                          {"seed", s.trainer.seed}}}}
-      .dump();
+                          {"seed", s.trainer.seed}}}};
 }
 
 void MappingAdapter::on_scene(const msg::SceneDescription& scene) {
   if (scene.reply().status() != msg::STATUS_OK || scene.episode_id().size() == 0) return;  // no scene was made
+  std::uint64_t generation;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::string key = scene_key(scene);
@@ -87,11 +77,11 @@ void MappingAdapter::on_scene(const msg::SceneDescription& scene) {
     accepted_views_.clear();
     first_width_ = first_height_ = 0;
     queue_.clear();
-    cancel_ = true;  // a run of the previous episode stops at its next progress point
+    generation = episode_generation_;
   }
   spdlog::info("mapping: new episode '{}' (scene seed {}, {} objects): map reset", scene.episode_id().to_string(), scene.seed(),
                scene.objects().size());
-  cv_.notify_all();
+  worker_->submit({generation});  // a run of the previous episode stops at its next progress point
 }
 
 void MappingAdapter::publish_frame_status(const std::string& episode_id, std::uint32_t view_id,
@@ -101,17 +91,18 @@ void MappingAdapter::publish_frame_status(const std::string& episode_id, std::ui
   st.episode_id(episode_id.substr(0, 64));
   st.view_id(view_id);
   st.accepted(rejection.empty());
-  st.reason(rejection.substr(0, 256));
+  st.reason(dds::fit_reason(rejection));
   status_writer_.write(st);
   if (!rejection.empty()) {
     spdlog::warn("mapping: frame {} of episode '{}' rejected: {}", view_id, episode_id, rejection);
-    runtime_.status().record_error("frame " + std::to_string(view_id) + " rejected: " + rejection);
+    runtime_.record_error("frame " + std::to_string(view_id) + " rejected: " + rejection);
   }
 }
 
 void MappingAdapter::on_frame(const msg::RgbdFrame& m) {
   const std::string frame_episode = m.episode_id().to_string();
   std::string rejection;
+  std::uint64_t generation = 0;
   std::optional<QueuedView> view;
   {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -143,7 +134,7 @@ void MappingAdapter::on_frame(const msg::RgbdFrame& m) {
           first_height_ = f.camera.height;
         }
         accepted_views_.push_back(m.view_id());
-        view->episode_generation = episode_generation_;
+        view->episode_generation = generation = episode_generation_;
         queue_.push_back(std::move(*view));
       }
     }
@@ -151,81 +142,68 @@ void MappingAdapter::on_frame(const msg::RgbdFrame& m) {
   publish_frame_status(frame_episode, m.view_id(), rejection);
   if (rejection.empty()) {
     spdlog::info("mapping: accepted view {} of episode '{}'", m.view_id(), frame_episode);
-    cv_.notify_all();
+    worker_->submit({generation});
   }
 }
 
-void MappingAdapter::worker_loop() {
-  std::unique_ptr<MappingSession> session;
-  std::uint64_t session_generation = 0;
-  std::string session_episode;
-  for (;;) {
-    std::vector<QueuedView> batch;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      cv_.wait(lock, [&] { return stopping_ || !queue_.empty() || episode_generation_ != session_generation; });
-      if (stopping_) return;
-      if (episode_generation_ != session_generation) {
-        session_generation = episode_generation_;
-        session_episode = episode_id_;
-        session = std::make_unique<MappingSession>(session_episode, config_.session);
-        cancel_ = false;
+void MappingAdapter::train(const TrainRequest& request, const std::atomic<bool>& cancelled) {
+  std::vector<QueuedView> batch;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (request.episode_generation != episode_generation_) return;  // a newer scene came meanwhile
+    if (session_generation_ != episode_generation_ || session_broken_) {
+      if (session_generation_ != episode_generation_) {
         latest_version_ = 0;
         latest_gaussians_ = 0;
         trained_views_ = 0;
       }
-      while (!queue_.empty()) {
-        if (queue_.front().episode_generation == session_generation) batch.push_back(std::move(queue_.front()));
-        queue_.pop_front();
-      }
+      session_generation_ = episode_generation_;
+      session_episode_ = episode_id_;
+      session_ = std::make_unique<MappingSession>(session_episode_, config_.session);
+      session_broken_ = false;
     }
-    for (QueuedView& v : batch) {
-      const std::string why = session->add_view(v.view_id, std::move(v.frame));
-      // on_frame applied new_view_refusal already, so a refusal here is a bug: say so.
-      if (!why.empty()) publish_frame_status(session_episode, v.view_id, "internal: " + why);
-    }
-    if (!session->ready_to_train()) continue;
-
-    runtime_.status().set_state(msg::SERVICE_BUSY);
-    const std::uint64_t producing = (session->latest() ? session->latest()->version : 0) + 1;
-    std::optional<MapVersion> version;
-    try {
-      version = session->train(
-          [&](int step, int total, double loss, int n) {
-            msg::MappingProgress p;
-            p.header(world_header());
-            p.episode_id(session_episode);
-            p.map_version(producing);
-            p.step(static_cast<std::uint32_t>(step));
-            p.total_steps(static_cast<std::uint32_t>(total));
-            p.loss(static_cast<float>(loss));
-            p.num_gaussians(static_cast<std::uint32_t>(n));
-            progress_writer_.write(p);
-            if (step % 250 == 0 || step == total)
-              spdlog::info("mapping: episode '{}' map v{}: step {}/{} loss {:.4f} Gaussians {}", session_episode,
-                           producing, step, total, loss, n);
-          },
-          &cancel_);
-    } catch (const std::exception& e) {
-      spdlog::error("mapping: training of episode '{}' failed: {}", session_episode, e.what());
-      runtime_.status().record_error(std::string("training failed: ") + e.what());
-      session = std::make_unique<MappingSession>(session_episode, config_.session);  // start over cleanly
-    }
-    runtime_.status().set_state(msg::SERVICE_READY);
-    if (!version) {
-      spdlog::info("mapping: training run of episode '{}' cancelled (new scene)", session_episode);
-      continue;
-    }
-    // The picture first, so a reader that sees version N finds its picture on disk.
-    if (!config_.export_dir.empty()) export_version(*version, *session);
-    publish_version(*version, session_episode);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      latest_version_ = version->version;
-      latest_gaussians_ = version->map.size();
-      trained_views_ = static_cast<int>(version->view_ids.size());
+    while (!queue_.empty()) {
+      if (queue_.front().episode_generation == session_generation_) batch.push_back(std::move(queue_.front()));
+      queue_.pop_front();
     }
   }
+  for (QueuedView& v : batch) {
+    const std::string why = session_->add_view(v.view_id, std::move(v.frame));
+    // on_frame applied new_view_refusal already, so a refusal here is a bug: say so.
+    if (!why.empty()) publish_frame_status(session_episode_, v.view_id, "internal: " + why);
+  }
+  if (!session_->ready_to_train()) return;
+
+  const std::uint64_t producing = (session_->latest() ? session_->latest()->version : 0) + 1;
+  session_broken_ = true;  // until train() returns: a throw (caught by the kit) leaves a fresh session for the next run
+  const std::optional<MapVersion> version = session_->train(
+      [&](int step, int total, double loss, int n) {
+        msg::MappingProgress p;
+        p.header(world_header());
+        p.episode_id(session_episode_);
+        p.map_version(producing);
+        p.step(static_cast<std::uint32_t>(step));
+        p.total_steps(static_cast<std::uint32_t>(total));
+        p.loss(static_cast<float>(loss));
+        p.num_gaussians(static_cast<std::uint32_t>(n));
+        progress_writer_.write(p);
+        if (step % 250 == 0 || step == total)
+          spdlog::info("mapping: episode '{}' map v{}: step {}/{} loss {:.4f} Gaussians {}", session_episode_,
+                       producing, step, total, loss, n);
+      },
+      &cancelled);
+  session_broken_ = false;
+  if (!version) {
+    spdlog::info("mapping: training run of episode '{}' cancelled (new scene or shutdown)", session_episode_);
+    return;
+  }
+  // The picture first, so a reader that sees version N finds its picture on disk.
+  if (!config_.export_dir.empty()) export_version(*version, *session_);
+  publish_version(*version, session_episode_);
+  std::lock_guard<std::mutex> lock(mutex_);
+  latest_version_ = version->version;
+  latest_gaussians_ = version->map.size();
+  trained_views_ = static_cast<int>(version->view_ids.size());
 }
 
 void MappingAdapter::publish_version(const MapVersion& v, const std::string& episode_id) {
@@ -270,7 +248,7 @@ void MappingAdapter::export_version(const MapVersion& v, const MappingSession& s
     spdlog::info("mapping: wrote {}.png and {}.ply", base, base);
   } catch (const std::exception& e) {
     spdlog::error("mapping: export of map v{} failed: {}", v.version, e.what());
-    runtime_.status().record_error(std::string("export failed: ") + e.what());
+    runtime_.record_error(std::string("export failed: ") + e.what());
   }
 }
 

@@ -4,19 +4,17 @@
 // the reason), MappingProgress while training, and per training run a GaussianMap and its
 // FisherDiagonal H_D with the same map_version.
 //
-// Threads: DDS listener threads only check and convert frames (about a millisecond) and queue them;
-// one worker thread owns the MappingSession and trains. Frames arriving during a run are queued
-// and trained on together in the next run. A new scene cancels a run of the previous episode at
-// its next progress point and drops that episode's map.
+// Threads (see the service kit, dds/service_runtime.hpp): DDS listener threads only check and
+// convert frames (about a millisecond) and queue them; the kit's latest-input worker owns the
+// MappingSession and trains. Frames arriving during a run are queued and trained on together in the
+// next run. A new scene supersedes the running input: the run of the previous episode stops at its
+// next progress point and that episode's map is dropped.
 
 #include <atomic>
-#include <condition_variable>
 #include <deque>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "agdds/dds/io.hpp"
@@ -35,10 +33,6 @@ struct MappingServiceConfig {
 class MappingAdapter {
  public:
   MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfig config);
-  ~MappingAdapter();  ///< cancels a running training run and joins the worker
-
-  /// DESCRIBE's JSON: settings, current episode, views, latest version.
-  std::string describe() const;
 
  private:
   struct QueuedView {
@@ -46,11 +40,19 @@ class MappingAdapter {
     std::uint32_t view_id;
     TrainingFrame frame;
   };
+  /// The worker's input: "train the views queued for this episode". A newer episode supersedes it.
+  struct TrainRequest {
+    std::uint64_t episode_generation;
+  };
 
+  // DDS listener threads.
   void on_scene(const msg::SceneDescription& scene);
   void on_frame(const msg::RgbdFrame& frame);
+  nlohmann::json describe() const;  ///< settings, current episode, views, latest version
+  // Any thread.
   void publish_frame_status(const std::string& episode_id, std::uint32_t view_id, const std::string& rejection);
-  void worker_loop();
+  // Worker thread.
+  void train(const TrainRequest& request, const std::atomic<bool>& cancelled);
   void publish_version(const MapVersion& v, const std::string& episode_id);
   void export_version(const MapVersion& v, const MappingSession& session);
 
@@ -61,25 +63,25 @@ class MappingAdapter {
   dds::Writer<msg::MappingProgress> progress_writer_;
   dds::Writer<msg::FrameStatus> status_writer_;
 
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
-  bool stopping_ = false;
+  mutable std::mutex mutex_;  // guards the fields down to latest_*
   std::string episode_id_;                 ///< "" until a scene was described
   std::uint64_t episode_generation_ = 0;   ///< +1 per scene; the worker compares it with its session's
   std::string last_scene_key_;             ///< client/request of the last scene reply taken
   std::vector<std::uint32_t> accepted_views_;  ///< of the current episode, in arrival order
   int first_width_ = 0, first_height_ = 0; ///< training size of the episode's first view
   std::deque<QueuedView> queue_;
-  std::atomic<bool> cancel_{false};
   // Latest state for DESCRIBE (written by the worker).
   std::uint64_t latest_version_ = 0;
   int latest_gaussians_ = 0;
   int trained_views_ = 0;
 
-  std::thread worker_;
-  // Readers last: their callbacks may run as soon as they exist and use everything above.
-  std::unique_ptr<dds::Reader<msg::SceneDescription>> scene_reader_;
-  std::unique_ptr<dds::Reader<msg::RgbdFrame>> frame_reader_;
+  // Worker thread only.
+  std::unique_ptr<MappingSession> session_;
+  std::uint64_t session_generation_ = 0;
+  std::string session_episode_;
+  bool session_broken_ = false;  ///< a training run threw: the next run starts a fresh session
+
+  dds::LatestInputWorker<TrainRequest>* worker_ = nullptr;  ///< owned by the runtime
 };
 
 }  // namespace agdds::mapping

@@ -27,11 +27,11 @@ class ArmWorldTest : public ::testing::Test {
 };
 
 TEST_F(ArmWorldTest, GivenAViewAboveThePileThenTheSimulatedArmTakesTheCameraThere) {
-  world.reset(SceneKind::kPile, 5, 10, -1);
+  ASSERT_TRUE(world.reset(SceneKind::kPile, 5, 10, -1));
   const Eigen::Vector3d t = target_centre();
   const Pose view = geometry::look_at(t + Eigen::Vector3d(-0.2, 0.1, 0.3), t, Eigen::Vector3d::UnitX());
   const Eigen::VectorXd q0 = world.q();
-  const CameraMoveResult r = world.move_camera(view, true);
+  const CameraMoveResult r = world.move_camera(view, true).value();
   ASSERT_TRUE(r.reached) << r.reason;
   std::printf("view move: %.2f s simulated, error %.2e m %.2e rad, via retreat %d\n", r.motion_time_s, r.position_error_m,
               r.rotation_error_rad, int(r.via_retreat));
@@ -45,12 +45,12 @@ TEST_F(ArmWorldTest, GivenAViewAboveThePileThenTheSimulatedArmTakesTheCameraTher
 }
 
 TEST_F(ArmWorldTest, GivenACameraPoseInsideAnObjectThenTheMoveIsRefusedAndTheArmStays) {
-  world.reset(SceneKind::kPile, 5, 10, -1);
+  ASSERT_TRUE(world.reset(SceneKind::kPile, 5, 10, -1));
   const Eigen::Vector3d t = target_centre();
   // The camera at the target's centre, looking down: the hand and fingers would be in the pile.
   const Pose inside = geometry::look_at(t, t - Eigen::Vector3d(0, 0, 0.3), Eigen::Vector3d::UnitX());
   const Eigen::VectorXd q0 = world.q();
-  const CameraMoveResult r = world.move_camera(inside, true);
+  const CameraMoveResult r = world.move_camera(inside, true).value();
   EXPECT_FALSE(r.reached);
   EXPECT_NE(r.reason.find("collide"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("would come within"), std::string::npos) << r.reason;
@@ -59,7 +59,7 @@ TEST_F(ArmWorldTest, GivenACameraPoseInsideAnObjectThenTheMoveIsRefusedAndTheArm
 }
 
 TEST_F(ArmWorldTest, GivenLowViewsAcrossThePileThenABlockedDirectPathGoesThroughTheReadyConfiguration) {
-  world.reset(SceneKind::kPile, 5, 10, -1);
+  ASSERT_TRUE(world.reset(SceneKind::kPile, 5, 10, -1));
   const Eigen::Vector3d c = world.scene()->workspace_centre_m;
   // Low views around the pile, moving to the opposite side each time: some direct joint paths
   // sweep the hand through the pile or the table.
@@ -69,8 +69,8 @@ TEST_F(ArmWorldTest, GivenLowViewsAcrossThePileThenABlockedDirectPathGoesThrough
     const Eigen::Vector3d d(std::cos(a), std::sin(a), 0);
     const Pose from = geometry::look_at(c + 0.2 * d + Eigen::Vector3d(0, 0, 0.08), c + Eigen::Vector3d(0, 0, 0.03));
     const Pose to = geometry::look_at(c - 0.2 * d + Eigen::Vector3d(0, 0, 0.08), c + Eigen::Vector3d(0, 0, 0.03));
-    if (!world.move_camera(from, false).reached) continue;
-    const CameraMoveResult r = world.move_camera(to, false);
+    if (!world.move_camera(from, false)->reached) continue;
+    const CameraMoveResult r = world.move_camera(to, false).value();
     std::printf("view %d -> opposite: reached %d, via retreat %d, %.2f s %s\n", k, int(r.reached), int(r.via_retreat),
                 r.motion_time_s, r.reason.c_str());
     reached += r.reached;
@@ -84,7 +84,7 @@ TEST_F(ArmWorldTest, GivenLowViewsAcrossThePileThenABlockedDirectPathGoesThrough
 }
 
 TEST_F(ArmWorldTest, GivenGraspCandidatesThenTheFirstExecutableOneRunsAndTheWorldStaysAsItWas) {
-  world.reset(SceneKind::kSingle, 2, 1, -1);
+  ASSERT_TRUE(world.reset(SceneKind::kSingle, 2, 1, -1));
   const SceneObject& o = world.scene()->objects[0];
   Pose top = Pose::Identity();
   top.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
@@ -93,7 +93,7 @@ TEST_F(ArmWorldTest, GivenGraspCandidatesThenTheFirstExecutableOneRunsAndTheWorl
   far.translation() = Eigen::Vector3d(1.4, 0, 0.05);
   const auto hash = world.scene()->pose_hash();
   const Eigen::VectorXd q0 = world.q();
-  const GraspExecution ex = world.execute_grasp({{far}, {top}}, 0.0);
+  const GraspExecution ex = world.execute_grasp({{far}, {top}}, 0.0).value();
   std::printf("grasp of a %s: candidate %d, %s (%s), transit %.2f s, %.2f s simulated in %.2f s wall\n",
               family_name(o.model.family), ex.executed_index, outcome_name(ex.trial.outcome), ex.trial.detail.c_str(),
               ex.transit_s, ex.simulated_s, ex.wall_s);
@@ -106,18 +106,19 @@ TEST_F(ArmWorldTest, GivenGraspCandidatesThenTheFirstExecutableOneRunsAndTheWorl
   EXPECT_TRUE(world.q() == q0);
 
   // The same checks without running: a plan whose transit starts where the arm is, or why not.
-  std::string why;
-  const auto plan = world.plan_grasp({top}, 0.0, &why);
-  ASSERT_TRUE(plan) << why;
+  const auto plan = world.plan_grasp({top}, 0.0);
+  ASSERT_TRUE(plan) << plan.failure().reason;
   EXPECT_TRUE(plan->transit.front() == world.q());
   EXPECT_TRUE(plan->transit.back().isApprox(plan->grasp.q_pregrasp));
-  EXPECT_FALSE(world.plan_grasp({far}, 0.0, &why));
-  EXPECT_NE(why.find("pregrasp unreachable"), std::string::npos) << why;
+  const auto no_plan = world.plan_grasp({far}, 0.0);
+  ASSERT_FALSE(no_plan);
+  EXPECT_EQ(no_plan.failure().status, msg::STATUS_UNREACHABLE);
+  EXPECT_NE(no_plan.failure().reason.find("pregrasp unreachable"), std::string::npos) << no_plan.failure().reason;
 
-  const GraspExecution none = world.execute_grasp({{far}}, 0.0);
+  const GraspExecution none = world.execute_grasp({{far}}, 0.0).value();
   EXPECT_EQ(none.executed_index, -1);
   EXPECT_NE(none.reason.find("pregrasp unreachable"), std::string::npos) << none.reason;
-  EXPECT_EQ(world.execute_grasp({}, 0.0).reason, "the candidate list is empty");
+  EXPECT_EQ(world.execute_grasp({}, 0.0)->reason, "the candidate list is empty");
 }
 
 TEST_F(ArmWorldTest, GivenASceneBuiltElsewhereThenTheWorldTakesItAsItIs) {
@@ -128,11 +129,11 @@ TEST_F(ArmWorldTest, GivenASceneBuiltElsewhereThenTheWorldTakesItAsItIs) {
   EXPECT_EQ(s.pose_hash(), packed.pose_hash());
   EXPECT_TRUE(world.q() == ready_configuration(world.robot()));
   Scene empty;
-  EXPECT_THROW(world.set_scene(empty), WorldError);
+  EXPECT_THROW(world.set_scene(empty), std::invalid_argument);
 }
 
 TEST_F(ArmWorldTest, GivenAGraspThatWouldPutTheWristIntoTheTableThenItIsSkipped) {
-  world.reset(SceneKind::kSingle, 2, 1, -1);
+  ASSERT_TRUE(world.reset(SceneKind::kSingle, 2, 1, -1));
   // Approaching horizontally 1 cm above the table: the wrist behind the hand (link 6, 5 cm
   // radius) would be in the table already at the pregrasp.
   Pose side = Pose::Identity();
@@ -140,7 +141,7 @@ TEST_F(ArmWorldTest, GivenAGraspThatWouldPutTheWristIntoTheTableThenItIsSkipped)
   side.linear().col(0) = Eigen::Vector3d(0, 1, 0);   // closing along y
   side.linear().col(1) = side.linear().col(2).cross(side.linear().col(0));
   side.translation() = Eigen::Vector3d(0.5, 0.25, 0.01);
-  const GraspExecution ex = world.execute_grasp({{side}}, 0.0);
+  const GraspExecution ex = world.execute_grasp({{side}}, 0.0).value();
   std::printf("side grasp at the table: %d %s\n", ex.executed_index, ex.reason.c_str());
   EXPECT_EQ(ex.executed_index, -1);
   EXPECT_NE(ex.reason.find("table"), std::string::npos) << ex.reason;

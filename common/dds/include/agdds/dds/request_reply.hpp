@@ -13,6 +13,7 @@
 #include "agdds/dds/io.hpp"
 #include "agdds/dds/serial_executor.hpp"
 #include "agdds/dds/time.hpp"
+#include "agdds/expected/expected.hpp"
 
 namespace agdds::dds {
 
@@ -20,6 +21,17 @@ class StatusPublisher;
 
 /// Short text for a reply status ("OK", "INVALID_ARGUMENT", ...).
 const char* to_string(msg::ReplyStatus status);
+
+/// Reasons in replies, statuses and frame statuses are string<256> in the IDL: the one limit.
+inline constexpr std::size_t kMaxReasonChars = 256;
+inline std::string fit_reason(const std::string& reason) { return reason.substr(0, kMaxReasonChars); }
+
+/// Writes `failure` into a reply header (status and the reason, fitted): the one place a reason
+/// goes into a reply. Handlers that reply with a payload and a non-OK status use it too.
+inline void set_failure(msg::ReplyHeader& header, const Failure& failure) {
+  header.status(failure.status);
+  header.reason(fit_reason(failure.reason));
+}
 
 /// The result of a call: a reply (whose header says whether the request was served), or none
 /// with the reason (timeout, no server, write failure).
@@ -112,8 +124,9 @@ struct ServerObserver {
 template <class Req, class Rep>
 class Server {
  public:
-  /// Handles one request and returns the reply payload. Set reply().status()/reason() for a
-  /// refusal; the server fills client_id, request_id and stamp. Exceptions become STATUS_INTERNAL.
+  /// Handles one request and returns the reply payload. Use set_failure(reply(), ...) for a
+  /// refusal; the server fills client_id, request_id and stamp. Exceptions become STATUS_INTERNAL
+  /// (caught here, the one boundary). Services do not build Servers: ServiceRuntime::serve does.
   /// std::nullopt means "not addressed to me": no reply is sent (e.g. a command for another service).
   using Handler = std::function<std::optional<Rep>(const Req&)>;
 
@@ -147,8 +160,7 @@ class Server {
                                  if (*reply) send(req, **reply);
                                })) {
       Rep rep;
-      rep.reply().status(msg::STATUS_BUSY);
-      rep.reply().reason("service is busy with another request; retry when its status is READY");
+      set_failure(rep.reply(), {msg::STATUS_BUSY, "service is busy with another request; retry when its status is READY"});
       send(req, rep);
       if (observer_) observer_->on_request_refused_busy();
     }
@@ -162,8 +174,8 @@ class Server {
       rep = handler_(req);
     } catch (const std::exception& e) {
       rep = Rep();
-      rep->reply().status(msg::STATUS_INTERNAL);
-      rep->reply().reason((std::string("internal error: ") + e.what()).substr(0, 255));
+      set_failure(rep->reply(), {msg::STATUS_INTERNAL, std::string("internal error: ") + e.what()});
+      spdlog::error("request on {} failed: internal error: {}", reader_topic(), e.what());
     }
     if (observer_)
       observer_->on_request_finished(rep ? rep->reply().status() : msg::STATUS_OK,

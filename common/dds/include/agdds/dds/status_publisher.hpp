@@ -1,6 +1,8 @@
 #pragma once
 // The heartbeat of a service: a ServiceStatus sample every period and on every state change, with
-// request counters and the last error. Every service has exactly one (ServiceRuntime owns it).
+// request counters and the last error. Every service has exactly one (ServiceRuntime owns it and
+// is the only one that sets its state). STOPPING is final: once set, no other state replaces it
+// (a job finishing during shutdown does not turn the service READY again).
 
 #include <atomic>
 #include <condition_variable>
@@ -20,6 +22,7 @@ class StatusPublisher : public ServerObserver {
   StatusPublisher(Node& node, const std::string& service_name, Millis period = Millis(1000));
   ~StatusPublisher() override;  ///< publishes a final STOPPING status
 
+  /// Changes the state (ignored once STOPPING) and publishes at once.
   void set_state(msg::ServiceState state);
   msg::ServiceState state() const;
   /// Records an error reason (shown as last_error) without changing the state.
@@ -28,6 +31,10 @@ class StatusPublisher : public ServerObserver {
   const std::string& service_name() const { return service_name_; }
   /// The sample that would be published now.
   msg::ServiceStatus snapshot() const;
+
+  /// Work other than requests (worker jobs): BUSY while any work runs, READY after.
+  void on_work_started();
+  void on_work_finished();
 
   // ServerObserver: BUSY while a request runs, READY after; counts served and rejected.
   void on_request_started() override;
@@ -50,7 +57,7 @@ class StatusPublisher : public ServerObserver {
   uint64_t heartbeat_seq_ = 0;
   uint64_t served_ = 0;
   uint64_t rejected_ = 0;
-  int running_requests_ = 0;
+  int running_work_ = 0;  ///< requests and worker jobs running now
   bool stopping_ = false;
   std::thread thread_;
 };
