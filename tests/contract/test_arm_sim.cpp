@@ -306,7 +306,10 @@ TEST_F(ArmSimContract, GraspBeforeAnySceneIsRefused) {
 
 TEST_F(ArmSimContract, RequestWhileBusyIsRefused) {
   auto slow = std::async(std::launch::async, [&] { return reset(11); });
-  std::this_thread::sleep_for(Millis(150));  // the reset settles a pile: it takes far longer
+  // The gate: the service says BUSY once the reset (settling a pile: seconds) is running.
+  const auto busy = status_->wait_for([](const msg::ServiceStatus& s) { return s.state() == msg::SERVICE_BUSY; },
+                                      Millis(30000));
+  ASSERT_TRUE(busy) << "no BUSY status while the reset runs";
   auto second = move(geometry::look_at({0.4, 0, 0.4}, {0.5, 0, 0}), 1);
   ASSERT_TRUE(second) << second.error;
   EXPECT_EQ(second.reply->reply().status(), msg::STATUS_BUSY);

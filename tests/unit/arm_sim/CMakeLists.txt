@@ -16,3 +16,10 @@ agdds_unit_test(NAME test_arm_world
   SOURCES test_arm_world.cpp
   LIBS agdds_arm_world
   TIMEOUT 180)
+
+# arm_sim's DDS adapter in one process: request validation and reply statuses (fast; the contract
+# test runs the same service as a process).
+agdds_unit_test(NAME test_arm_sim_adapter
+  SOURCES test_arm_sim_adapter.cpp
+  LIBS agdds_arm_sim_dds agdds_contract_harness nlohmann_json::nlohmann_json
+  TIMEOUT 120)
