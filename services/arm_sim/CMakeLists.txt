@@ -9,6 +9,7 @@ add_library(agdds_arm_sim
   src/scene_settling.cpp
   src/arm_control.cpp
   src/arm_motion.cpp
+  src/grasp_outcome.cpp
   src/grasp_trial.cpp
   src/grasp_sampling.cpp
   src/grasp_precheck.cpp

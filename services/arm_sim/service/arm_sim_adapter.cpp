@@ -175,9 +175,7 @@ Expected<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::GraspExec
               : t.outcome == GraspOutcome::kDrop  ? msg::GRASP_DROP
                                                   : msg::GRASP_FAIL);
   rep.final_width_m(t.final_width_m);
-  // A finger touched the target after closing, or the target was moved by more than the 1 cm the
-  // Fail class allows (a freed target in a pile may settle a millimetre on its own).
-  rep.target_contact(t.fingers_on_target > 0 || t.target_max_displacement_m > 0.01);
+  rep.target_contact(target_contacted(t.fingers_on_target, t.target_max_displacement_m));
   rep.lifted_object_id(t.outcome == GraspOutcome::kSuccess ? world_.scene()->target_id : t.lifted_other_id);
   rep.target_lift_m(t.target_lift_m);
   rep.sim_time_s(t.simulated_s);

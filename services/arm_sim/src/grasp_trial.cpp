@@ -139,14 +139,6 @@ double preshape_opening(double width_m, double margin_m) {
   return width_m > 0 && std::isfinite(width_m) ? std::min(full, width_m + margin_m) : full;
 }
 
-const char* outcome_name(GraspOutcome o) {
-  switch (o) {
-    case GraspOutcome::kSuccess: return "success";
-    case GraspOutcome::kDrop: return "drop";
-    case GraspOutcome::kFail: return "fail";
-  }
-  return "?";
-}
 
 namespace {
 
@@ -296,8 +288,8 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   const double t_approach = GraspSchedule::t_approach, t_close = GraspSchedule::t_close;
   const double t_lift = GraspSchedule::t_lift, t_end = GraspSchedule::t_end;
   const SimTK::Vec3 lift(o.lift_m * up_F.x(), o.lift_m * up_F.y(), o.lift_m * up_F.z());
-  constexpr double kClosedOnNothingM = 0.003;
-  bool decided_fail = false, decided_drop = false, decided_pushed = false;
+  TrialFacts facts;
+  facts.commanded_lift_m = o.lift_m;
   // After closing: the fingers hold something, by their opening or by touching the target (a thin
   // wall squeezed below 3 mm: a bowl's 4 mm rim ended at 2.9-3.5 mm).
   bool held = false;
@@ -327,18 +319,17 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
         fingers_on_target(s, nullptr) == 0) {
       // The fingers held something after closing and have now closed on nothing: whatever the
       // rest of the lift does, the outcome is Drop.
-      decided_drop = true;
+      facts.stop = TrialFacts::Stop::kLostDuringLift;
       break;
     }
     if (std::abs(t - t_close) < 5e-3) {
       r.closed_width_m = f1.getOneQ(s, 0) + f2.getOneQ(s, 0);
       r.fingers_on_target = fingers_on_target(s, &r.touched_other_ids);
       held = r.closed_width_m >= kClosedOnNothingM || r.fingers_on_target > 0;
-      // Closed on nothing (and not touching the target): the lift cannot make it a Success.
-      // The target did not move: Fail; it was pushed 1 cm or more: Drop, which the rest of the
-      // trial cannot change either (the displacement only grows). Pile grasps often end so.
+      // Closed on nothing (and not touching the target): nothing the rest of the trial does
+      // changes the outcome (classify_outcome). Pile grasps often end so.
       if (o.stop_when_decided && !held) {
-        (r.target_max_displacement_m < 0.01 ? decided_fail : decided_pushed) = true;
+        facts.stop = TrialFacts::Stop::kEmptyAfterClosing;
         break;
       }
     }
@@ -357,27 +348,16 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   if (arm) r.final_q = arm_ctrl->q(s);
   r.cpu_s = cpu_seconds() - cpu0;
 
-  if (decided_fail) {
-    r.outcome = GraspOutcome::kFail;
-    r.detail = "fingers closed on nothing (stopped after closing)";
-  } else if (decided_pushed) {
-    r.outcome = GraspOutcome::kDrop;
-    r.detail = "target pushed " + std::to_string(r.target_max_displacement_m) +
-               " m, then the fingers closed on nothing (stopped after closing)";
-  } else if (decided_drop) {
-    r.outcome = GraspOutcome::kDrop;
-    r.detail = "target lost: the fingers closed on nothing during the lift (stopped at " + std::to_string(r.simulated_s) + " s)";
-  } else if (r.target_lift_m > 0.5 * o.lift_m && (r.final_width_m > kClosedOnNothingM || fingers_on_target(s, nullptr) > 0)) {
-    r.outcome = GraspOutcome::kSuccess;
-    r.detail = "target held " + std::to_string(r.target_lift_m) + " m above its start";
-  } else if (!held && r.target_max_displacement_m < 0.01 && r.lifted_other_id < 0) {
-    r.outcome = GraspOutcome::kFail;
-    r.detail = "fingers closed on nothing";
-  } else {
-    r.outcome = GraspOutcome::kDrop;
-    r.detail = r.lifted_other_id >= 0 ? "lifted another object (id " + std::to_string(r.lifted_other_id) + ")"
-                                      : "target touched or lifted, then lost";
-  }
+  facts.held_after_closing = held;
+  facts.target_max_displacement_m = r.target_max_displacement_m;
+  facts.target_lift_m = r.target_lift_m;
+  facts.final_width_m = r.final_width_m;
+  facts.fingers_on_target_at_end = fingers_on_target(s, nullptr);
+  facts.lifted_other_id = r.lifted_other_id;
+  facts.simulated_s = r.simulated_s;
+  ClassifiedOutcome c = classify_outcome(facts);
+  r.outcome = c.outcome;
+  r.detail = std::move(c.detail);
   return r;
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "agdds/arm_sim/grasp_outcome.hpp"
 #include "agdds/arm_sim/scene.hpp"
 #include "agdds/robot/joint_trajectory.hpp"
 #include "agdds/robot/robot_description.hpp"
@@ -73,8 +74,6 @@ struct GraspTrialOptions {
   bool stop_when_decided = true;
 };
 
-enum class GraspOutcome { kSuccess, kDrop, kFail };
-const char* outcome_name(GraspOutcome outcome);
 
 struct GraspTrialResult {
   GraspOutcome outcome = GraspOutcome::kFail;
