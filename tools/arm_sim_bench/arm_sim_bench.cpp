@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   with_robot.robot = &looks;
   with_robot.robot_q = model.neutral_q();
 
-  // Interleaved A/B runs: the machine's speed drifts (platform-notes).
+  // Interleaved A/B runs: the machine's speed can drift by about 1.4x mid-run.
   std::vector<double> plain_ms, robot_ms;
   double valid = 0.0;
   for (int i = 0; i < frames; ++i) {

@@ -36,7 +36,7 @@ inline double finger_force(double goal_m, double q_m, double u_mps, double limit
 /// (tau = M(q) (qdd_d + Kp e + Kd de) + C(q, u) - G(q) + damping u, clamped to the URDF effort),
 /// and force-limited position control of the fingers. The trajectory and finger goal are set
 /// outside the State: change them only between integrator ticks, with interpolation off
-/// (platform-notes, Simbody section). Contact forces are disturbances the feedback resists.
+/// (docs/arm_sim.md, Simbody 3.7 facts). Contact forces are disturbances the feedback resists.
 class ArmTracker : public SimTK::Force::Custom::Implementation {
  public:
   ArmTracker(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::Force::Gravity& gravity,

@@ -17,7 +17,7 @@ namespace {
 
 // Position control of the floating hand (3 translations) and force-limited finger control. The
 // setpoints live here, outside the State: safe because the integrator does not interpolate and the
-// trial advances in 10 ms ticks (platform-notes, Simbody section).
+// trial advances in 10 ms ticks (docs/arm_sim.md, Simbody 3.7 facts).
 class HandController : public SimTK::Force::Custom::Implementation {
  public:
   HandController(const SimTK::MobilizedBody& hand, const SimTK::MobilizedBody& f1, const SimTK::MobilizedBody& f2,
@@ -168,7 +168,7 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   SimTK::GeneralForceSubsystem forces(system);
   SimTK::ContactTrackerSubsystem tracker(system);
   SimTK::CompliantContactSubsystem contact(system, tracker);
-  // Friction transition velocity: a held object creeps at about this speed (platform-notes).
+  // Friction transition velocity: a held object creeps at about this speed (docs/arm_sim.md).
   contact.setTransitionVelocity(o.transition_velocity_mps);
   const SimTK::Force::Gravity gravity(forces, matter, -SimTK::ZAxis, 9.81);
   add_table_surface(matter, scene.table);

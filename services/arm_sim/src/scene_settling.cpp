@@ -40,7 +40,7 @@ double settle_objects(std::vector<SceneObject>& objects, const Table& table, con
   for (size_t i = 0; i < objects.size(); ++i) bodies[i].setQToFitTransform(state, robot::to_simtk(objects[i].world_T_object));
 
   // CPodes (implicit BDF) copes with stiff contact; no interpolation and a capped step so that the
-  // rest checks below see real states (platform-notes: Simbody 3.7).
+  // rest checks below see real states (docs/arm_sim.md, Simbody 3.7 facts).
   // Accuracy 1e-2 is enough for resting poses and about twice as fast as 1e-3 here (measured:
   // RK-Merson and semi-explicit Euler were no faster on 10-object piles).
   SimTK::CPodesIntegrator integ(system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
