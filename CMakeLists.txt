@@ -45,3 +45,6 @@ add_subdirectory(common)
 add_subdirectory(services)
 add_subdirectory(tools)
 add_subdirectory(tests)
+
+# Services link common/ and themselves only (cmake/AgddsHelpers.cmake): a violation stops here.
+agdds_check_service_layering()

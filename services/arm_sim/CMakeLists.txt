@@ -17,7 +17,7 @@ add_library(agdds_arm_sim
   src/rgbd_renderer.cpp
   src/scene_rendering.cpp)
 target_include_directories(agdds_arm_sim PUBLIC include PRIVATE src)
-target_link_libraries(agdds_arm_sim PUBLIC agdds_robot agdds_camera agdds_geometry)
+target_link_libraries(agdds_arm_sim PUBLIC agdds_robot agdds_camera agdds_geometry agdds_frames)
 # Sources that include Simbody must not see NDEBUG (see common/robot/CMakeLists.txt).
 set_source_files_properties(src/contact_model.cpp src/scene_settling.cpp src/grasp_trial.cpp src/arm_control.cpp src/arm_motion.cpp PROPERTIES COMPILE_OPTIONS "${AGDDS_SIMBODY_COMPILE_OPTIONS}")
 # GCC 12 sees SimTK::Rotation's column writes (SimTKcommon Vec.h) as out of bounds in this file:
@@ -25,6 +25,10 @@ set_source_files_properties(src/contact_model.cpp src/scene_settling.cpp src/gra
 set_property(SOURCE src/scene_settling.cpp APPEND PROPERTY COMPILE_OPTIONS -Wno-array-bounds)
 # Where binaries find the shipped robot model when run from the build tree.
 target_compile_definitions(agdds_arm_sim PUBLIC AGDDS_ARM_SIM_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+
+# ArmWorld: the scene, the arm and its camera as the service (and tools) drive them; no DDS.
+add_library(agdds_arm_world src/arm_world.cpp)
+target_link_libraries(agdds_arm_world PUBLIC agdds_arm_sim agdds_robot agdds_expected)
 
 # The DDS service (adapter + main) built on the library above; it is written separately, so the
 # library builds and tests on its own while service/ does not exist yet.

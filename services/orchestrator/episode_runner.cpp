@@ -13,12 +13,11 @@
 #include "agdds/dds/status_publisher.hpp"
 #include "agdds/image_io/image_io.hpp"
 #include "agdds/msg_convert/convert.hpp"
-#include "agdds/mapping/map_trainer.hpp"
+#include "agdds/msg_convert/frame_convert.hpp"
 #include "agdds/msg_convert/map_convert.hpp"
+#include "agdds/frames/map_pictures.hpp"
 #include "agdds/splat/splat_renderer.hpp"
 #include "agdds/views/candidate_views.hpp"
-#include "frame_conversion.hpp"
-#include "map_pictures.hpp"
 
 namespace agdds::orchestrator {
 namespace {
@@ -135,15 +134,15 @@ bool map_fixed_views(const EpisodeOptions& o, const std::vector<msg::RgbdFrame>&
     const splat::GaussianMap gm = msg_convert::to_splat_map(*map);
     splat::SplatRenderer renderer(splat::RenderSettings{1});
     splat::RenderImages img;
-    mapping::FrameConversionSettings full;
+    msg_convert::FrameConversionSettings full;
     full.downsample = 1;
     for (const auto& f : frames) {
-      auto tf = mapping::to_training_frame(f, full);
-      if (!std::holds_alternative<mapping::TrainingFrame>(tf)) continue;
-      const auto& frame = std::get<mapping::TrainingFrame>(tf);
+      const Expected<frames::TrainingFrame> tf = msg_convert::to_training_frame(f, full);
+      if (!tf) continue;
+      const frames::TrainingFrame& frame = *tf;
       renderer.render(gm, frame.camera, frame.world_T_camera, img);
-      psnr.push_back(std::round(100 * mapping::rgb_psnr(img.rgb, frame.rgb)) / 100);
-      rows.push_back(mapping::camera_vs_map_row(frame, img, "view " + std::to_string(f.view_id())));
+      psnr.push_back(std::round(100 * frames::rgb_psnr(img.rgb, frame.rgb)) / 100);
+      rows.push_back(frames::camera_vs_map_row(frame, img, "view " + std::to_string(f.view_id())));
     }
     if (!rows.empty()) image_io::write_png((fs::path(o.out_dir) / "map.png").string(), image_io::vstack(rows));
   } catch (const std::exception& e) {

@@ -18,7 +18,7 @@
 #include "agdds/arm_sim/grasp_trial.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
 #include "agdds/image_io/image_io.hpp"
-#include "arm_world.hpp"
+#include "agdds/arm_sim/arm_world.hpp"
 
 using namespace agdds;
 using geometry::Pose;

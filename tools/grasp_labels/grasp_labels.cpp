@@ -20,7 +20,7 @@
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
 #include "agdds/image_io/image_io.hpp"
-#include "arm_world.hpp"
+#include "agdds/arm_sim/arm_world.hpp"
 
 namespace agdds {
 namespace {

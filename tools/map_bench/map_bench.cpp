@@ -21,11 +21,10 @@
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
 #include "agdds/image_io/image_io.hpp"
+#include "agdds/frames/map_pictures.hpp"
 #include "agdds/mapping/mapping_session.hpp"
-#include "arm_sim_adapter.hpp"
+#include "agdds/msg_convert/frame_convert.hpp"
 #include "agdds/views/candidate_views.hpp"
-#include "frame_conversion.hpp"
-#include "map_pictures.hpp"
 
 namespace agdds {
 namespace {
@@ -94,7 +93,7 @@ int main(int argc, char** argv) {
   ms.steps_per_view = steps;
   ms.trainer.thread_count = threads;
   ms.init.voxel_size_m = voxel;
-  mapping::FrameConversionSettings conv;
+  msg_convert::FrameConversionSettings conv;
   conv.downsample = downsample;
 
   nlohmann::json results = nlohmann::json::array();
@@ -109,15 +108,13 @@ int main(int argc, char** argv) {
     poses.push_back(views::sphere_view(centre, 0.45, 45 * M_PI / 180, M_PI));
     poses.push_back(views::sphere_view(centre, 0.35, 30 * M_PI / 180, 0.25 * M_PI));
     const geometry::Pose held_out_pose = views::sphere_view(centre, 0.42, 40 * M_PI / 180, 1.25 * M_PI);
-    auto convert = [&](const geometry::Pose& pose, const mapping::FrameConversionSettings& how) {
-      const msg::RgbdFrame m = arm_sim::to_frame_msg(arm_sim::render_scene(scene, camera, pose), camera, pose);
-      auto r = mapping::to_training_frame(m, how);
-      if (auto* why = std::get_if<std::string>(&r)) throw std::runtime_error("frame conversion: " + *why);
-      return std::get<mapping::TrainingFrame>(std::move(r));
+    auto convert = [&](const geometry::Pose& pose, const msg_convert::FrameConversionSettings& how) {
+      const msg::RgbdFrame m = msg_convert::to_frame_msg(arm_sim::render_scene(scene, camera, pose), camera, pose);
+      return msg_convert::to_training_frame(m, how).value();  // throws with the reason
     };
     // The held-out view at the camera's own resolution (what a user compares with) and at the
     // training resolution.
-    mapping::FrameConversionSettings full = conv;
+    msg_convert::FrameConversionSettings full = conv;
     full.downsample = 1;
     const mapping::TrainingFrame held_out = convert(held_out_pose, full), held_out_train = convert(held_out_pose, conv);
     mapping::MappingSession session("bench", ms);
@@ -149,7 +146,7 @@ int main(int argc, char** argv) {
                           {{"width", held_out_train.camera.width}, {"height", held_out_train.camera.height},
                            {"psnr_db", at_train.psnr_db}, {"depth_mae_m", at_train.depth_mae_m},
                            {"target_iou", at_train.target_iou}}}});
-      const image_io::RgbImage row = mapping::camera_vs_map_row(held_out, img, "held-out");
+      const image_io::RgbImage row = frames::camera_vs_map_row(held_out, img, "held-out");
       image_io::write_png(out_dir + "/seed" + std::to_string(s) + "_views" + std::to_string(views) + ".png", row);
     }
   }

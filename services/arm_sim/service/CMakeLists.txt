@@ -1,9 +1,6 @@
-# The arm_sim service: ArmWorld (scene + arm + camera, no DDS), its DDS adapter, and the main.
-add_library(agdds_arm_world arm_world.cpp)
-target_include_directories(agdds_arm_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agdds_arm_world PUBLIC agdds_arm_sim agdds_robot agdds_expected)
-
+# The arm_sim service: the DDS adapter around an ArmWorld, and the main.
 add_library(agdds_arm_sim_dds arm_sim_adapter.cpp)
+target_include_directories(agdds_arm_sim_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(agdds_arm_sim_dds PUBLIC agdds_arm_world agdds_dds agdds_msg_convert
                                         PRIVATE nlohmann_json::nlohmann_json)
 

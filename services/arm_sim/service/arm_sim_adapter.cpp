@@ -8,23 +8,10 @@
 
 #include "agdds/dds/time.hpp"
 #include "agdds/msg_convert/convert.hpp"
+#include "agdds/msg_convert/frame_convert.hpp"
 #include "agdds/msg_convert/validate.hpp"
 
 namespace agdds::arm_sim {
-
-msg::RgbdFrame to_frame_msg(const RgbdFrame& frame, const camera::PinholeCamera& camera, const Pose& world_T_camera) {
-  msg::RgbdFrame m;
-  m.header().stamp(dds::now_stamp());
-  m.header().frame_id("world");
-  m.intrinsics(msg_convert::to_msg(camera));
-  m.camera_pose(msg_convert::to_msg(world_T_camera));
-  m.rgb(frame.rgb);
-  m.depth_m(frame.depth_m);
-  m.target_mask().resize(frame.target_mask.size());
-  for (size_t i = 0; i < frame.target_mask.size(); ++i) m.target_mask()[i] = frame.target_mask[i] ? 1 : 0;
-  m.instance_ids(frame.instance);
-  return m;
-}
 
 ArmSimAdapter::ArmSimAdapter(dds::ServiceRuntime& runtime, WorldConfig config)
     : world_(std::move(config)), frames_(runtime.node(), dds::topics::rgbd_frames()) {
@@ -130,7 +117,8 @@ Expected<msg::CameraMoveReply> ArmSimAdapter::on_camera_move(const msg::CameraMo
   spdlog::info("camera move {} view {}: reached{} in {:.2f} s simulated, off by {:.2f} mm", episode_id_, req.view_id(),
                r.via_retreat ? " through the ready configuration" : "", r.motion_time_s, 1000 * r.position_error_m);
   if (r.frame) {
-    msg::RgbdFrame f = to_frame_msg(*r.frame, world_.camera(), r.achieved_world_T_camera);
+    msg::RgbdFrame f = msg_convert::to_frame_msg(*r.frame, world_.camera(), r.achieved_world_T_camera);
+    f.header().stamp(dds::now_stamp());
     f.header().seq(++frame_seq_);
     f.episode_id(req.episode_id());
     f.view_id(req.view_id());

@@ -7,12 +7,9 @@
 #include <string>
 
 #include "agdds/dds/service_runtime.hpp"
-#include "arm_world.hpp"
+#include "agdds/arm_sim/arm_world.hpp"
 
 namespace agdds::arm_sim {
-
-/// The RgbdFrame message for a rendered frame (target mask as 0/1, instance ids as rendered).
-msg::RgbdFrame to_frame_msg(const RgbdFrame& frame, const camera::PinholeCamera& camera, const Pose& world_T_camera);
 
 class ArmSimAdapter {
  public:

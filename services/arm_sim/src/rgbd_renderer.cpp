@@ -81,12 +81,6 @@ int clip_near(const Vec3f& a, const Vec3f& b, const Vec3f& c, float near_m, Vec3
 
 }  // namespace
 
-double RgbdFrame::valid_depth_ratio() const {
-  if (depth_m.empty()) return 0.0;
-  const auto valid = std::count_if(depth_m.begin(), depth_m.end(), [](float d) { return d > 0.0f; });
-  return static_cast<double>(valid) / static_cast<double>(depth_m.size());
-}
-
 RgbdFrame render_rgbd(const std::vector<RenderItem>& items, const camera::PinholeCamera& cam, const Pose& world_T_camera,
                       std::uint16_t target_instance, const DepthNoise& noise) {
   const std::string why = cam.validate();

@@ -1,15 +1,9 @@
-# The mapping service: RgbdFrame -> TrainingFrame conversion (no DDS), the DDS adapter around a
-# MappingSession per episode, and the main.
-add_library(agdds_mapping_frames frame_conversion.cpp)
-target_include_directories(agdds_mapping_frames PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agdds_mapping_frames PUBLIC agdds_mapping agdds_msgs agdds_msg_convert)
-
-add_library(agdds_map_pictures map_pictures.cpp)
-target_include_directories(agdds_map_pictures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agdds_map_pictures PUBLIC agdds_mapping agdds_image_io)
-
+# The mapping service: the DDS adapter around a MappingSession per episode, and the main. Frame
+# conversion and map pictures are shared with other services and tools: common/msg_convert,
+# common/frames.
 add_library(agdds_mapping_dds mapping_adapter.cpp)
-target_link_libraries(agdds_mapping_dds PUBLIC agdds_mapping_frames agdds_map_pictures agdds_dds
+target_include_directories(agdds_mapping_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(agdds_mapping_dds PUBLIC agdds_mapping agdds_frames agdds_msg_convert agdds_dds
                                         PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(mapping_service mapping_main.cpp)

@@ -8,7 +8,7 @@
 #include "agdds/dds/time.hpp"
 #include "agdds/msg_convert/map_convert.hpp"
 #include "agdds/splat/ply_io.hpp"
-#include "map_pictures.hpp"
+#include "agdds/frames/map_pictures.hpp"
 
 namespace agdds::mapping {
 namespace {
@@ -113,11 +113,11 @@ void MappingAdapter::on_frame(const msg::RgbdFrame& m) {
     } else if (frame_episode != current) {
       rejection = "unknown episode '" + frame_episode + "' (current episode: '" + current + "')";
     } else {
-      auto converted = to_training_frame(m, config_.conversion);
-      if (auto* why = std::get_if<std::string>(&converted)) {
-        rejection = *why;
+      Expected<TrainingFrame> converted = msg_convert::to_training_frame(m, config_.conversion);
+      if (!converted) {
+        rejection = converted.failure().reason;
       } else {
-        view = QueuedView{0, m.view_id(), std::get<TrainingFrame>(std::move(converted))};
+        view = QueuedView{0, m.view_id(), std::move(converted).value()};
       }
     }
     lock.lock();
@@ -240,7 +240,7 @@ void MappingAdapter::export_version(const MapVersion& v, const MappingSession& s
     for (std::size_t i = 0; i < session.frames().size(); ++i) {
       const TrainingFrame& f = session.frames()[i];
       renderer.render(v.map, f.camera, f.world_T_camera, img);
-      rows.push_back(camera_vs_map_row(f, img, "view " + std::to_string(session.view_ids()[i])));
+      rows.push_back(frames::camera_vs_map_row(f, img, "view " + std::to_string(session.view_ids()[i])));
     }
     const std::string base = config_.export_dir + "/" + session.episode_id() + "_map_v" + std::to_string(v.version);
     image_io::write_png(base + ".png", image_io::vstack(rows));

@@ -20,13 +20,13 @@
 #include "agdds/dds/io.hpp"
 #include "agdds/dds/service_runtime.hpp"
 #include "agdds/mapping/mapping_session.hpp"
-#include "frame_conversion.hpp"
+#include "agdds/msg_convert/frame_convert.hpp"
 
 namespace agdds::mapping {
 
 struct MappingServiceConfig {
   MappingSettings session;
-  FrameConversionSettings conversion;
+  msg_convert::FrameConversionSettings conversion;
   std::string export_dir;  ///< non-empty: a PNG (camera vs map per view) and a 3DGS .ply of every map version go here
 };
 

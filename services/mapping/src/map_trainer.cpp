@@ -210,17 +210,4 @@ void MapTrainer::add_gaussians(const splat::GaussianMap& extra) {
   grad_dir_sum_.resize(3 * sz, 0.0);
 }
 
-double rgb_psnr(const std::vector<float>& rendered, const std::vector<float>& observed) {
-  if (rendered.empty() || rendered.size() != observed.size())
-    throw std::invalid_argument("rgb_psnr: images must have the same, non-zero size");
-  double se = 0.0;
-  for (std::size_t i = 0; i < rendered.size(); ++i) {
-    const double d = static_cast<double>(rendered[i]) - static_cast<double>(observed[i]);
-    se += d * d;
-  }
-  const double mse = se / static_cast<double>(rendered.size());
-  if (mse == 0.0) return std::numeric_limits<double>::infinity();
-  return -10.0 * std::log10(mse);
-}
-
 }  // namespace agdds::mapping

@@ -15,12 +15,11 @@
 #include "agdds/dds/time.hpp"
 #include "agdds/mapping/map_trainer.hpp"
 #include "agdds/msg_convert/convert.hpp"
+#include "agdds/msg_convert/frame_convert.hpp"
 #include "agdds/msg_convert/map_convert.hpp"
 #include "agdds/splat/ply_io.hpp"
 #include "agdds/testing/contract_harness.hpp"
-#include "arm_sim_adapter.hpp"
 #include "agdds/views/candidate_views.hpp"
-#include "frame_conversion.hpp"
 
 namespace agdds {
 namespace {
@@ -83,7 +82,7 @@ class MappingContract : public ::testing::Test {
 
   msg::RgbdFrame render(const geometry::Pose& pose, const std::string& episode, std::uint32_t view_id) const {
     const camera::PinholeCamera cam = camera::PinholeCamera::from_horizontal_fov(192, 144, M_PI / 2);
-    msg::RgbdFrame m = arm_sim::to_frame_msg(arm_sim::render_scene(*scene_, cam, pose), cam, pose);
+    msg::RgbdFrame m = msg_convert::to_frame_msg(arm_sim::render_scene(*scene_, cam, pose), cam, pose);
     m.episode_id(episode);
     m.view_id(view_id);
     return m;
@@ -206,9 +205,9 @@ TEST_F(MappingContract, ViewsGiveVersionedMapsWithFisherAndAHeldOutPsnrFloor) {
 
   // The published map renders a view it was never trained on close to the camera image.
   const geometry::Pose held_out_pose = views::sphere_view(target(), 0.42, 40 * M_PI / 180, 1.0 * M_PI);
-  auto held = mapping::to_training_frame(render(held_out_pose, "ep1", 99));
-  ASSERT_TRUE(std::holds_alternative<mapping::TrainingFrame>(held));
-  const auto& h = std::get<mapping::TrainingFrame>(held);
+  const auto held = msg_convert::to_training_frame(render(held_out_pose, "ep1", 99));
+  ASSERT_TRUE(held) << held.failure().reason;
+  const frames::TrainingFrame& h = *held;
   splat::SplatRenderer renderer(splat::RenderSettings{1});
   splat::RenderImages img;
   renderer.render(msg_convert::to_splat_map(*m1), h.camera, h.world_T_camera, img);

@@ -24,3 +24,5 @@ agdds_unit_test(NAME test_arm_sim_adapter
   SOURCES test_arm_sim_adapter.cpp
   LIBS agdds_arm_sim_dds agdds_contract_harness nlohmann_json::nlohmann_json
   TIMEOUT 120)
+# The service's own test may include its adapter header (the service folder is PRIVATE to others).
+target_include_directories(test_arm_sim_adapter PRIVATE ${CMAKE_SOURCE_DIR}/services/arm_sim/service)

@@ -4,7 +4,7 @@
 
 #include "agdds/geometry/se3.hpp"
 #include "agdds/arm_sim/scene_generation.hpp"
-#include "arm_world.hpp"
+#include "agdds/arm_sim/arm_world.hpp"
 
 namespace agdds::arm_sim {
 namespace {

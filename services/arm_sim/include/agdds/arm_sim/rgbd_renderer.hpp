@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "agdds/camera/pinhole_camera.hpp"
+#include "agdds/frames/rgbd_frame.hpp"
 #include "agdds/geometry/se3.hpp"
 #include "agdds/robot/triangle_mesh.hpp"
 
@@ -18,7 +19,7 @@ using geometry::Pose;
 /// Instance ids in RgbdFrame::instance.
 constexpr std::uint16_t kInstanceNone = 0;
 constexpr std::uint16_t kInstanceTable = 1;
-constexpr std::uint16_t kInstanceRobot = 2;
+constexpr std::uint16_t kInstanceRobot = frames::kRobotInstanceId;
 constexpr std::uint16_t kInstanceFirstObject = 10;  ///< object id k renders as 10 + k
 
 struct RenderItem {
@@ -28,15 +29,7 @@ struct RenderItem {
   std::uint16_t instance = kInstanceNone;
 };
 
-struct RgbdFrame {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;      ///< row-major, 3 bytes per pixel
-  std::vector<float> depth_m;         ///< z along the optical axis; 0 = no return
-  std::vector<std::uint16_t> instance;
-  std::vector<std::uint8_t> target_mask;  ///< 255 where instance == the target's id, else 0
-  /// Fraction of pixels with a depth return.
-  double valid_depth_ratio() const;
-};
+using frames::RgbdFrame;  // the 8-bit frame the renderer produces (common/frames)
 
 /// Depth noise: zero-mean Gaussian with standard deviation std_at_1m_m * z^2 (stereo-like).
 struct DepthNoise {

@@ -123,9 +123,6 @@ class MapTrainer {
   splat::GaussianGradient grad_;
 };
 
-/// Peak signal-to-noise ratio in dB of `rendered` rgb against `observed` rgb (peak 1, mean squared
-/// error over pixels and channels; +infinity when identical). Precondition (throws
-/// std::invalid_argument): same, non-zero size.
-double rgb_psnr(const std::vector<float>& rendered, const std::vector<float>& observed);
+using frames::rgb_psnr;  // PSNR of a render against a frame (common/frames)
 
 }  // namespace agdds::mapping

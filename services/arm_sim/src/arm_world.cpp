@@ -1,4 +1,4 @@
-#include "arm_world.hpp"
+#include "agdds/arm_sim/arm_world.hpp"
 
 #include <chrono>
 #include <algorithm>

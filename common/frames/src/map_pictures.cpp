@@ -1,10 +1,10 @@
-#include "map_pictures.hpp"
+#include "agdds/frames/map_pictures.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace agdds::mapping {
+namespace agdds::frames {
 namespace {
 
 image_io::RgbImage target_picture(const std::vector<float>& rgb, const std::vector<float>& target, int w, int h) {
@@ -35,4 +35,4 @@ image_io::RgbImage camera_vs_map_row(const TrainingFrame& observed, const splat:
                           {label + " camera", "map render", "camera depth", "map depth", "target mask", "map target"});
 }
 
-}  // namespace agdds::mapping
+}  // namespace agdds::frames

@@ -1,11 +1,12 @@
-#include "agdds/mapping/training_frame.hpp"
+#include "agdds/frames/training_frame.hpp"
 
 #include <cmath>
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <stdexcept>
 
-namespace agdds::mapping {
+namespace agdds::frames {
 
 TrainingFrame TrainingFrame::blank(const camera::PinholeCamera& camera, const geometry::Pose& world_T_camera) {
   TrainingFrame f;
@@ -93,4 +94,17 @@ TrainingFrame downsample_frame(const TrainingFrame& frame, int factor, double ma
   return out;
 }
 
-}  // namespace agdds::mapping
+double rgb_psnr(const std::vector<float>& rendered, const std::vector<float>& observed) {
+  if (rendered.empty() || rendered.size() != observed.size())
+    throw std::invalid_argument("rgb_psnr: images must have the same, non-zero size");
+  double se = 0.0;
+  for (std::size_t i = 0; i < rendered.size(); ++i) {
+    const double d = static_cast<double>(rendered[i]) - static_cast<double>(observed[i]);
+    se += d * d;
+  }
+  const double mse = se / static_cast<double>(rendered.size());
+  if (mse == 0.0) return std::numeric_limits<double>::infinity();
+  return -10.0 * std::log10(mse);
+}
+
+}  // namespace agdds::frames

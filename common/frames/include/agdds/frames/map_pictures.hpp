@@ -5,14 +5,14 @@
 #include <string>
 
 #include "agdds/image_io/image_io.hpp"
-#include "agdds/mapping/training_frame.hpp"
+#include "agdds/frames/training_frame.hpp"
 #include "agdds/splat/render_images.hpp"
 
-namespace agdds::mapping {
+namespace agdds::frames {
 
 /// camera | map render | camera depth | map depth | target mask | map target (p > 0.5), labelled.
 /// Precondition: `rendered` is a render of `observed`'s camera (same size).
 image_io::RgbImage camera_vs_map_row(const TrainingFrame& observed, const splat::RenderImages& rendered,
                                      const std::string& label);
 
-}  // namespace agdds::mapping
+}  // namespace agdds::frames
