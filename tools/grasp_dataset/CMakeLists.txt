@@ -7,5 +7,5 @@ target_include_directories(agdds_grasp_dataset_io PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(agdds_grasp_dataset_io PUBLIC agdds_splat nlohmann_json::nlohmann_json Eigen3::Eigen PRIVATE PkgConfig::ZSTD_DATASET)
 
 add_executable(agdds_grasp_dataset agdds_grasp_dataset.cpp)
-target_link_libraries(agdds_grasp_dataset PRIVATE agdds_grasp_dataset_io agdds_arm_sim agdds_arm_world agdds_arm_sim_dds
-                                          agdds_mapping agdds_mapping_frames agdds_views CLI11::CLI11)
+target_link_libraries(agdds_grasp_dataset PRIVATE agdds_grasp_dataset_io agdds_arm_sim agdds_arm_world agdds_msg_convert
+                                          agdds_mapping agdds_views CLI11::CLI11)

@@ -27,9 +27,8 @@
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/mapping/mapping_session.hpp"
 #include "agdds/views/candidate_views.hpp"
-#include "arm_sim_adapter.hpp"
-#include "arm_world.hpp"
-#include "frame_conversion.hpp"
+#include "agdds/arm_sim/arm_world.hpp"
+#include "agdds/msg_convert/frame_convert.hpp"
 #include "grasp_dataset_io.hpp"
 
 namespace agdds {
@@ -125,7 +124,9 @@ class Labeller {
       g["closed_width_m"] = r.closed_width_m;
       g["target_lift_m"] = r.target_lift_m;
       g["cpu_s"] = r.cpu_s;
-      if (world_.plan_grasp(c.grasp, trial_.lift_m, &arm_reason)) ++executable;
+      const auto arm_plan = world_.plan_grasp(c.grasp, trial_.lift_m);
+      if (arm_plan) ++executable;
+      else arm_reason = arm_plan.failure().reason;
     }
     g["outcome"] = arm_sim::outcome_name(outcome);
     g["arm_executable"] = arm_reason.empty();
@@ -205,9 +206,7 @@ json label_grasps(const arm_sim::Scene& scene, std::uint64_t seed, const Setting
 }
 
 mapping::TrainingFrame training_frame(const arm_sim::RgbdFrame& f, const camera::PinholeCamera& cam, const Pose& pose) {
-  auto r = mapping::to_training_frame(arm_sim::to_frame_msg(f, cam, pose));
-  if (auto* why = std::get_if<std::string>(&r)) throw std::runtime_error("frame conversion: " + *why);
-  return std::get<mapping::TrainingFrame>(std::move(r));
+  return msg_convert::to_training_frame(msg_convert::to_frame_msg(f, cam, pose)).value();  // throws with the reason
 }
 
 json run_scene(std::uint64_t seed, const Settings& s, const robot::RobotDescription& robot, arm_sim::ArmWorld& world) {
@@ -242,7 +241,7 @@ json run_scene(std::uint64_t seed, const Settings& s, const robot::RobotDescript
     const bool fixed = k < wanted.size();
     const Pose pose = fixed ? wanted[k] : candidates[k - wanted.size()];
     ++tried;
-    const arm_sim::CameraMoveResult r = world.move_camera(pose, true);
+    const arm_sim::CameraMoveResult r = world.move_camera(pose, true).value();
     if (!r.reached) {
       if (fixed) std::fprintf(stderr, "  fixed view %zu not reached: %s\n", k + 1, r.reason.c_str());
       continue;
