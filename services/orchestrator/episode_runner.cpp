@@ -15,6 +15,7 @@
 #include "agdds/msg_convert/convert.hpp"
 #include "agdds/msg_convert/frame_convert.hpp"
 #include "agdds/msg_convert/map_convert.hpp"
+#include "agdds/msg_convert/map_versions.hpp"
 #include "agdds/frames/map_pictures.hpp"
 #include "agdds/splat/splat_renderer.hpp"
 #include "agdds/views/candidate_views.hpp"
@@ -73,7 +74,7 @@ msg::SceneKind scene_kind(const std::string& k) {
 // Waits for the mapping service's map of the captured views, relaying its progress; records the
 // map in the report and draws map.png (the map rendered at each captured camera next to the image).
 bool map_fixed_views(const EpisodeOptions& o, const std::vector<msg::RgbdFrame>& frames,
-                     dds::Reader<msg::GaussianMap>& maps, dds::Reader<msg::FisherDiagonal>& fisher,
+                     const msg_convert::MapVersionStore& map_versions,
                      dds::Reader<msg::MappingProgress>& mapping_progress, dds::Reader<msg::FrameStatus>& frame_status,
                      Progress& progress, json& report) {
   namespace fs = std::filesystem;
@@ -88,11 +89,11 @@ bool map_fixed_views(const EpisodeOptions& o, const std::vector<msg::RgbdFrame>&
     return true;
   };
   progress.report(msg::PHASE_MAPPING, n, o.fixed_views, "mapping: waiting for the map of views " + json(ids).dump());
-  std::optional<msg::GaussianMap> map;
+  std::optional<msg_convert::MapVersion> found;
   const auto deadline = Clock::now() + std::chrono::duration<double>(o.mapping_timeout_s);
   uint32_t last_step_reported = 0;
-  while (!map && Clock::now() < deadline) {
-    map = maps.wait_for(covers_views, Millis(200));
+  while (!found && Clock::now() < deadline) {
+    found = map_versions.wait_latest(o.episode_id, covers_views, Millis(200));
     for (const auto& st : frame_status.take_all()) {
       if (st.episode_id().to_string() == o.episode_id && !st.accepted()) {
         progress.report(msg::PHASE_MAPPING, n, o.fixed_views,
@@ -113,16 +114,16 @@ bool map_fixed_views(const EpisodeOptions& o, const std::vector<msg::RgbdFrame>&
       }
     }
   }
-  if (!map) {
+  if (!found) {
     const std::string why = "no map of the captured views within " + std::to_string(int(o.mapping_timeout_s)) + " s";
     progress.report(msg::PHASE_ABORTED, n, o.fixed_views, "mapping: " + why);
     report["stages"].push_back({{"stage", "mapping"}, {"ok", false}, {"detail", why}, {"time_s", since(t)}});
     return false;
   }
+  const msg::GaussianMap* map = &found->map;
   const uint64_t version = map->map_version();
-  auto h = fisher.wait_for([&](const msg::FisherDiagonal& f) {
-    return f.episode_id().to_string() == o.episode_id && f.map_version() == version;
-  }, Millis(5000));
+  // The mapping service publishes H_D before the map, so it is normally there already.
+  const auto h = found->fisher ? found->fisher : map_versions.wait_fisher(o.episode_id, version, Millis(5000));
   double h_sum = 0;
   if (h)
     for (float v : h->h_means()) h_sum += v;
@@ -190,8 +191,11 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
   int rc = 0;
   std::vector<msg::RgbdFrame> captured_frames;
   // Created before the scene exists, so nothing the services publish for this episode is missed.
-  dds::Reader<msg::GaussianMap> maps(node, dds::topics::gaussian_map(), nullptr, 8);
-  dds::Reader<msg::FisherDiagonal> fisher(node, dds::topics::fisher_diagonal(), nullptr, 8);
+  msg_convert::MapVersionStore map_versions;  // maps and their H_D joined by (episode, version)
+  dds::Reader<msg::GaussianMap> maps(node, dds::topics::gaussian_map(),
+                                     [&](const msg::GaussianMap& m) { map_versions.add(m); });
+  dds::Reader<msg::FisherDiagonal> fisher(node, dds::topics::fisher_diagonal(),
+                                          [&](const msg::FisherDiagonal& f) { map_versions.add(f); });
   dds::Reader<msg::MappingProgress> mapping_progress(node, dds::topics::mapping_progress(), nullptr, 4096);
   dds::Reader<msg::FrameStatus> frame_status(node, dds::topics::frame_status(), nullptr, 1024);
 
@@ -316,7 +320,7 @@ int run_episode(dds::Node& node, const EpisodeOptions& o) {
   report["services_running"] = json::array();
   for (const auto& [name, st] : services) report["services_running"].push_back(name);
   if (rc == 0 && services.count("mapping") && !captured_frames.empty()) {
-    if (!map_fixed_views(o, captured_frames, maps, fisher, mapping_progress, frame_status, progress, report)) rc = 1;
+    if (!map_fixed_views(o, captured_frames, map_versions, mapping_progress, frame_status, progress, report)) rc = 1;
   }
   json missing = json::array();
   for (const char* s : {"mapping", "inference", "view_selection"})

@@ -1,1 +1,1 @@
-agdds_unit_test(NAME test_msg_convert SOURCES test_msg_convert.cpp LIBS agdds_msg_convert)
+agdds_unit_test(NAME test_msg_convert SOURCES test_msg_convert.cpp test_map_versions.cpp LIBS agdds_msg_convert)

@@ -1,0 +1,62 @@
+#pragma once
+// The maps of an episode as a consumer sees them: the mapping service publishes, per version, a
+// FisherDiagonal (H_D) and then a GaussianMap with the same map_version. MapVersionStore joins the
+// two by (episode, version), so a consumer asks for "the map of episode E that covers these views,
+// with its H_D" instead of matching samples of two topics itself.
+//
+// Threads: add() from DDS listener threads (ServiceRuntime::subscribe callbacks or Readers), the
+// queries from any thread; one mutex guards everything.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "agdds/msg/map.h"
+
+namespace agdds::msg_convert {
+
+/// One map version of an episode; `fisher` is empty until its FisherDiagonal arrived.
+struct MapVersion {
+  msg::GaussianMap map;
+  std::optional<msg::FisherDiagonal> fisher;
+};
+
+class MapVersionStore {
+ public:
+  /// `keep_per_episode`: versions kept per episode (the oldest go first), >= 1.
+  explicit MapVersionStore(std::size_t keep_per_episode = 4) : keep_(keep_per_episode < 1 ? 1 : keep_per_episode) {}
+
+  void add(const msg::GaussianMap& map);
+  void add(const msg::FisherDiagonal& fisher);
+
+  /// The newest version of `episode` that satisfies `accept` (all when none is given).
+  std::optional<MapVersion> latest(const std::string& episode,
+                                   const std::function<bool(const msg::GaussianMap&)>& accept = nullptr) const;
+  /// Waits up to `timeout` for latest(episode, accept).
+  std::optional<MapVersion> wait_latest(const std::string& episode, const std::function<bool(const msg::GaussianMap&)>& accept,
+                                        std::chrono::milliseconds timeout) const;
+  /// Waits up to `timeout` until version `version` of `episode` has its FisherDiagonal.
+  std::optional<msg::FisherDiagonal> wait_fisher(const std::string& episode, std::uint64_t version,
+                                                 std::chrono::milliseconds timeout) const;
+
+ private:
+  struct Entry {
+    std::optional<msg::GaussianMap> map;
+    std::optional<msg::FisherDiagonal> fisher;
+  };
+  void trim(std::map<std::uint64_t, Entry>& versions) const;  // mutex held
+  std::optional<MapVersion> latest_locked(const std::string& episode,
+                                          const std::function<bool(const msg::GaussianMap&)>& accept) const;
+
+  const std::size_t keep_;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  std::map<std::string, std::map<std::uint64_t, Entry>> episodes_;
+};
+
+}  // namespace agdds::msg_convert

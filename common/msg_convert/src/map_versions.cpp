@@ -1,0 +1,68 @@
+#include "agdds/msg_convert/map_versions.hpp"
+
+namespace agdds::msg_convert {
+
+void MapVersionStore::trim(std::map<std::uint64_t, Entry>& versions) const {
+  while (versions.size() > keep_) versions.erase(versions.begin());  // the oldest (a late old sample too)
+}
+
+void MapVersionStore::add(const msg::GaussianMap& map) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto& versions = episodes_[map.episode_id().to_string()];
+    versions[map.map_version()].map = map;
+    trim(versions);
+  }
+  cv_.notify_all();
+}
+
+void MapVersionStore::add(const msg::FisherDiagonal& fisher) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto& versions = episodes_[fisher.episode_id().to_string()];
+    versions[fisher.map_version()].fisher = fisher;
+    trim(versions);
+  }
+  cv_.notify_all();
+}
+
+std::optional<MapVersion> MapVersionStore::latest_locked(const std::string& episode,
+                                                         const std::function<bool(const msg::GaussianMap&)>& accept) const {
+  const auto it = episodes_.find(episode);
+  if (it == episodes_.end()) return std::nullopt;
+  for (auto v = it->second.rbegin(); v != it->second.rend(); ++v)
+    if (v->second.map && (!accept || accept(*v->second.map))) return MapVersion{*v->second.map, v->second.fisher};
+  return std::nullopt;
+}
+
+std::optional<MapVersion> MapVersionStore::latest(const std::string& episode,
+                                                  const std::function<bool(const msg::GaussianMap&)>& accept) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return latest_locked(episode, accept);
+}
+
+std::optional<MapVersion> MapVersionStore::wait_latest(const std::string& episode,
+                                                       const std::function<bool(const msg::GaussianMap&)>& accept,
+                                                       std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  std::optional<MapVersion> found;
+  cv_.wait_for(lock, timeout, [&] { return (found = latest_locked(episode, accept)).has_value(); });
+  return found;
+}
+
+std::optional<msg::FisherDiagonal> MapVersionStore::wait_fisher(const std::string& episode, std::uint64_t version,
+                                                                std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  std::optional<msg::FisherDiagonal> found;
+  cv_.wait_for(lock, timeout, [&] {
+    const auto e = episodes_.find(episode);
+    if (e == episodes_.end()) return false;
+    const auto v = e->second.find(version);
+    if (v == e->second.end() || !v->second.fisher) return false;
+    found = v->second.fisher;
+    return true;
+  });
+  return found;
+}
+
+}  // namespace agdds::msg_convert

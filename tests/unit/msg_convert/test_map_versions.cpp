@@ -1,0 +1,73 @@
+// MapVersionStore: a map version and its Fisher diagonal joined by (episode, version), whatever
+// order they arrive in; the newest accepted version wins; old versions are dropped.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <future>
+#include <thread>
+
+#include "agdds/msg_convert/map_versions.hpp"
+
+namespace agdds::msg_convert {
+namespace {
+
+msg::GaussianMap map(const std::string& episode, std::uint64_t version, std::vector<std::uint32_t> views) {
+  msg::GaussianMap m;
+  m.episode_id(episode);
+  m.map_version(version);
+  m.view_ids(views);
+  return m;
+}
+msg::FisherDiagonal fisher(const std::string& episode, std::uint64_t version) {
+  msg::FisherDiagonal f;
+  f.episode_id(episode);
+  f.map_version(version);
+  return f;
+}
+
+TEST(MapVersionStore, GivenMapsAndFisherOfTwoEpisodesThenEachEpisodesLatestComesWithItsOwnFisher) {
+  MapVersionStore store;
+  store.add(fisher("ep1", 1));
+  store.add(map("ep1", 1, {0, 1}));
+  store.add(map("ep1", 2, {0, 1, 2}));  // its Fisher comes later
+  store.add(map("ep2", 1, {0, 1}));
+  auto ep1 = store.latest("ep1");
+  ASSERT_TRUE(ep1);
+  EXPECT_EQ(ep1->map.map_version(), 2u);
+  EXPECT_FALSE(ep1->fisher);
+  store.add(fisher("ep1", 2));
+  EXPECT_EQ(store.latest("ep1")->fisher->map_version(), 2u);
+  EXPECT_EQ(store.latest("ep2")->map.map_version(), 1u);
+  EXPECT_FALSE(store.latest("ep3"));
+  // The newest version that covers view 2.
+  auto covers_2 = [](const msg::GaussianMap& m) {
+    return std::find(m.view_ids().begin(), m.view_ids().end(), 2u) != m.view_ids().end();
+  };
+  EXPECT_EQ(store.latest("ep1", covers_2)->map.map_version(), 2u);
+  EXPECT_FALSE(store.latest("ep2", covers_2));
+}
+
+TEST(MapVersionStore, KeepsTheNewestVersionsOnly) {
+  MapVersionStore store(2);
+  for (std::uint64_t v = 1; v <= 4; ++v) store.add(map("ep", v, {}));
+  store.add(fisher("ep", 1));  // a late sample of a dropped version stays dropped
+  EXPECT_FALSE(store.latest("ep", [](const msg::GaussianMap& m) { return m.map_version() < 3; }));
+  EXPECT_EQ(store.latest("ep")->map.map_version(), 4u);
+}
+
+TEST(MapVersionStore, WaitsForAMapAndItsFisherFromAnotherThread) {
+  MapVersionStore store;
+  auto later = std::async(std::launch::async, [&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    store.add(map("ep", 1, {0}));
+    store.add(fisher("ep", 1));
+  });
+  auto m = store.wait_latest("ep", nullptr, std::chrono::milliseconds(5000));
+  ASSERT_TRUE(m);
+  EXPECT_TRUE(store.wait_fisher("ep", 1, std::chrono::milliseconds(5000)));
+  EXPECT_FALSE(store.wait_fisher("ep", 2, std::chrono::milliseconds(10)));
+  later.get();
+}
+
+}  // namespace
+}  // namespace agdds::msg_convert
