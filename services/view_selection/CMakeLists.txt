@@ -1,0 +1,8 @@
+# view_selection: the next-best-view algorithm (method.md section 5, docs/view_selection.md).
+# Algorithm library only (no DDS yet): candidate views, the reachability filter, H_v of each
+# candidate with the shared rasterizer, and the activegrasp / fisherrf / breyer / random / fixed scores.
+add_library(agdds_view_selection
+  src/tsdf_grid.cpp
+  src/view_selector.cpp)
+target_include_directories(agdds_view_selection PUBLIC include PRIVATE src)
+target_link_libraries(agdds_view_selection PUBLIC agdds_splat agdds_views agdds_camera agdds_geometry Eigen3::Eigen)
