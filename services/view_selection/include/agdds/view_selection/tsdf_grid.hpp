@@ -44,7 +44,7 @@ struct TsdfSettings {
   double voxel_size_m = 0.005;   ///< edge of a cubic voxel, > 0
   double truncation_m = 0.02;    ///< signed distances are clamped to +-truncation_m, > 0
   double margin_m = 0.10;        ///< the grid is the target box grown by this on every side, >= 0
-  int ray_pixel_stride = 4;      ///< the candidate casts one ray per stride x stride pixels, >= 1
+  int ray_pixel_stride = 2;      ///< the candidate casts one ray per stride x stride pixels, >= 1
   int max_voxels = 8'000'000;    ///< refuse grids larger than this (memory guard), >= 1
 
   /// Empty string when usable, else the reason.

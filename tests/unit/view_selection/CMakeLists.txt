@@ -1,0 +1,1 @@
+agdds_unit_test(NAME test_view_selection SOURCES test_view_selector.cpp test_tsdf_grid.cpp LIBS agdds_view_selection)
