@@ -165,8 +165,25 @@ int main(int argc, char** argv) {
   };
   std::vector<Samples> samples(methods.size() * thread_counts.size());
   std::vector<double> probe;
+  // Reference: one candidate's H_v alone, by a renderer on 1 thread and by one on 2 threads (tile
+  // parallel), and the blends of a forward render from that candidate.
+  std::mt19937 candidate_rng(1);
+  const agdds::geometry::Pose one_candidate = agdds::views::sample_candidate_views(target, 1, candidate_rng)[0];
+  agdds::splat::SplatRenderer renderer_1(agdds::splat::RenderSettings{1});
+  std::vector<double> single_1_ms, single_2_ms;
+  agdds::splat::RenderImages scratch;
+  renderer.render(map, camera, one_candidate, scratch);
+  const long long blends = renderer.last_blend_count();
   for (int round = 0; round < rounds; ++round) {
     probe.push_back(parallel_speedup_probe());
+    for (int rep = 0; rep < 3; ++rep) {
+      auto t0 = Clock::now();
+      renderer_1.fisher_means(map, camera, one_candidate, {}, h_v);
+      single_1_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      t0 = Clock::now();
+      renderer.fisher_means(map, camera, one_candidate, {}, h_v);
+      single_2_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
     for (std::size_t m = 0; m < methods.size(); ++m) {
       for (std::size_t t = 0; t < thread_counts.size(); ++t) {
         SelectionInput in;
@@ -206,6 +223,9 @@ int main(int argc, char** argv) {
                   *std::max_element(s.total_ms.begin(), s.total_ms.end()), median(s.scoring_ms),
                   median(s.scoring_ms) / candidates);
     }
+  std::printf("\nOne candidate's H_v alone (median of %zu): %.1f ms on a 1-thread renderer, %.1f ms on a 2-thread "
+              "renderer; a forward render from it composites %lld blends\n",
+              single_1_ms.size(), median(single_1_ms), median(single_2_ms), blends);
   std::printf("\nCores available: a pure compute loop ran %.2fx faster on 2 threads than on 1 (median; 2.00 = two free cores)\n",
               median(probe));
   return 0;
