@@ -233,10 +233,12 @@ SelectionResult ViewSelector::filter_and_score(const SelectionInput& input, cons
   result.scoring_seconds = seconds_since(t_scoring);
   if (!scoring_failure.empty()) return finish(std::move(scoring_failure));
 
+  for (int index : reachable_indices)
+    if (!std::isfinite(result.candidates[index].score))
+      return finish("the score of candidate " + std::to_string(index) + " is not finite");
   int best = reachable_indices.front();
   for (int index : reachable_indices)
     if (result.candidates[index].score > result.candidates[best].score) best = index;
-  if (!std::isfinite(result.candidates[best].score)) return finish("the best score is not finite");
   result.view_chosen = true;
   result.chosen_index = best;
   result.chosen_world_T_camera = result.candidates[best].world_T_camera;
