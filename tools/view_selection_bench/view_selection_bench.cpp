@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
   CLI::App app{"View selection speed benchmark (prints a markdown table)"};
   int rounds = 5, gaussians = 25000, candidates = 192, width = 160, height = 120;
   std::vector<int> thread_counts = {1, 2};
-  std::vector<std::string> method_names = {"activegrasp", "fisherrf", "breyer", "random"};
+  std::vector<std::string> method_names = {"activegrasp", "activegrasp_full", "fisherrf", "breyer", "random"};
   bool quick = false;
   app.add_option("--rounds", rounds, "interleaved rounds per configuration")->check(CLI::PositiveNumber);
   app.add_option("--gaussians", gaussians, "Gaussians in the synthetic map")->check(CLI::PositiveNumber);
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   app.add_option("--width", width, "H_v image width (90 degree horizontal field of view)")->check(CLI::PositiveNumber);
   app.add_option("--height", height, "H_v image height")->check(CLI::PositiveNumber);
   app.add_option("--threads", thread_counts, "thread counts")->check(CLI::PositiveNumber);
-  app.add_option("--methods", method_names, "methods");
+  app.add_option("--methods", method_names, "methods (activegrasp_full: activegrasp without the support crop)");
   app.add_flag("--quick", quick, "1 round, 5000 Gaussians, 48 candidates (smoke run)");
   CLI11_PARSE(app, argc, argv);
   if (quick) {
@@ -112,8 +112,10 @@ int main(int argc, char** argv) {
     candidates = 48;
   }
   std::vector<Method> methods;
+  std::vector<bool> full_image;
   for (const std::string& name : method_names) {
-    const std::optional<Method> m = parse_method(name);
+    full_image.push_back(name == "activegrasp_full");
+    const std::optional<Method> m = parse_method(full_image.back() ? "activegrasp" : name);
     if (!m) {
       std::fprintf(stderr, "unknown method '%s'\n", name.c_str());
       return 2;
@@ -145,18 +147,26 @@ int main(int argc, char** argv) {
   }
   std::mt19937 rng(3);
   std::normal_distribution<double> n01;
-  MeanRows j(map.size(), 3);
-  for (int i = 0; i < j.rows(); ++i)
+  // J as the inference service gives it: non-zero only on the Gaussians behind the model's
+  // points, here up to 1024 within 1.5 target radii of the target centre.
+  MeanRows j = MeanRows::Zero(map.size(), 3);
+  int support = 0;
+  for (int i = 0; i < j.rows() && support < 1024; ++i) {
+    if ((map.means.row(i).cast<double>().transpose() - target).norm() > 1.5 * balls[0].radius_m) continue;
     for (int k = 0; k < 3; ++k) j(i, k) = 1e-3 * n01(rng);
+    ++support;
+  }
   AxisBox box;
   box.min_m = target - Eigen::Vector3d::Constant(balls[0].radius_m);
   box.max_m = target + Eigen::Vector3d::Constant(balls[0].radius_m);
 
-  std::vector<std::unique_ptr<ViewSelector>> selectors;
+  std::vector<std::unique_ptr<ViewSelector>> selectors, full_selectors;
   for (int t : thread_counts) {
     SelectorSettings s;
     s.thread_count = t;
     selectors.push_back(std::make_unique<ViewSelector>(s));
+    s.crop_to_gradient_support = false;
+    full_selectors.push_back(std::make_unique<ViewSelector>(s));
   }
   struct Samples {
     std::vector<double> total_ms, scoring_ms;
@@ -197,7 +207,7 @@ int main(int argc, char** argv) {
         in.entropy_gradient = &j;
         in.views_taken = &taken;
         in.target_box = box;
-        const SelectionResult r = selectors[t]->select(in);
+        const SelectionResult r = (full_image[m] ? full_selectors : selectors)[t]->select(in);
         if (!r.ok()) {
           std::fprintf(stderr, "%s failed: %s\n", method_name(methods[m]), r.failure.c_str());
           return 1;
@@ -211,17 +221,17 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("view selection: %d candidates, %d Gaussians, H_v at %dx%d (90 degree hfov), %d rounds\n\n", candidates,
-              map.size(), width, height, rounds);
-  std::printf("| method | threads | select ms (median) | min ms | max ms | scoring ms (median) | ms per candidate |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
+  std::printf("view selection: %d candidates, %d Gaussians (J non-zero on %d), H_v at %dx%d (90 degree hfov), %d rounds\n\n",
+              candidates, map.size(), support, width, height, rounds);
+  std::printf("| method | threads | select ms (median) | min ms | max ms | scoring ms (median) | ms per candidate | chosen (last round): index, score |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
   for (std::size_t m = 0; m < methods.size(); ++m)
     for (std::size_t t = 0; t < thread_counts.size(); ++t) {
       const Samples& s = samples[m * thread_counts.size() + t];
-      std::printf("| %s | %d | %.1f | %.1f | %.1f | %.1f | %.3f |\n", method_name(methods[m]), thread_counts[t],
+      std::printf("| %s | %d | %.1f | %.1f | %.1f | %.1f | %.3f | %d, %.6g |\n", method_names[m].c_str(), thread_counts[t],
                   median(s.total_ms), *std::min_element(s.total_ms.begin(), s.total_ms.end()),
                   *std::max_element(s.total_ms.begin(), s.total_ms.end()), median(s.scoring_ms),
-                  median(s.scoring_ms) / candidates);
+                  median(s.scoring_ms) / candidates, s.chosen, s.chosen_score);
     }
   std::printf("\nOne candidate's H_v alone (median of %zu): %.1f ms on a 1-thread renderer, %.1f ms on a 2-thread "
               "renderer; a forward render from it composites %lld blends\n",

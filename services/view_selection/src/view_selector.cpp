@@ -1,8 +1,10 @@
 #include "agdds/view_selection/view_selector.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -27,6 +29,133 @@ std::string rows_refusal(const char* what, const MeanRows* rows, int expected_ro
   if (!rows->allFinite()) return std::string(what) + " has non-finite entries";
   if (non_negative && (rows->array() < 0.0).any()) return std::string(what) + " has negative entries";
   return {};
+}
+
+/// What the activegrasp crop needs per map, computed once per selection.
+struct SupportOfJ {
+  std::vector<int> indices;           ///< Gaussians with a non-zero row of J
+  std::vector<double> scale_sq_m2;    ///< s^2 of every Gaussian
+};
+
+SupportOfJ support_of(const splat::GaussianMap& map, const MeanRows& j) {
+  SupportOfJ s;
+  s.scale_sq_m2.resize(map.size());
+  for (int i = 0; i < map.size(); ++i) {
+    s.scale_sq_m2[i] = std::exp(2.0 * static_cast<double>(map.log_scales[i]));
+    if ((j.row(i).array() != 0.0).any()) s.indices.push_back(i);
+  }
+  return s;
+}
+
+/// Conservative pixel footprint of Gaussian i: false when behind the near plane, else its
+/// projected centre (u_px, v_px), the offset of its mean from the optical axis (x/z, y/z), and a
+/// radius r_px >= the renderer's box half-extent (3 sqrt of the trace of the 2D covariance, which
+/// bounds 3 sqrt(lambda_max), without the clamp, plus 2 px).
+struct Footprint {
+  double u_px, v_px, x_over_z, y_over_z, r_px;
+};
+bool footprint_of(const splat::GaussianMap& map, const SupportOfJ& s, int i, const Eigen::Matrix3d& R,
+                  const Eigen::Vector3d& t, const camera::PinholeCamera& cam, Footprint& f) {
+  const Eigen::Vector3d p = R * map.means.row(i).transpose().cast<double>() + t;
+  if (p.z() <= cam.near_m) return false;
+  f.x_over_z = p.x() / p.z();
+  f.y_over_z = p.y() / p.z();
+  f.u_px = cam.fx * f.x_over_z + cam.cx;
+  f.v_px = cam.fy * f.y_over_z + cam.cy;
+  const double k = s.scale_sq_m2[i] / (p.z() * p.z());
+  const double a = k * cam.fx * cam.fx * (1.0 + f.x_over_z * f.x_over_z) + 0.3;
+  const double c = k * cam.fy * cam.fy * (1.0 + f.y_over_z * f.y_over_z) + 0.3;
+  f.r_px = 3.0 * std::sqrt(a + c) + 2.0;
+  return true;
+}
+
+/// The camera whose image is the rectangle of `cam` that H_v of the support needs (see
+/// SelectorSettings::crop_to_gradient_support), and in `reaching` (ascending) every Gaussian that
+/// can touch the support's pixel rectangle R: the only ones that shape the rendered values there.
+/// nullopt with `none_visible` when no Gaussian of the support can touch the image; nullopt
+/// otherwise when the full image is needed.
+std::optional<camera::PinholeCamera> support_crop(const splat::GaussianMap& map, const SupportOfJ& s,
+                                                  const camera::PinholeCamera& cam, const geometry::Pose& world_T_camera,
+                                                  bool& none_visible, std::vector<int>& reaching) {
+  none_visible = false;
+  reaching.clear();
+  const geometry::Pose camera_T_world = world_T_camera.inverse();
+  const Eigen::Matrix3d R = camera_T_world.linear();
+  const Eigen::Vector3d t = camera_T_world.translation();
+  // The rectangle the support can touch, clipped to the image.
+  double x0 = cam.width, x1 = 0.0, y0 = cam.height, y1 = 0.0;
+  Footprint f;
+  for (int i : s.indices) {
+    if (!footprint_of(map, s, i, R, t, cam, f)) continue;
+    x0 = std::min(x0, f.u_px - f.r_px);
+    x1 = std::max(x1, f.u_px + f.r_px);
+    y0 = std::min(y0, f.v_px - f.r_px);
+    y1 = std::max(y1, f.v_px + f.r_px);
+  }
+  x0 = std::max(x0, 0.0);
+  y0 = std::max(y0, 0.0);
+  x1 = std::min(x1, static_cast<double>(cam.width));
+  y1 = std::min(y1, static_cast<double>(cam.height));
+  if (!(x1 > x0) || !(y1 > y0)) {
+    none_visible = true;
+    return std::nullopt;
+  }
+  // Every Gaussian that can reach the rectangle must stay unclamped in the crop: its |x/z| must
+  // be within the crop's limit 1.3 (crop width / 2) / fx (and likewise for y).
+  double need_x = std::max(std::abs(x0 - cam.cx), std::abs(x1 - cam.cx)) / cam.fx;
+  double need_y = std::max(std::abs(y0 - cam.cy), std::abs(y1 - cam.cy)) / cam.fy;
+  double clamp_x = 0.0, clamp_y = 0.0;
+  for (int i = 0; i < map.size(); ++i) {
+    if (!footprint_of(map, s, i, R, t, cam, f)) continue;
+    if (f.u_px + f.r_px < x0 || f.u_px - f.r_px > x1 || f.v_px + f.r_px < y0 || f.v_px - f.r_px > y1) continue;
+    reaching.push_back(i);
+    clamp_x = std::max(clamp_x, std::abs(f.x_over_z));
+    clamp_y = std::max(clamp_y, std::abs(f.y_over_z));
+  }
+  constexpr double kClamp = 1.3, kSafety = 1.01;  // the renderer's factor; margin for its float maths
+  need_x = std::max(need_x, kSafety * clamp_x / kClamp);
+  need_y = std::max(need_y, kSafety * clamp_y / kClamp);
+  // Columns [c0, c1) and rows [r0, r1) symmetric about the principal point, or the full extent.
+  int c0 = static_cast<int>(std::floor(cam.cx - need_x * cam.fx)) - 1;
+  int c1 = static_cast<int>(std::ceil(cam.cx + need_x * cam.fx)) + 1;
+  int r0 = static_cast<int>(std::floor(cam.cy - need_y * cam.fy)) - 1;
+  int r1 = static_cast<int>(std::ceil(cam.cy + need_y * cam.fy)) + 1;
+  if (c0 <= 0 || c1 >= cam.width) c0 = 0, c1 = cam.width;
+  if (r0 <= 0 || r1 >= cam.height) r0 = 0, r1 = cam.height;
+  if (c1 - c0 == cam.width && r1 - r0 == cam.height) return std::nullopt;  // the full image
+  camera::PinholeCamera crop = cam;
+  crop.width = c1 - c0;
+  crop.height = r1 - r0;
+  crop.cx = cam.cx - c0;
+  crop.cy = cam.cy - r0;
+  return crop;
+}
+
+/// The rows `rows` of `map`, in that order.
+void gather_rows(const splat::GaussianMap& map, const std::vector<int>& rows, splat::GaussianMap& out) {
+  out.resize(static_cast<int>(rows.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const int i = rows[r];
+    out.means.row(r) = map.means.row(i);
+    out.log_scales[r] = map.log_scales[i];
+    out.opacity_logits[r] = map.opacity_logits[i];
+    out.colors.row(r) = map.colors.row(i);
+    out.target_logits[r] = map.target_logits[i];
+  }
+}
+
+/// activegrasp_score over the Gaussians `rows` of the map, with h_v_rows row r the H_v of rows[r].
+double activegrasp_score_of_rows(const MeanRows& j, const MeanRows& h_d, const MeanRows& h_v_rows,
+                                 const std::vector<int>& rows, double lambda) {
+  double sum = 0.0;
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    for (int k = 0; k < 3; ++k) {
+      const double jk = j(rows[r], k), hv = h_v_rows(static_cast<Eigen::Index>(r), k);
+      if (jk == 0.0) continue;
+      const double prior = h_d(rows[r], k) + lambda;
+      sum += jk * jk * hv / (prior * (prior + hv));
+    }
+  return 0.5 * sum;
 }
 
 }  // namespace
@@ -105,11 +234,15 @@ struct ViewSelector::Workers {
     }
     h_v.resize(thread_count);
     visit_stamps.resize(thread_count);
+    reaching.resize(thread_count);
+    sub_maps.resize(thread_count);
   }
   splat::ThreadPool pool;
   std::vector<std::unique_ptr<splat::SplatRenderer>> renderers;
   std::vector<splat::FisherDiagonal> h_v;
   std::vector<std::vector<std::uint32_t>> visit_stamps;
+  std::vector<std::vector<int>> reaching;       // activegrasp crop: Gaussians reaching the support
+  std::vector<splat::GaussianMap> sub_maps;     // and those Gaussians as a map
 };
 
 ViewSelector::ViewSelector(const SelectorSettings& settings)
@@ -184,10 +317,29 @@ SelectionResult ViewSelector::filter_and_score(const SelectionInput& input, cons
     case Method::activegrasp:
     case Method::fisherrf: {
       std::vector<std::string> errors(task_count);
+      const bool crop = input.method == Method::activegrasp && settings_.crop_to_gradient_support;
+      const SupportOfJ support = crop ? support_of(*input.map, *input.entropy_gradient) : SupportOfJ{};
       workers_->pool.parallel_for(task_count, [&](int task, int thread) {
         CandidateScore& c = result.candidates[reachable_indices[task]];
         splat::FisherDiagonal& h_v = workers_->h_v[thread];
         try {
+          if (crop) {
+            // Only the Gaussians that reach the support's pixels, over the image rectangle they need.
+            bool none_visible = false;
+            std::vector<int>& reaching = workers_->reaching[thread];
+            const std::optional<camera::PinholeCamera> cropped =
+                support_crop(*input.map, support, input.camera, c.world_T_camera, none_visible, reaching);
+            if (none_visible) {
+              c.score = 0.0;
+              return;
+            }
+            gather_rows(*input.map, reaching, workers_->sub_maps[thread]);
+            workers_->renderers[thread]->fisher_means(workers_->sub_maps[thread], cropped ? *cropped : input.camera,
+                                                      c.world_T_camera, settings_.fisher, h_v);
+            c.score = activegrasp_score_of_rows(*input.entropy_gradient, input.h_d->means, h_v.means, reaching,
+                                                input.lambda);
+            return;
+          }
           workers_->renderers[thread]->fisher_means(*input.map, input.camera, c.world_T_camera, settings_.fisher, h_v);
         } catch (const std::exception& e) {
           errors[task] = e.what();

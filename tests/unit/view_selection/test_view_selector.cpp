@@ -13,6 +13,12 @@
 namespace agdds::view_selection {
 namespace {
 
+SelectorSettings with_threads(int thread_count) {
+  SelectorSettings s;
+  s.thread_count = thread_count;
+  return s;
+}
+
 // Two clusters 0.6 m apart; views_of_a / views_of_b look straight down at one cluster each from
 // 0.4 m with a 40 degree field of view, so each sees only its own cluster.
 const Eigen::Vector3d kA(0.0, 0.3, 0.0), kB(0.0, -0.3, 0.0);
@@ -128,6 +134,61 @@ TEST(ViewSelector, ScoresEqualTheDirectFormula) {
     EXPECT_NEAR(activegrasp_score(s.j, s.h_d.means, h_v.means, lambda), static_cast<double>(ig),
                 1e-10 * static_cast<double>(ig));
   }
+}
+
+TEST(ViewSelector, ActivegraspCropEqualsTheFullImage) {
+  // Cluster a carries J; cluster b and 40 wide Gaussians around a (3-6 cm, some far off-axis in
+  // most candidates) only occlude.
+  splat::GaussianMap map = testing::two_cluster_map(kA, kB, kPerCluster);
+  const int base = map.size(), wide = 40;
+  splat::GaussianMap grown;
+  grown.resize(base + wide);
+  grown.means.topRows(base) = map.means;
+  grown.log_scales.head(base) = map.log_scales;
+  grown.opacity_logits.head(base) = map.opacity_logits;
+  grown.colors.topRows(base) = map.colors;
+  grown.target_logits.head(base) = map.target_logits;
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = base; i < base + wide; ++i) {
+    grown.means.row(i) = (kA + Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 0.05 + 0.1 * u(rng))).cast<float>().transpose();
+    grown.log_scales[i] = static_cast<float>(std::log(0.045 + 0.015 * u(rng)));
+    grown.opacity_logits[i] = static_cast<float>(u(rng));
+    grown.colors.row(i).setZero();
+    grown.target_logits[i] = 0.0f;
+  }
+  splat::FisherDiagonal h_d;
+  splat::SplatRenderer r(splat::RenderSettings{1});
+  r.fisher_means(grown, narrow_camera(), view_of(kA), {}, h_d);
+  MeanRows j = MeanRows::Zero(grown.size(), 3);
+  std::normal_distribution<double> n01;
+  for (int i = 0; i < kPerCluster; ++i)
+    for (int k = 0; k < 3; ++k) j(i, k) = n01(rng);
+
+  SelectionInput in;
+  in.method = Method::activegrasp;
+  in.target_centre = kA;
+  in.candidate_count = 64;
+  in.seed = 5;
+  in.camera = camera::PinholeCamera::from_horizontal_fov(160, 120, M_PI / 2);
+  in.map = &grown;
+  in.h_d = &h_d;
+  in.entropy_gradient = &j;
+  SelectorSettings full_settings;
+  full_settings.crop_to_gradient_support = false;
+  ViewSelector cropped, full(full_settings);
+  const SelectionResult rc = cropped.select(in), rf = full.select(in);
+  ASSERT_TRUE(rc.ok() && rf.ok()) << rc.failure << rf.failure;
+  EXPECT_EQ(rc.chosen_index, rf.chosen_index);
+  for (std::size_t i = 0; i < rf.candidates.size(); ++i) {
+    EXPECT_GT(rf.candidates[i].score, 0.0) << i;
+    EXPECT_NEAR(rc.candidates[i].score, rf.candidates[i].score, 1e-5 * rf.candidates[i].score) << "candidate " << i;
+  }
+  // Looking away from the support: 0 without rendering, as the full image gives.
+  const geometry::Pose away = views::sphere_view(kB, 0.3, 0.0, 0.0);
+  const SelectionResult zc = cropped.select_among(in, {away}), zf = full.select_among(in, {away});
+  EXPECT_EQ(zc.candidates[0].score, 0.0);
+  EXPECT_EQ(zf.candidates[0].score, 0.0);
 }
 
 // Breyer on a box on the table seen from +x only.
@@ -322,7 +383,7 @@ TEST(ViewSelector, BadInputIsRefusedWithAReason) {
   in = s.input(Method::breyer);
   expect_reason(in, "breyer needs the target box");
 
-  EXPECT_THROW(ViewSelector(SelectorSettings{0}), std::invalid_argument);
+  EXPECT_THROW(ViewSelector(with_threads(0)), std::invalid_argument);
 }
 
 TEST(ViewSelector, SameResultOnOneAndTwoThreads) {
@@ -333,7 +394,7 @@ TEST(ViewSelector, SameResultOnOneAndTwoThreads) {
   for (int i = 0; i < s.j.rows(); ++i)
     for (int k = 0; k < 3; ++k) s.j(i, k) = n01(rng);
   const BoxScene b;
-  ViewSelector one(SelectorSettings{1}), two(SelectorSettings{2});
+  ViewSelector one(with_threads(1)), two(with_threads(2));
   for (Method m : {Method::activegrasp, Method::fisherrf, Method::breyer, Method::random}) {
     SelectionInput in = m == Method::breyer ? b.input() : s.input(m);
     in.candidate_count = 48;
