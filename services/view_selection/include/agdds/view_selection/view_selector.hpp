@@ -49,11 +49,12 @@ struct SelectorSettings {
   int thread_count = 2;          ///< threads scoring candidates (the caller's thread counts as one), >= 1
   splat::FisherSettings fisher;  ///< what H_v counts: keep it equal to mapping's (depth only by default)
   TsdfSettings tsdf;             ///< the breyer method's grid and rays
-  /// activegrasp only: compute H_v over the image rectangle that the Gaussians with a non-zero J
-  /// can touch (grown, centred on the principal point, so the renderer's Jacobian clamp treats
-  /// every Gaussian reaching it as in the full image) instead of the whole image. Only pixels those
-  /// Gaussians touch add to their H_v, so the score is the full-image score up to float summation
-  /// order (tested); a candidate that sees none of them scores 0 without rendering.
+  /// activegrasp only: compute H_v from only the Gaussians that can reach the pixels the Gaussians
+  /// with a non-zero J can touch, over an image rectangle around those pixels (grown and centred on
+  /// the principal point so that the renderer's Jacobian clamp treats each of them as in the full
+  /// image) instead of the whole map and image. Only those pixels add to the H_v of those
+  /// Gaussians, so the score is the full-image score up to float summation order (tested); a
+  /// candidate that sees none of them scores 0 without rendering. See docs/view_selection.md.
   bool crop_to_gradient_support = true;
 
   /// Empty string when usable, else the reason.
