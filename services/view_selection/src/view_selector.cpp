@@ -225,6 +225,29 @@ double fisherrf_score(const MeanRows& h_d, const MeanRows& h_v, double lambda) {
   return (h_v.array() / (h_d.array() + lambda)).sum();
 }
 
+std::string scatter_entropy_gradient(int gaussian_count, const std::vector<std::uint32_t>& indices,
+                                     const std::vector<float>& grad_means, MeanRows& out) {
+  if (gaussian_count < 0) return "gaussian count must be >= 0";
+  if (grad_means.size() != 3 * indices.size())
+    return "the gradient has " + std::to_string(grad_means.size()) + " values for " +
+           std::to_string(indices.size()) + " indices (3 each)";
+  out.setZero(gaussian_count, 3);
+  std::vector<bool> seen(static_cast<std::size_t>(gaussian_count), false);
+  for (std::size_t n = 0; n < indices.size(); ++n) {
+    const std::uint32_t i = indices[n];
+    if (i >= static_cast<std::uint32_t>(gaussian_count))
+      return "index " + std::to_string(i) + " is not below the map's " + std::to_string(gaussian_count) + " Gaussians";
+    if (seen[i]) return "index " + std::to_string(i) + " appears twice";
+    seen[i] = true;
+    for (int k = 0; k < 3; ++k) {
+      const float g = grad_means[3 * n + k];
+      if (!std::isfinite(g)) return "the gradient of Gaussian " + std::to_string(i) + " is not finite";
+      out(i, k) = g;
+    }
+  }
+  return {};
+}
+
 struct ViewSelector::Workers {
   explicit Workers(int thread_count) : pool(thread_count) {
     for (int t = 0; t < thread_count; ++t) {

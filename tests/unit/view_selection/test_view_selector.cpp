@@ -386,6 +386,19 @@ TEST(ViewSelector, BadInputIsRefusedWithAReason) {
   EXPECT_THROW(ViewSelector(with_threads(0)), std::invalid_argument);
 }
 
+TEST(ViewSelector, SparseEntropyGradientIsScattered) {
+  MeanRows j;
+  EXPECT_EQ(scatter_entropy_gradient(4, {3, 1}, {1, 2, 3, 4, 5, 6}, j), "");
+  ASSERT_EQ(j.rows(), 4);
+  EXPECT_EQ(j.row(3), Eigen::RowVector3d(1, 2, 3));
+  EXPECT_EQ(j.row(1), Eigen::RowVector3d(4, 5, 6));
+  EXPECT_EQ(j.row(0).squaredNorm() + j.row(2).squaredNorm(), 0.0);
+  EXPECT_NE(scatter_entropy_gradient(4, {3}, {1, 2}, j).find("2 values for 1 indices"), std::string::npos);
+  EXPECT_NE(scatter_entropy_gradient(4, {4}, {1, 2, 3}, j).find("index 4 is not below"), std::string::npos);
+  EXPECT_NE(scatter_entropy_gradient(4, {2, 2}, {1, 2, 3, 1, 2, 3}, j).find("appears twice"), std::string::npos);
+  EXPECT_NE(scatter_entropy_gradient(4, {0}, {1, std::nanf(""), 3}, j).find("not finite"), std::string::npos);
+}
+
 TEST(ViewSelector, SameResultOnOneAndTwoThreads) {
   TwoClusters s;
   s.observe_a();

@@ -122,6 +122,13 @@ double activegrasp_score(const MeanRows& entropy_gradient, const MeanRows& h_d, 
 /// The fisherrf score sum_k H_v,k / (H_D,k + lambda). Same preconditions.
 double fisherrf_score(const MeanRows& h_d, const MeanRows& h_v, double lambda);
 
+/// J as the inference service sends it (EntropyGradient: the Gaussians with a non-zero gradient
+/// and 3 values each, x y z) scattered into `out` (gaussian_count rows, zero elsewhere). Returns ""
+/// or why not (then `out` is unspecified): grad_means.size() != 3 indices.size(), an index >=
+/// gaussian_count or repeated, a non-finite value, gaussian_count < 0.
+std::string scatter_entropy_gradient(int gaussian_count, const std::vector<std::uint32_t>& indices,
+                                     const std::vector<float>& grad_means, MeanRows& out);
+
 /// Holds the thread pool, one renderer and one H_v buffer per thread; reuse it across selections.
 /// Not thread-safe: one select() at a time. Results are bitwise identical for any thread count.
 class ViewSelector {
