@@ -1,4 +1,4 @@
-# view_selection: the next-best-view algorithm (method.md section 5, docs/view_selection.md).
+# view_selection: the next-best-view algorithm (the method's view score, docs/view_selection.md).
 # Algorithm library only (no DDS yet): candidate views, the reachability filter, H_v of each
 # candidate with the shared rasterizer, and the activegrasp / fisherrf / breyer / random / fixed scores.
 add_library(agdds_view_selection

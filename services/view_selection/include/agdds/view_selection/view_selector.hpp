@@ -1,5 +1,5 @@
 #pragma once
-// The view selection algorithm (method.md section 5 as summarised in docs/view_selection.md): sample
+// The view selection algorithm (the method's view score, see docs/view_selection.md): sample
 // candidate cameras around the target, keep those the caller's reachability check accepts, score
 // each with the requested method and return the best. No DDS: the service adapter turns a
 // ViewSelectRequest and the latest map, H_D and entropy gradient into a SelectionInput.
