@@ -20,8 +20,12 @@ add_library(agdds_inference
   src/grasp_model_file.cpp
   src/langevin.cpp
   src/grasp_sampling.cpp
-  src/grasp_entropy.cpp)
+  src/grasp_entropy.cpp
+  src/grasp_inference.cpp)
 target_include_directories(agdds_inference PUBLIC include PRIVATE src)
 target_include_directories(agdds_inference SYSTEM PRIVATE ${AGDDS_PCL_INCLUDE_DIR})
-target_link_libraries(agdds_inference PUBLIC agdds_grasp agdds_splat Eigen3::Eigen
+target_link_libraries(agdds_inference PUBLIC agdds_grasp agdds_splat agdds_expected Eigen3::Eigen
                                       PRIVATE nlohmann_json::nlohmann_json ${AGDDS_PCL_LIBRARIES})
+
+# The DDS service (adapter + main).
+add_subdirectory(service)

@@ -51,6 +51,10 @@ agdds_contract_test(NAME contract_recorder_files SOURCES test_recorder_files.cpp
 agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap SERVICES agdds_play agdds_record
                     SERIAL TIMEOUT 300)
 
+# inference_service: maps in, grasp sets and entropy gradients out, bad input refused.
+agdds_contract_test(NAME contract_inference SOURCES test_inference.cpp LIBS agdds_inference agdds_msg_convert
+                    SERVICES inference_service TIMEOUT 180)
+
 # The main job in small: launcher + arm_sim_service + mapping_service + orchestrator, as separate processes.
 agdds_contract_test(NAME contract_launcher_episode SOURCES test_launcher_episode.cpp
                     LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service orchestrator

@@ -72,12 +72,10 @@ float sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 
 }  // namespace
 
-bool extract_map_points(const splat::GaussianMap& map, const MapPointSettings& s, MapPointSet* out,
-                        MapPointError* error) {
+Expected<MapPointSet> extract_map_points(const splat::GaussianMap& map, const MapPointSettings& s) {
   if (const std::string why = s.validate(); !why.empty()) throw std::invalid_argument("MapPointSettings: " + why);
   if (const std::string why = map.validate(); !why.empty()) {
-    error->reason = "the map is not usable: " + why;
-    return false;
+    return Failure::invalid_argument("the map is not usable: " + why);
   }
   std::vector<int> target, other;
   for (int i = 0; i < map.size(); ++i) {
@@ -85,9 +83,8 @@ bool extract_map_points(const splat::GaussianMap& map, const MapPointSettings& s
     (sigmoid(map.target_logits(i)) > s.target_threshold ? target : other).push_back(i);
   }
   if (target.empty()) {
-    error->reason = "the map has no target Gaussians (none with opacity > " + std::to_string(s.min_opacity) +
-                    " and target probability > " + std::to_string(s.target_threshold) + ")";
-    return false;
+    return Failure::invalid_argument("the map has no target Gaussians (none with opacity > " + std::to_string(s.min_opacity) +
+                                     " and target probability > " + std::to_string(s.target_threshold) + ")");
   }
   target = voxel_sample(map, target, s.voxel_m);
 
@@ -115,9 +112,9 @@ bool extract_map_points(const splat::GaussianMap& map, const MapPointSettings& s
     target = std::move(kept);
   }
   if (static_cast<int>(target.size()) < s.min_target_points) {
-    error->reason = "the map shows too little of the target: " + std::to_string(target.size()) +
-                    " points after removing floaters (at least " + std::to_string(s.min_target_points) + " needed)";
-    return false;
+    return Failure::invalid_argument("the map shows too little of the target: " + std::to_string(target.size()) +
+                                     " points after removing floaters (at least " + std::to_string(s.min_target_points) +
+                                     " needed)");
   }
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (int i : target) centre += map.means.row(i).transpose().cast<double>();
@@ -137,8 +134,7 @@ bool extract_map_points(const splat::GaussianMap& map, const MapPointSettings& s
   };
   fill(set.target_index, &set.points.target);
   fill(set.background_index, &set.points.background);
-  *out = std::move(set);
-  return true;
+  return set;
 }
 
 }  // namespace agdds::inference

@@ -38,9 +38,9 @@ splat::GaussianMap synthetic_map(int target_count = 3000) {
 
 TEST(MapPointSet, GivenATargetBallOnATableThen512PointsEachCentredOnTheBallWithoutFloaters) {
   const splat::GaussianMap map = synthetic_map();
-  MapPointSet set;
-  MapPointError err;
-  ASSERT_TRUE(extract_map_points(map, {}, &set, &err)) << err.reason;
+  const Expected<MapPointSet> r = extract_map_points(map);
+  ASSERT_TRUE(r) << r.failure().reason;
+  const MapPointSet& set = *r;
   EXPECT_EQ(set.points.target.cols(), 512);
   EXPECT_EQ(set.points.background.cols(), 512);
   EXPECT_LT((set.points.centre_world - Eigen::Vector3d(0.5, 0.0, 0.03)).norm(), 0.003);
@@ -63,44 +63,43 @@ TEST(MapPointSet, GivenATargetBallOnATableThen512PointsEachCentredOnTheBallWitho
 
 TEST(MapPointSet, SameMapSamePointsAndSmallSetsAreKeptWhole) {
   const splat::GaussianMap map = synthetic_map();
-  MapPointSet a, b;
-  MapPointError err;
-  ASSERT_TRUE(extract_map_points(map, {}, &a, &err));
-  ASSERT_TRUE(extract_map_points(map, {}, &b, &err));
-  EXPECT_EQ(a.target_index, b.target_index);
-  EXPECT_EQ(a.background_index, b.background_index);
+  const Expected<MapPointSet> a = extract_map_points(map), b = extract_map_points(map);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->target_index, b->target_index);
+  EXPECT_EQ(a->background_index, b->background_index);
   MapPointSettings few;
   few.voxel_m = 0;
   const splat::GaussianMap small = synthetic_map(200);
-  ASSERT_TRUE(extract_map_points(small, few, &a, &err)) << err.reason;
-  EXPECT_EQ(a.points.target.cols(), 200) << "fewer than 512 target Gaussians: all of them";
+  const Expected<MapPointSet> c = extract_map_points(small, few);
+  ASSERT_TRUE(c) << c.failure().reason;
+  EXPECT_EQ(c->points.target.cols(), 200) << "fewer than 512 target Gaussians: all of them";
 }
 
 TEST(MapPointSet, BadMapsGiveTheReason) {
-  MapPointSet set;
-  MapPointError err;
+  auto reason = [](const splat::GaussianMap& map, const MapPointSettings& s = {}) {
+    const Expected<MapPointSet> r = extract_map_points(map, s);
+    EXPECT_FALSE(r);
+    if (r) return std::string();
+    EXPECT_EQ(r.failure().status, msg::STATUS_INVALID_ARGUMENT);
+    return r.failure().reason;
+  };
   splat::GaussianMap map = synthetic_map();
   map.target_logits.setConstant(-3.0f);
-  EXPECT_FALSE(extract_map_points(map, {}, &set, &err));
-  EXPECT_NE(err.reason.find("no target Gaussians"), std::string::npos) << err.reason;
+  EXPECT_NE(reason(map).find("no target Gaussians"), std::string::npos);
 
-  map = synthetic_map(8);
   MapPointSettings s;
   s.voxel_m = 0;
-  EXPECT_FALSE(extract_map_points(map, s, &set, &err));
-  EXPECT_NE(err.reason.find("too little of the target"), std::string::npos) << err.reason;
+  EXPECT_NE(reason(synthetic_map(8), s).find("too little of the target"), std::string::npos);
 
   map = synthetic_map();
   map.means(7, 1) = std::nanf("");
-  EXPECT_FALSE(extract_map_points(map, {}, &set, &err));
-  EXPECT_NE(err.reason.find("not usable"), std::string::npos) << err.reason;
+  EXPECT_NE(reason(map).find("not usable"), std::string::npos);
 
-  splat::GaussianMap empty;
-  EXPECT_FALSE(extract_map_points(empty, {}, &set, &err));
+  EXPECT_FALSE(extract_map_points(splat::GaussianMap{}));
 
   s = {};
   s.max_points = 0;
-  EXPECT_THROW(extract_map_points(synthetic_map(), s, &set, &err), std::invalid_argument);
+  EXPECT_THROW((void)extract_map_points(synthetic_map(), s), std::invalid_argument);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "agdds/expected/expected.hpp"
 #include "agdds/inference/scene_points.hpp"
 #include "agdds/splat/gaussian_map.hpp"
 
@@ -41,17 +42,10 @@ struct MapPointSet {
   int dropped_floaters = 0;           ///< target points outside the kept clusters
 };
 
-/// An expected failure: the map cannot condition the grasp model, with the reason.
-struct MapPointError {
-  std::string reason;
-};
-
-/// The point set, or why there is none: a map with mismatched sizes or non-finite entries, no
-/// Gaussian above min_opacity with target probability above the threshold, fewer than
-/// min_target_points target points after clustering. Precondition (std::invalid_argument):
-/// settings.validate() is empty.
-/// Returns false and fills `error` on an expected failure.
-bool extract_map_points(const splat::GaussianMap& map, const MapPointSettings& settings, MapPointSet* out,
-                        MapPointError* error);
+/// The point set, or why there is none (STATUS_INVALID_ARGUMENT): a map with mismatched sizes or
+/// non-finite entries, no Gaussian above min_opacity with target probability above the threshold,
+/// fewer than min_target_points target points after clustering. Precondition
+/// (std::invalid_argument): settings.validate() is empty.
+Expected<MapPointSet> extract_map_points(const splat::GaussianMap& map, const MapPointSettings& settings = {});
 
 }  // namespace agdds::inference

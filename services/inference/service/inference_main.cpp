@@ -1,0 +1,26 @@
+// inference_service: the calibrated grasp model as a DDS service (grasp sets and entropy gradients).
+#include "agdds/dds/cli.hpp"
+#include "agdds/dds/service_runtime.hpp"
+#include "agdds/dds/shutdown.hpp"
+#include "inference_adapter.hpp"
+
+int main(int argc, char** argv) {
+  agdds::dds::install_shutdown_signals();
+  CLI::App app{"inference: samples grasps from the calibrated energy-based grasp model over DDS"};
+  agdds::dds::DdsOptions dds_options;
+  agdds::dds::add_dds_cli_options(app, dds_options);
+  agdds::inference::InferenceServiceConfig config;
+  config.model_path = std::string(AGDDS_INFERENCE_MODELS_DIR) + "/grasp_model.agm";
+  app.add_option("--model", config.model_path, "grasp model weights file");
+  app.add_option("--threads", config.threads, "sampling threads")->check(CLI::Range(1, 64));
+  CLI11_PARSE(app, argc, argv);
+  agdds::dds::setup_logging("inference", dds_options.log_level);
+  try {
+    agdds::dds::ServiceRuntime runtime("inference", dds_options);
+    agdds::inference::InferenceAdapter adapter(runtime, config);
+    return runtime.run();
+  } catch (const std::exception& e) {
+    spdlog::critical("inference failed to start: {}", e.what());
+    return 1;
+  }
+}

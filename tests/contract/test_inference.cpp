@@ -1,0 +1,179 @@
+// Contract of inference_service as a real process: maps in on the mapping topic, grasp sets and
+// entropy gradients out, and every bad input refused with its reason. The model is a randomly
+// initialised one written by the test (the contract is the service's, not the weights').
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "agdds/dds/request_reply.hpp"
+#include "agdds/inference/grasp_model_file.hpp"
+#include "agdds/msg_convert/convert.hpp"
+#include "agdds/msg_convert/map_convert.hpp"
+#include "agdds/testing/contract_harness.hpp"
+
+namespace agdds {
+namespace {
+
+using dds::Millis;
+using SampleClient = dds::Client<msg::GraspSampleRequest, msg::GraspSet>;
+
+// A 6 cm box of target Gaussians on a table of background Gaussians, at (0.5, 0, 0).
+msg::GaussianMap box_on_table_map(const std::string& episode, std::uint64_t version, bool with_target = true) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1, 1);
+  splat::GaussianMap map;
+  const int n_target = 1500, n_table = 6000;
+  map.set_zero(n_target + n_table);
+  for (int i = 0; i < n_target; ++i) {
+    map.means.row(i) << 0.5f + 0.03f * u(rng), 0.03f * u(rng), 0.03f + 0.03f * u(rng);
+    map.target_logits(i) = with_target ? 4.0f : -4.0f;
+  }
+  for (int i = n_target; i < n_target + n_table; ++i) {
+    map.means.row(i) << 0.5f + 0.25f * u(rng), 0.25f * u(rng), 0.0f;
+    map.target_logits(i) = -4.0f;
+  }
+  map.opacity_logits.setConstant(3.0f);
+  map.log_scales.setConstant(std::log(0.003f));
+  msg::GaussianMap m;
+  m.episode_id(episode);
+  m.map_version(version);
+  m.view_ids({0, 1});
+  msg_convert::fill_map_arrays(map, m);
+  return m;
+}
+
+class InferenceContract : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::make_temp_dir("inference_contract");
+    model_path_ = dir_ + "/random.agm";
+    inference::save_grasp_model(model_path_, inference::GraspEnergyModel(inference::GraspEnergyArchitecture{}, 7),
+                                "test", "contract test: random initialisation");
+    dds::DdsOptions o;
+    o.domain_id = domain_.id();
+    node_ = std::make_unique<dds::Node>("inference_contract", o);
+    status_ = std::make_unique<dds::Reader<msg::ServiceStatus>>(*node_, dds::topics::service_status());
+    maps_ = std::make_unique<dds::Writer<msg::GaussianMap>>(*node_, dds::topics::gaussian_map());
+    gradients_ = std::make_unique<dds::Reader<msg::EntropyGradient>>(*node_, dds::topics::entropy_gradient(), nullptr, 8);
+    client_ = std::make_unique<SampleClient>(*node_, dds::topics::grasp_sample_request(), dds::topics::grasp_sample_reply());
+  }
+  void start(const std::string& model) {
+    service_ = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_INFERENCE_SERVICE, "inference", domain_.id(),
+                                                         std::vector<std::string>{"--model", model});
+  }
+  void start_ready() {
+    start(model_path_);
+    std::string why;
+    ASSERT_TRUE(service_->wait_ready(*status_, Millis(30000), &why)) << why;
+    ASSERT_TRUE(client_->wait_for_server(Millis(10000)));
+    ASSERT_TRUE(maps_->wait_for_readers(1, Millis(10000)));
+    ASSERT_TRUE(gradients_->wait_for_writers(1, Millis(10000)));
+  }
+  void publish(const msg::GaussianMap& m) {
+    ASSERT_TRUE(maps_->write(m));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the service stores it on its listener thread
+  }
+  dds::CallResult<msg::GraspSet> sample(const std::string& episode, std::uint64_t version, std::uint32_t n = 64,
+                                        std::uint32_t steps = 20, std::uint32_t fit = 10, bool gradient = false) {
+    msg::GraspSampleRequest r;
+    r.episode_id(episode);
+    r.map_version(version);
+    r.num_grasps(n);
+    r.langevin_steps(steps);
+    r.fit_steps(fit);
+    r.seed(3);
+    r.with_entropy_gradient(gradient);
+    return client_->call(r, Millis(60000));
+  }
+  void expect_refused(const dds::CallResult<msg::GraspSet>& r, msg::ReplyStatus status, const std::string& text) {
+    ASSERT_TRUE(r) << r.error;
+    EXPECT_EQ(r.reply->reply().status(), status) << r.reply->reply().reason();
+    EXPECT_NE(r.reply->reply().reason().to_string().find(text), std::string::npos) << r.reply->reply().reason();
+  }
+
+  testing::DomainLease domain_;
+  std::string dir_, model_path_;
+  std::unique_ptr<dds::Node> node_;
+  std::unique_ptr<dds::Reader<msg::ServiceStatus>> status_;
+  std::unique_ptr<dds::Writer<msg::GaussianMap>> maps_;
+  std::unique_ptr<dds::Reader<msg::EntropyGradient>> gradients_;
+  std::unique_ptr<SampleClient> client_;
+  std::unique_ptr<testing::ServiceProcess> service_;
+};
+
+TEST_F(InferenceContract, GivenAMapThenASortedGraspSetAndItsEntropyGradientComeBack) {
+  start_ready();
+  publish(box_on_table_map("ep1", 1));
+  const auto r = sample("ep1", 1, 64, 20, 10, true);
+  ASSERT_TRUE(r.ok()) << r.error << (r ? r.reply->reply().reason().to_string() : "");
+  const msg::GraspSet& set = *r.reply;
+  ASSERT_EQ(set.grasps().size(), 64u);
+  EXPECT_EQ(set.map_version(), 1u);
+  EXPECT_GT(set.compute_s(), 0.0);
+  double eta = 0;
+  for (std::size_t i = 0; i < set.grasps().size(); ++i) {
+    const msg::Grasp& g = set.grasps()[i];
+    if (i > 0) EXPECT_LE(g.p_success(), set.grasps()[i - 1].p_success()) << "sorted by p_S";
+    EXPECT_GE(g.p_success(), 0.0);
+    EXPECT_LE(g.p_success() + g.p_failure(), 1.0 + 1e-9);
+    EXPECT_GE(g.width_m(), 0.0);
+    eta += g.entropy();
+  }
+  EXPECT_NEAR(set.mean_entropy(), eta / 64, 1e-6);
+  // The same request again: the same grasps (seeded).
+  const auto again = sample("ep1", 1, 64, 20, 10, false);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again.reply->grasps()[0].pose().position().x(), set.grasps()[0].pose().position().x());
+
+  const std::optional<msg::EntropyGradient> got = gradients_->take(Millis(5000));
+  ASSERT_TRUE(got) << "the gradient was asked for";
+  EXPECT_TRUE(gradients_->take_all().empty()) << "only the request that asked for it publishes one";
+  const msg::EntropyGradient& g = *got;
+  EXPECT_EQ(g.map_version(), 1u);
+  EXPECT_EQ(g.num_gaussians(), 7500u);
+  ASSERT_GT(g.indices().size(), 100u);
+  EXPECT_EQ(g.grad_means().size(), 3 * g.indices().size());
+  EXPECT_NEAR(g.mean_entropy(), set.mean_entropy(), 1e-9);
+  double norm = 0;
+  for (float v : g.grad_means()) norm += std::abs(v);
+  EXPECT_GT(norm, 0.0) << "the entropy depends on the means";
+  for (auto i : g.indices()) EXPECT_LT(i, 7500u);
+}
+
+TEST_F(InferenceContract, BadRequestsAreRefusedWithTheirReasons) {
+  start_ready();
+  expect_refused(sample("ep1", 1), msg::STATUS_NOT_FOUND, "no map of episode 'ep1'");
+  publish(box_on_table_map("ep1", 1));
+  publish(box_on_table_map("ep1", 2, false));
+  expect_refused(sample("ep1", 7), msg::STATUS_NOT_FOUND, "newest: 2");
+  expect_refused(sample("other", 1), msg::STATUS_NOT_FOUND, "no map of episode 'other'");
+  expect_refused(sample("", 1), msg::STATUS_INVALID_ARGUMENT, "episode_id is empty");
+  expect_refused(sample("ep1", 1, 0), msg::STATUS_INVALID_ARGUMENT, "num_grasps must be in 1..4096");
+  expect_refused(sample("ep1", 1, 5000), msg::STATUS_INVALID_ARGUMENT, "num_grasps must be in 1..4096");
+  expect_refused(sample("ep1", 1, 8, 0), msg::STATUS_INVALID_ARGUMENT, "langevin_steps");
+  expect_refused(sample("ep1", 2), msg::STATUS_INVALID_ARGUMENT, "no target Gaussians");
+  // A map with NaN is not stored (logged): asking for it finds nothing.
+  msg::GaussianMap bad = box_on_table_map("ep1", 3);
+  bad.means()[4] = std::nanf("");
+  publish(bad);
+  expect_refused(sample("ep1", 3), msg::STATUS_NOT_FOUND, "newest: 2");
+  // Still serving after all of that.
+  EXPECT_TRUE(sample("ep1", 1, 8, 5, 2).ok());
+  EXPECT_EQ(service_->stop(), 0);
+}
+
+TEST_F(InferenceContract, GivenAWeightsFileThatDoesNotLoadThenTheServiceExitsWithTheReason) {
+  const std::string broken = dir_ + "/broken.agm";
+  { std::ofstream(broken) << "agdds-grasp-model\n{\"format_version\": 99}\n"; }
+  start(broken);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (service_->child().running() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(service_->child().running());
+  EXPECT_NE(service_->log_tail().find("broken.agm"), std::string::npos) << service_->log_tail();
+}
+
+}  // namespace
+}  // namespace agdds
