@@ -1,0 +1,185 @@
+#include "grasp_training_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include "grasp_dataset_io.hpp"
+
+namespace agdds::grasp_training {
+
+using nlohmann::json;
+
+const char* to_string(Split split) {
+  switch (split) {
+    case Split::kTrain: return "train";
+    case Split::kValidation: return "validation";
+    case Split::kTest: return "test";
+  }
+  return "?";
+}
+
+namespace {
+
+Split split_from_string(const std::string& s) {
+  if (s == "train") return Split::kTrain;
+  if (s == "validation") return Split::kValidation;
+  if (s == "test") return Split::kTest;
+  throw std::runtime_error("unknown split \"" + s + "\"");
+}
+
+double clamped_logit(double p, double clamp) {
+  p = std::clamp(p, clamp, 1.0 - clamp);
+  return std::log(p / (1.0 - p));
+}
+
+void fnv1a(std::uint64_t& h, const std::string& bytes) {
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+}
+
+}  // namespace
+
+std::vector<TrainingItem> TrainingData::items(Split split) const {
+  std::vector<TrainingItem> out;
+  for (int s = 0; s < static_cast<int>(scenes.size()); ++s) {
+    const TrainingScene& scene = scenes[s];
+    if (scene.split != split) continue;
+    for (int m = 0; m < static_cast<int>(scene.maps.size()); ++m)
+      for (int g = 0; g < static_cast<int>(scene.world_T_tcp.size()); ++g) out.push_back({s, m, g});
+  }
+  return out;
+}
+
+int TrainingData::grasp_count(Split split) const {
+  int n = 0;
+  for (const auto& s : scenes)
+    if (s.split == split) n += static_cast<int>(s.world_T_tcp.size());
+  return n;
+}
+
+int TrainingData::success_count(Split split) const {
+  int n = 0;
+  for (const auto& s : scenes)
+    if (s.split == split) n += static_cast<int>(std::count(s.success.begin(), s.success.end(), 1));
+  return n;
+}
+
+int TrainingData::scene_count(Split split) const {
+  return static_cast<int>(std::count_if(scenes.begin(), scenes.end(), [&](const TrainingScene& s) { return s.split == split; }));
+}
+
+Pose pose_from_json(const json& j) {
+  if (!j.is_array() || j.size() != 7) throw std::runtime_error("world_T_tcp: expected [x, y, z, qw, qx, qy, qz]");
+  double v[7];
+  for (int i = 0; i < 7; ++i) {
+    v[i] = j[i].get<double>();
+    if (!std::isfinite(v[i])) throw std::runtime_error("world_T_tcp: non-finite entry");
+  }
+  Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  if (q.norm() < 1e-9) throw std::runtime_error("world_T_tcp: zero quaternion");
+  q.normalize();
+  Pose pose = Pose::Identity();
+  pose.linear() = q.toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return pose;
+}
+
+splat::GaussianMap gaussian_map_from_record(const json& map_points, double probability_clamp) {
+  const grasp_dataset::MapPoints points = grasp_dataset::decode_map_points(map_points);
+  const int n = static_cast<int>(points.offsets_m.cols());
+  splat::GaussianMap map;
+  map.set_zero(n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d mean = points.origin_world + points.offsets_m.col(i).cast<double>();
+    map.means.row(i) = mean.cast<float>().transpose();
+    map.log_scales(i) = static_cast<float>(std::log(0.002));
+    map.opacity_logits(i) = static_cast<float>(clamped_logit(points.opacity[i], probability_clamp));
+    map.target_logits(i) = static_cast<float>(clamped_logit(points.target_prob[i], probability_clamp));
+  }
+  return map;
+}
+
+bool scene_from_record(const json& record, const TrainingDataSettings& settings, const inference::GraspEnergyModel& model,
+                       TrainingScene* out, int* skipped_maps) {
+  TrainingScene scene;
+  scene.seed = record.at("seed").get<std::uint64_t>();
+  scene.split = split_from_string(record.at("split").get<std::string>());
+  scene.kind = record.value("kind", "");
+  for (const json& g : record.at("grasps")) {
+    const std::string outcome = g.at("outcome").get<std::string>();
+    if (outcome != "success" && outcome != "drop" && outcome != "fail")
+      throw std::runtime_error("seed " + std::to_string(scene.seed) + ": unknown outcome \"" + outcome + "\"");
+    scene.world_T_tcp.push_back(pose_from_json(g.at("world_T_tcp")));
+    scene.success.push_back(outcome == "success" ? 1 : 0);
+  }
+  for (const json& m : record.at("maps")) {
+    const splat::GaussianMap map = gaussian_map_from_record(m.at("points"), settings.probability_clamp);
+    inference::MapPointSet set;
+    inference::MapPointError error;
+    if (!inference::extract_map_points(map, settings.map_points, &set, &error)) {
+      if (skipped_maps) ++*skipped_maps;
+      continue;
+    }
+    TrainingMap tm;
+    tm.view_count = m.value("views", 0);
+    tm.points = std::move(set.points);
+    tm.index = std::make_shared<const inference::ScenePointIndex>(model.make_index(tm.points));
+    scene.maps.push_back(std::move(tm));
+  }
+  if (scene.maps.empty() || scene.world_T_tcp.empty()) return false;
+  *out = std::move(scene);
+  return true;
+}
+
+TrainingData load_training_data(const std::vector<std::string>& shard_paths, const TrainingDataSettings& settings,
+                                const inference::GraspEnergyModel& model) {
+  std::map<std::uint64_t, json> by_seed;  // first record of each seed wins
+  TrainingData data;
+  for (const std::string& path : shard_paths) {
+    for (json& record : grasp_dataset::read_shard(path)) {
+      if (record.value("type", "") != "scene") continue;
+      if (record.contains("error")) {
+        ++data.skipped_error_records;
+        continue;
+      }
+      const std::uint64_t seed = record.at("seed").get<std::uint64_t>();
+      if (seed >= settings.seeds_below) continue;
+      by_seed.emplace(seed, std::move(record));
+    }
+  }
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const auto& [seed, record] : by_seed) {
+    TrainingScene scene;
+    if (!scene_from_record(record, settings, model, &scene, &data.skipped_maps)) {
+      ++data.skipped_scenes;
+      continue;
+    }
+    fnv1a(hash, record.dump());
+    data.scenes.push_back(std::move(scene));
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
+  data.hash = text;
+  return data;
+}
+
+std::vector<std::string> list_shards(const std::string& directory) {
+  std::vector<std::string> out;
+  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && name.rfind("shard_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".zst")
+      out.push_back(entry.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace agdds::grasp_training

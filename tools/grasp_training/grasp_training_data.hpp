@@ -1,0 +1,93 @@
+#pragma once
+// The grasp dataset as the trainer sees it (docs/grasp_model.md, Training): each scene record of
+// the shards (tools/grasp_dataset) becomes its maps, each turned into the model's ScenePoints by the
+// service's own extraction (inference::extract_map_points), and its labelled grasps. Every grasp
+// pairs with every usable map of its scene, so the model learns from maps after 2..5 views.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "agdds/inference/grasp_energy_model.hpp"
+#include "agdds/inference/map_point_set.hpp"
+
+namespace agdds::grasp_training {
+
+using inference::Pose;
+using inference::Vector6d;
+
+enum class Split { kTrain = 0, kValidation = 1, kTest = 2 };
+const char* to_string(Split split);
+
+/// One map of a scene, ready for the model.
+struct TrainingMap {
+  int view_count = 0;                  ///< views fused into this map (2..5)
+  inference::ScenePoints points;
+  std::shared_ptr<const inference::ScenePointIndex> index;  ///< built once (model.make_index)
+};
+
+/// One scene: its maps and its labelled grasps (poses relative to each map's centre_world are
+/// formed at use: centre_T_tcp = world_T_tcp with the map's centre subtracted).
+struct TrainingScene {
+  std::uint64_t seed = 0;
+  Split split = Split::kTrain;
+  std::string kind;
+  std::vector<TrainingMap> maps;
+  std::vector<Pose> world_T_tcp;
+  std::vector<std::uint8_t> success;   ///< 1: outcome "success"; 0: "drop" or "fail"
+};
+
+/// One training example: a grasp of a scene seen through one of its maps.
+struct TrainingItem {
+  int scene = 0, map = 0, grasp = 0;
+};
+
+struct TrainingDataSettings {
+  inference::MapPointSettings map_points;  ///< the service's extraction settings
+  /// Scenes with seed >= this are ignored (reproduces a run on a dataset that has grown since).
+  std::uint64_t seeds_below = UINT64_MAX;
+  /// Probabilities are clamped to [clamp, 1 - clamp] before the logit.
+  double probability_clamp = 1e-4;
+};
+
+struct TrainingData {
+  std::vector<TrainingScene> scenes;   ///< sorted by seed, duplicates (same seed twice) dropped
+  std::string hash;                    ///< FNV-1a 64 over the used scene records, in seed order (hex)
+  int skipped_error_records = 0;       ///< records with an "error" field
+  int skipped_maps = 0;                ///< maps the extraction refused (the reason is the service's)
+  int skipped_scenes = 0;              ///< scenes with no usable map or no grasp
+
+  /// Every (scene, map, grasp) of `split`, in scene, map, grasp order.
+  std::vector<TrainingItem> items(Split split) const;
+  int grasp_count(Split split) const;
+  int success_count(Split split) const;
+  int scene_count(Split split) const;
+};
+
+/// world_T_tcp from the dataset's [x, y, z, qw, qx, qy, qz] (quaternion normalised).
+/// Precondition: 7 finite numbers (std::runtime_error).
+Pose pose_from_json(const nlohmann::json& j);
+
+/// The GaussianMap that a stored map stands for: means = origin + offsets,
+/// opacity_logits = logit(opacity), target_logits = logit(target probability), both probabilities
+/// clamped to [clamp, 1 - clamp]; log_scales log(2 mm), colours 0 (the extraction ignores both).
+splat::GaussianMap gaussian_map_from_record(const nlohmann::json& map_points, double probability_clamp);
+
+/// One scene record into a TrainingScene (maps extracted and indexed with `model`'s cell size).
+/// Returns false (and counts the refused maps into *skipped_maps) when no map is usable or the
+/// scene has no grasp.
+bool scene_from_record(const nlohmann::json& record, const TrainingDataSettings& settings,
+                       const inference::GraspEnergyModel& model, TrainingScene* out, int* skipped_maps);
+
+/// Reads every shard (read_shard: a half-written last record is dropped), skips headers and records
+/// with an "error" field. Throws std::runtime_error on unreadable shards.
+TrainingData load_training_data(const std::vector<std::string>& shard_paths, const TrainingDataSettings& settings,
+                                const inference::GraspEnergyModel& model);
+
+/// The shard files (shard_*.zst) of a directory, sorted by name.
+std::vector<std::string> list_shards(const std::string& directory);
+
+}  // namespace agdds::grasp_training
