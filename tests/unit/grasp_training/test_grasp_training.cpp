@@ -1,0 +1,324 @@
+// The grasp model's training (tools/grasp_training): the finite-difference form of score matching
+// against the exact loss's parameter gradient, the quantised AP against a direct computation and
+// its gradient against central differences, the loss falling on a separable set, checkpoint resume
+// and thread counts bitwise, and the tool writing a weights file with its hash and command line.
+// Data: synthetic shards of a box target whose successes are top-down grasps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <unistd.h>
+
+#include "agdds/grasp/gripper.hpp"
+#include "agdds/grasp/se3_noise.hpp"
+#include "agdds/inference/grasp_model_file.hpp"
+#include "agdds/splat/thread_pool.hpp"
+#include "average_precision.hpp"
+#include "grasp_dataset_io.hpp"
+#include "grasp_training.hpp"
+#include "grasp_training_data.hpp"
+
+namespace agdds::grasp_training {
+namespace {
+
+using nlohmann::json;
+
+json pose_json(const Pose& p) {
+  const Eigen::Quaterniond q(p.linear());
+  const Eigen::Vector3d t = p.translation();
+  return json::array({t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z()});
+}
+
+const char* split_of(std::uint64_t seed) { return seed % 10 == 9 ? "test" : seed % 10 == 8 ? "validation" : "train"; }
+
+// A 6 x 4 x 10 cm box on the table at (0.5, 0, 0): its faces as target Gaussians, a table patch as
+// background; each map (after v views) drops a random fifth of the points and jitters the rest.
+json box_scene_record(std::uint64_t seed, int successes, int failures) {
+  std::mt19937_64 rng(grasp::sample_stream_seed(seed, 99));
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform;
+  const Eigen::Vector3d origin(0.5, 0.0, 0.05);
+  json maps = json::array();
+  for (int views = 2; views <= 5; ++views) {
+    grasp_dataset::MapPoints mp;
+    mp.origin_world = origin;
+    std::vector<Eigen::Vector3f> offsets;
+    auto add = [&](Eigen::Vector3d p_world, float target) {
+      if (uniform(rng) < 0.2) return;
+      p_world += 0.001 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      offsets.push_back((p_world - origin).cast<float>());
+      mp.target_prob.push_back(target);
+      mp.opacity.push_back(0.9f);
+    };
+    const double hx = 0.03, hy = 0.02, h = 0.10;
+    for (double a = -hx; a <= hx + 1e-9; a += 0.006)
+      for (double b = -hy; b <= hy + 1e-9; b += 0.006) add({0.5 + a, b, h}, 0.95f);  // top
+    for (double z = 0.0; z <= h + 1e-9; z += 0.008) {
+      for (double a = -hx; a <= hx + 1e-9; a += 0.008) add({0.5 + a, -hy, z}, 0.95f), add({0.5 + a, hy, z}, 0.95f);
+      for (double b = -hy; b <= hy + 1e-9; b += 0.008) add({0.5 - hx, b, z}, 0.95f), add({0.5 + hx, b, z}, 0.95f);
+    }
+    for (double x = -0.1; x <= 0.1 + 1e-9; x += 0.012)
+      for (double y = -0.1; y <= 0.1 + 1e-9; y += 0.012)
+        if (std::abs(x) > hx + 0.005 || std::abs(y) > hy + 0.005) add({0.5 + x, y, 0.0}, 0.02f);
+    mp.offsets_m.resize(3, static_cast<int>(offsets.size()));
+    for (std::size_t i = 0; i < offsets.size(); ++i) mp.offsets_m.col(static_cast<int>(i)) = offsets[i];
+    maps.push_back({{"views", views}, {"points", grasp_dataset::encode_map_points(mp)}});
+  }
+  json grasps = json::array();
+  for (int i = 0; i < successes; ++i) {  // top-down, closing across the 4 cm side, 2.5 cm deep
+    const double yaw = 0.15 * normal(rng);
+    const Eigen::Vector3d hint(-std::sin(yaw), std::cos(yaw), 0.0);
+    const Eigen::Vector3d position(0.5 + 0.01 * normal(rng), 0.003 * normal(rng), 0.075 + 0.003 * normal(rng));
+    grasps.push_back({{"world_T_tcp", pose_json(grasp::make_tcp_frame(position, {0, 0, -1}, hint))},
+                      {"outcome", "success"}, {"by", "physics"}, {"source", "antipodal"}, {"opening_m", 0.06},
+                      {"arm_executable", true}});
+  }
+  for (int i = 0; i < failures; ++i) {  // anywhere near the box, any orientation
+    Pose g = Pose::Identity();
+    g.linear() = grasp::uniform_rotation(rng);
+    g.translation() = Eigen::Vector3d(0.5, 0.0, 0.06) + 0.04 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    grasps.push_back({{"world_T_tcp", pose_json(g)}, {"outcome", i % 2 ? "drop" : "fail"}, {"by", i % 3 ? "physics" : "precheck"},
+                      {"source", "random"}, {"opening_m", 0.08}, {"arm_executable", false}});
+  }
+  return {{"type", "scene"}, {"seed", seed}, {"split", split_of(seed)}, {"kind", "single"}, {"maps", maps}, {"grasps", grasps}};
+}
+
+class GraspTraining : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::filesystem::path(std::filesystem::temp_directory_path() /
+                                     ("agdds_grasp_training_" + std::to_string(static_cast<long>(::getpid()))));
+    std::filesystem::remove_all(*dir_);
+    std::filesystem::create_directories(*dir_);
+    const std::string shard = (*dir_ / "shard_000000_000010.zst").string();
+    grasp_dataset::append_record(shard, {{"type", "header"}, {"tool", "test"}, {"format", 1}});
+    for (std::uint64_t seed = 0; seed < 10; ++seed) grasp_dataset::append_record(shard, box_scene_record(seed, 10, 14));
+    grasp_dataset::append_record(shard, {{"type", "scene"}, {"seed", 10}, {"error", "simulated failure"}});
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(*dir_);
+    delete dir_;
+  }
+  static inference::GraspEnergyArchitecture small_architecture() {
+    inference::GraspEnergyArchitecture a;
+    a.hidden_units = 24;
+    return a;
+  }
+  static TrainingSettings small_settings() {
+    TrainingSettings s;
+    s.epochs = 4;
+    s.batch_size = 48;
+    s.learning_rate = 3e-3;
+    s.seed = 5;
+    return s;
+  }
+  static std::filesystem::path* dir_;
+};
+std::filesystem::path* GraspTraining::dir_ = nullptr;
+
+TEST_F(GraspTraining, LoadsScenesMapsAndSplits) {
+  const inference::GraspEnergyModel model(small_architecture(), 1);
+  const TrainingData data = load_training_data(list_shards(dir_->string()), {}, model);
+  ASSERT_EQ(data.scenes.size(), 10u);
+  EXPECT_EQ(data.skipped_error_records, 1);
+  EXPECT_EQ(data.skipped_maps, 0);
+  EXPECT_EQ(data.scene_count(Split::kTrain), 8);
+  EXPECT_EQ(data.scene_count(Split::kValidation), 1);
+  EXPECT_EQ(data.scene_count(Split::kTest), 1);
+  EXPECT_EQ(data.grasp_count(Split::kTrain), 8 * 24);
+  EXPECT_EQ(data.success_count(Split::kTrain), 8 * 10);
+  EXPECT_EQ(data.items(Split::kTrain).size(), 8u * 4u * 24u);  // every grasp with every map
+  for (const TrainingScene& s : data.scenes) {
+    ASSERT_EQ(s.maps.size(), 4u);
+    EXPECT_EQ(s.maps.front().view_count, 2);
+    EXPECT_GT(s.maps.front().points.target.cols(), 16);
+    EXPECT_GT(s.maps.front().points.background.cols(), 16);
+    EXPECT_NEAR(s.maps.front().points.centre_world.x(), 0.5, 0.01);
+  }
+  TrainingDataSettings below;
+  below.seeds_below = 5;
+  const TrainingData fewer = load_training_data(list_shards(dir_->string()), below, model);
+  EXPECT_EQ(fewer.scenes.size(), 5u);
+  EXPECT_NE(fewer.hash, data.hash);
+  EXPECT_EQ(load_training_data(list_shards(dir_->string()), {}, model).hash, data.hash);
+}
+
+TEST_F(GraspTraining, NoiseScheduleIsTheReferences) {
+  EXPECT_NEAR(noise_sigma(1.0), std::sqrt(0.75 / (2.0 * std::log(2.0))), 1e-15);
+  EXPECT_NEAR(noise_sigma(1e-5), std::sqrt(1e-5), 1e-7);
+}
+
+// The finite-difference form against the exact loss: central differences of
+// L(theta) = mean_j |grad_j E(g~; theta) - z_j / sigma|, computed with the exact pose gradient.
+TEST_F(GraspTraining, FiniteDifferenceScoreMatchingMatchesExactGradient) {
+  inference::GraspEnergyModel model(small_architecture(), 3);
+  model.mutable_parameters()(model.log_temperature_index()) = 0.3;  // T != 0
+  const TrainingData data = load_training_data(list_shards(dir_->string()), {}, model);
+  inference::GraspEnergyWorkspace ws(model.architecture());
+  std::mt19937_64 rng(17);
+  int checked = 0;
+  for (int case_index = 0; case_index < 4; ++case_index) {
+    const TrainingScene& scene = data.scenes[case_index];
+    const int grasp = case_index % 2 == 0 ? 0 : 15;  // a success, then a failure
+    const bool success = scene.success[grasp] != 0;
+    ASSERT_EQ(success, case_index % 2 == 0);
+    Pose g = scene.world_T_tcp[grasp];
+    g.translation() -= scene.maps[1].points.centre_world;
+    const inference::ScenePointIndex& index = *scene.maps[1].index;
+    const ScoreMatchingNoise noise = draw_score_matching_noise(0.05, 0.3, rng);
+    Eigen::VectorXd fd = Eigen::VectorXd::Zero(model.parameter_count());
+    const double loss = score_matching_loss_and_gradient(model, index, g, success, noise, 1e-4, 1.0, ws, &fd);
+    EXPECT_DOUBLE_EQ(loss, score_matching_loss(model, index, g, success, noise, ws));
+    // Parameters: a spread over W1, all of b1, a spread of W2, all of W3, b3 and T.
+    std::vector<int> which;
+    for (int i = 0; i < model.parameter_count(); i += 97) which.push_back(i);
+    for (int i = model.parameter_count() - 80; i < model.parameter_count(); ++i) which.push_back(i);
+    double max_abs = 0.0, max_err = 0.0;
+    for (int i : which) {
+      const double h = 1e-6, saved = model.parameters()(i);
+      model.mutable_parameters()(i) = saved + h;
+      const double lp = score_matching_loss(model, index, g, success, noise, ws);
+      model.mutable_parameters()(i) = saved - h;
+      const double lm = score_matching_loss(model, index, g, success, noise, ws);
+      model.mutable_parameters()(i) = saved;
+      const double exact = (lp - lm) / (2 * h);
+      max_abs = std::max(max_abs, std::abs(exact));
+      max_err = std::max(max_err, std::abs(exact - fd(i)));
+      ++checked;
+    }
+    std::printf("case %d (%s): max |dL/dtheta| %.4g, max |finite-difference form - exact| %.3g\n", case_index,
+                success ? "success" : "failure", max_abs, max_err);
+    EXPECT_GT(max_abs, 1e-3) << "case " << case_index;
+    EXPECT_LT(max_err, 3e-4 * max_abs + 1e-7) << "case " << case_index << " max |grad| " << max_abs;
+    EXPECT_NE(fd(model.log_temperature_index()), 0.0);
+  }
+  EXPECT_GT(checked, 500);
+}
+
+// Direct computation of the quantised AP from its definition (soft counts of every bin from
+// scratch, precision and recall per bin).
+double direct_quantized_ap(const std::vector<double>& x, const std::vector<std::uint8_t>& pos, int bins) {
+  const double width = 1.0 / (bins - 1);
+  double n_pos = 0;
+  for (auto p : pos) n_pos += p;
+  double ap = 0.0;
+  for (int m = bins - 1; m >= 0; --m) {
+    double np_m = 0, cum = 0, cum_pos = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      for (int m2 = m; m2 < bins; ++m2) {
+        const double w = std::max(0.0, 1.0 - std::abs(x[i] - m2 * width) / width);
+        cum += w;
+        if (pos[i]) cum_pos += w;
+        if (m2 == m && pos[i]) np_m += w;
+      }
+    }
+    if (cum > 0) ap += (cum_pos / cum) * (np_m / n_pos);
+  }
+  return ap;
+}
+
+TEST_F(GraspTraining, QuantizedAveragePrecisionMatchesDirectAndItsGradient) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<double> x(40);
+    std::vector<std::uint8_t> pos(40);
+    for (int i = 0; i < 40; ++i) {
+      pos[i] = u(rng) < 0.4;
+      x[i] = std::clamp(u(rng) * 0.6 + (pos[i] ? 0.35 : 0.0), 0.001, 0.999);
+    }
+    std::vector<double> grad;
+    const double ap = quantized_average_precision(x, pos, 25, &grad);
+    EXPECT_NEAR(ap, direct_quantized_ap(x, pos, 25), 1e-12);
+    for (int i = 0; i < 40; ++i) {
+      const double h = 1e-7;
+      std::vector<double> xp = x, xm = x;
+      xp[i] += h;
+      xm[i] -= h;
+      const double numeric = (quantized_average_precision(xp, pos, 25, nullptr) - quantized_average_precision(xm, pos, 25, nullptr)) / (2 * h);
+      EXPECT_NEAR(grad[i], numeric, 1e-6 * std::max(1.0, std::abs(numeric))) << "trial " << trial << " score " << i;
+    }
+  }
+  // Scores on distinct bin centres: the quantised AP is the exact AP.
+  const std::vector<double> centres = {1.0, 22.0 / 24, 20.0 / 24, 12.0 / 24, 3.0 / 24, 0.0};
+  const std::vector<std::uint8_t> labels = {1, 0, 1, 1, 0, 1};
+  EXPECT_NEAR(quantized_average_precision(centres, labels, 25, nullptr), average_precision(centres, labels), 1e-12);
+  EXPECT_NEAR(average_precision(centres, labels), (1.0 + 2.0 / 3 + 3.0 / 4 + 4.0 / 6) / 4, 1e-12);
+  // ECE: two bins, one calibrated, one off by 0.3.
+  EXPECT_NEAR(expected_calibration_error({0.5, 0.5, 0.9, 0.9}, {1, 0, 1, 1}, 15), 0.5 * 0.0 + 0.5 * 0.1, 1e-12);
+}
+
+TEST_F(GraspTraining, LossFallsOnSeparableSet) {
+  const inference::GraspEnergyModel model(small_architecture(), 5);
+  const TrainingData data = load_training_data(list_shards(dir_->string()), {}, model);
+  TrainingSettings s = small_settings();
+  s.epochs = 6;
+  GraspTrainer trainer(s, data, model);
+  splat::ThreadPool pool(2);
+  const ValidationFigures before = validate_model(trainer.model(), data, data.items(Split::kValidation), noise_sigma(1e-3), pool);
+  while (!trainer.finished()) trainer.run_epoch(pool);
+  const auto& h = trainer.history();
+  EXPECT_LT(h.back().average_precision_loss, 0.5 * h.front().average_precision_loss);
+  EXPECT_LT(h.back().score_matching_loss, h.front().score_matching_loss);
+  EXPECT_GT(h.back().validation_ap_success, 0.95);
+  EXPECT_GT(h.back().validation_ap_success, before.ap_success);
+}
+
+TEST_F(GraspTraining, ResumedRunEqualsUninterruptedAndThreadCountsAgree) {
+  const inference::GraspEnergyModel model(small_architecture(), 7);
+  const TrainingData data = load_training_data(list_shards(dir_->string()), {}, model);
+  TrainingSettings s = small_settings();
+  s.epochs = 3;
+  splat::ThreadPool one(1), three(3);
+  GraspTrainer straight(s, data, model);
+  while (!straight.finished()) straight.run_epoch(three);
+
+  const std::string checkpoint = (*dir_ / "resume.ckpt").string();
+  {
+    GraspTrainer first(s, data, model);
+    first.run_epoch(one);
+    first.save_checkpoint(checkpoint);
+  }
+  GraspTrainer resumed(s, data, inference::GraspEnergyModel(small_architecture(), 123));  // other start: overwritten
+  resumed.load_checkpoint(checkpoint);
+  EXPECT_EQ(resumed.epochs_done(), 1);
+  while (!resumed.finished()) resumed.run_epoch(one);
+  ASSERT_EQ(resumed.model().parameters().size(), straight.model().parameters().size());
+  EXPECT_TRUE((resumed.model().parameters().array() == straight.model().parameters().array()).all())
+      << "max diff " << (resumed.model().parameters() - straight.model().parameters()).cwiseAbs().maxCoeff();
+  EXPECT_EQ(resumed.history().size(), 3u);
+  EXPECT_EQ(resumed.history().back().loss, straight.history().back().loss);
+
+  TrainingSettings other = s;
+  other.seed = 6;
+  GraspTrainer wrong_seed(other, data, model);
+  EXPECT_THROW(wrong_seed.load_checkpoint(checkpoint), std::runtime_error);
+}
+
+TEST_F(GraspTraining, ToolWritesWeightsFileWithHashAndCommandLine) {
+  const std::string out = (*dir_ / "model.bin").string(), curves = (*dir_ / "curves.png").string();
+  const std::string checkpoint = (*dir_ / "tool.ckpt").string();
+  const std::string base = std::string(AGDDS_BIN_TRAIN_GRASP_MODEL) + " --data " + dir_->string() + " --out " + out +
+                           " --hidden-units 24 --batch 48 --threads 2 --checkpoint " + checkpoint + " --curves " + curves;
+  ASSERT_EQ(std::system((base + " --epochs 1 > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((base + " --epochs 2 > " + (*dir_ / "log.txt").string()).c_str()), 0);  // resumes after epoch 1
+  EXPECT_TRUE(std::filesystem::exists(curves));
+  EXPECT_GT(std::filesystem::file_size(curves), 1000u);
+  inference::GraspEnergyArchitecture a = small_architecture();
+  const inference::GraspModelFile file = inference::load_grasp_model(out, a);
+  const inference::GraspEnergyModel probe(a, 1);
+  EXPECT_EQ(file.training_set_hash, load_training_data(list_shards(dir_->string()), {}, probe).hash);
+  EXPECT_NE(file.command_line.find("agdds_train_grasp_model --data"), std::string::npos);
+  EXPECT_NE(file.command_line.find("--epochs 2"), std::string::npos);
+  EXPECT_EQ(std::system((std::string(AGDDS_BIN_TRAIN_GRASP_MODEL) + " --data " + dir_->string() + "/none --out " + out +
+                         " 2> /dev/null").c_str()) != 0, true);
+}
+
+}  // namespace
+}  // namespace agdds::grasp_training
