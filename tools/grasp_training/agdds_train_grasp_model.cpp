@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", settings.seed, "seed of the initialisation and every draw")->capture_default_str();
   app.add_option("--max-validation-items", settings.max_validation_items, "cap on validation items (0 = all)")->capture_default_str();
   app.add_option("--seeds-below", data_settings.seeds_below, "use only scenes with seed below this");
+  app.add_option("--yaw-copies", data_settings.yaw_copies, "maps turned about the vertical for augmentation (1 = none)")->check(CLI::Range(1, 64))->capture_default_str();
   app.add_option("--hidden-units", architecture.hidden_units, "hidden units of both layers")->capture_default_str();
   app.add_option("--head", head, "unnormalized or normalized")->check(CLI::IsMember({"unnormalized", "normalized"}))->capture_default_str();
   app.add_option("--threads", threads, "threads (results do not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();

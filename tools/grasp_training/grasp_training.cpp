@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -46,15 +47,27 @@ namespace {
 // U[0, 1) from the raw 53 high bits (the same numbers with every standard library).
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-Pose centre_pose(const TrainingData& data, const TrainingItem& item) {
+// The grasp relative to the map's centre, turned by yaw copy `yaw` (0: as recorded).
+Pose centre_pose(const TrainingData& data, const TrainingItem& item, int yaw = 0) {
   const TrainingScene& scene = data.scenes[item.scene];
   Pose g = scene.world_T_tcp[item.grasp];
   g.translation() -= scene.maps[item.map].points.centre_world;
-  return g;
+  if (yaw == 0) return g;
+  const int count = static_cast<int>(scene.maps[item.map].yaw_indices.size());
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw_rad(yaw, count), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Pose turned = Pose::Identity();
+  turned.linear() = r * g.linear();
+  turned.translation() = r * g.translation();
+  return turned;
 }
 
-const ScenePointIndex& item_index(const TrainingData& data, const TrainingItem& item) {
-  return *data.scenes[item.scene].maps[item.map].index;
+const ScenePointIndex& item_index(const TrainingData& data, const TrainingItem& item, int yaw = 0) {
+  const TrainingMap& map = data.scenes[item.scene].maps[item.map];
+  return yaw == 0 ? *map.index : *map.yaw_indices[yaw];
+}
+
+int yaw_copy_count(const TrainingData& data, const TrainingItem& item) {
+  return std::max<int>(1, static_cast<int>(data.scenes[item.scene].maps[item.map].yaw_indices.size()));
 }
 
 bool item_success(const TrainingData& data, const TrainingItem& item) {
@@ -143,11 +156,13 @@ BatchLoss batch_loss_and_gradient(const GraspEnergyModel& model, const TrainingD
   // Pass 1: p_S, p_F of each clean grasp at a low noise level, and their partials.
   std::vector<double> ap_sigma(n), p_success(n), p_failure(n), dps_da(2 * n), dpf_da(2 * n);
   std::vector<std::uint8_t> success(n), failure(n);
+  std::vector<int> yaw(n);
   pool.parallel_for(n, [&](int i, int thread) {
     std::mt19937_64 rng(grasp::sample_stream_seed(step_seed, static_cast<std::uint64_t>(i)));
     ap_sigma[i] = noise_sigma(settings.ap_k_min + (settings.ap_k_max - settings.ap_k_min) * uniform01(rng));
-    const inference::GraspLogits a =
-        model.forward(item_index(data, batch[i]), centre_pose(data, batch[i]), ap_sigma[i], scratch.workspaces[thread]);
+    yaw[i] = static_cast<int>(rng() % static_cast<std::uint64_t>(yaw_copy_count(data, batch[i])));
+    const inference::GraspLogits a = model.forward(item_index(data, batch[i], yaw[i]), centre_pose(data, batch[i], yaw[i]),
+                                                   ap_sigma[i], scratch.workspaces[thread]);
     const inference::GraspHeadOutput h =
         inference::evaluate_head(a.a_success, a.a_failure, model.log_temperature(), model.architecture().head);
     p_success[i] = h.p_success;
@@ -177,8 +192,8 @@ BatchLoss batch_loss_and_gradient(const GraspEnergyModel& model, const TrainingD
     sinks.parameters = &g;
     const int end = std::min(n, (chunk + 1) * settings.chunk_size);
     for (int i = chunk * settings.chunk_size; i < end; ++i) {
-      const ScenePointIndex& index = item_index(data, batch[i]);
-      const Pose pose = centre_pose(data, batch[i]);
+      const ScenePointIndex& index = item_index(data, batch[i], yaw[i]);
+      const Pose pose = centre_pose(data, batch[i], yaw[i]);
       // d L_ap / d p = -1/2 dAP/dp for both heads.
       const double dl_dps = -0.5 * w_ap * d_ap_success[i], dl_dpf = -0.5 * w_ap * d_ap_failure[i];
       const double u_s = dl_dps * dps_da[2 * i] + dl_dpf * dpf_da[2 * i];
@@ -188,7 +203,8 @@ BatchLoss batch_loss_and_gradient(const GraspEnergyModel& model, const TrainingD
         model.backward(index, pose, u_s, u_f, ws, sinks);
       }
       std::mt19937_64 rng(grasp::sample_stream_seed(step_seed, static_cast<std::uint64_t>(i)));
-      uniform01(rng);  // the AP noise level drawn in pass 1
+      uniform01(rng);  // the AP noise level and the yaw copy, drawn in pass 1
+      rng();
       const ScoreMatchingNoise noise = draw_score_matching_noise(settings.score_k_min, settings.score_k_max, rng);
       item_score_loss[i] = score_matching_loss_and_gradient(model, index, pose, success[i] != 0, noise,
                                                             settings.finite_difference_step, w_sm, ws, &g);

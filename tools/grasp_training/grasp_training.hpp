@@ -13,6 +13,8 @@
 //    with the quantised differentiable AP (average_precision.hpp) over the batch.
 //  - the learned temperature (the model's last parameter) enters through E = -e^T log p.
 //  - Adam over the flat parameter vector.
+//  - augmentation: each item sees its map and grasp turned about the vertical by one of the
+//    TrainingDataSettings::yaw_copies yaws (drawn per item); validation sees them as recorded.
 // Determinism: every random draw of an item comes from its own stream (step, position in batch),
 // items go in fixed chunks whose gradients are summed in chunk order, so the weights are bitwise
 // the same for any thread count; a run resumed from a checkpoint equals an uninterrupted one.

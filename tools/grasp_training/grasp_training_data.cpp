@@ -76,6 +76,8 @@ int TrainingData::scene_count(Split split) const {
   return static_cast<int>(std::count_if(scenes.begin(), scenes.end(), [&](const TrainingScene& s) { return s.split == split; }));
 }
 
+double yaw_rad(int k, int count) { return 2.0 * 3.14159265358979323846 * k / count; }
+
 Pose pose_from_json(const json& j) {
   if (!j.is_array() || j.size() != 7) throw std::runtime_error("world_T_tcp: expected [x, y, z, qw, qx, qy, qz]");
   double v[7];
@@ -132,6 +134,14 @@ bool scene_from_record(const json& record, const TrainingDataSettings& settings,
     tm.view_count = m.value("views", 0);
     tm.points = std::move(set.points);
     tm.index = std::make_shared<const inference::ScenePointIndex>(model.make_index(tm.points));
+    tm.yaw_indices.push_back(tm.index);
+    for (int k = 1; k < std::max(1, settings.yaw_copies); ++k) {
+      const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw_rad(k, settings.yaw_copies), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      inference::ScenePoints turned = tm.points;
+      turned.target = r * tm.points.target;
+      turned.background = r * tm.points.background;
+      tm.yaw_indices.push_back(std::make_shared<const inference::ScenePointIndex>(model.make_index(turned)));
+    }
     scene.maps.push_back(std::move(tm));
   }
   if (scene.maps.empty() || scene.world_T_tcp.empty()) return false;

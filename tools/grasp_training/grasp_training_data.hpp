@@ -27,7 +27,13 @@ struct TrainingMap {
   int view_count = 0;                  ///< views fused into this map (2..5)
   inference::ScenePoints points;
   std::shared_ptr<const inference::ScenePointIndex> index;  ///< built once (model.make_index)
+  /// Augmentation: yaw_indices[k] indexes the points turned by yaw_rad(k, size) about the world z
+  /// axis through centre_world (gravity stays down, so the labels hold); [0] is `index`.
+  std::vector<std::shared_ptr<const inference::ScenePointIndex>> yaw_indices;
 };
+
+/// Yaw of augmentation copy k of `count`: 2 pi k / count.
+double yaw_rad(int k, int count);
 
 /// One scene: its maps and its labelled grasps (poses relative to each map's centre_world are
 /// formed at use: centre_T_tcp = world_T_tcp with the map's centre subtracted).
@@ -51,6 +57,8 @@ struct TrainingDataSettings {
   std::uint64_t seeds_below = UINT64_MAX;
   /// Probabilities are clamped to [clamp, 1 - clamp] before the logit.
   double probability_clamp = 1e-4;
+  /// Copies of every map turned about the vertical (training augmentation); 1 = none.
+  int yaw_copies = 8;
 };
 
 struct TrainingData {

@@ -265,9 +265,41 @@ TEST_F(GraspTraining, LossFallsOnSeparableSet) {
   while (!trainer.finished()) trainer.run_epoch(pool);
   const auto& h = trainer.history();
   EXPECT_LT(h.back().average_precision_loss, 0.5 * h.front().average_precision_loss);
-  EXPECT_LT(h.back().score_matching_loss, h.front().score_matching_loss);
   EXPECT_GT(h.back().validation_ap_success, 0.95);
   EXPECT_GT(h.back().validation_ap_success, before.ap_success);
+}
+
+// Score matching alone: its loss on fixed (item, noise) draws falls (common random numbers: the
+// per-epoch means are dominated by the draws of the lowest noise levels).
+double fixed_draw_score_loss(const inference::GraspEnergyModel& model, const TrainingData& data) {
+  inference::GraspEnergyWorkspace ws(model.architecture());
+  std::mt19937_64 rng(11);
+  double sum = 0.0;
+  const std::vector<TrainingItem> items = data.items(Split::kTrain);
+  for (std::size_t i = 0; i < items.size(); i += 3) {
+    const TrainingScene& scene = data.scenes[items[i].scene];
+    Pose g = scene.world_T_tcp[items[i].grasp];
+    g.translation() -= scene.maps[items[i].map].points.centre_world;
+    const ScoreMatchingNoise noise = draw_score_matching_noise(1e-5, 1.0, rng);
+    sum += score_matching_loss(model, *scene.maps[items[i].map].index, g, scene.success[items[i].grasp] != 0, noise, ws);
+  }
+  return sum;
+}
+
+TEST_F(GraspTraining, ScoreMatchingLossFallsAlone) {
+  const inference::GraspEnergyModel model(small_architecture(), 5);
+  const TrainingData data = load_training_data(list_shards(dir_->string()), {}, model);
+  TrainingSettings s = small_settings();
+  s.epochs = 6;
+  s.score_matching_weight = 1.0;
+  s.average_precision_weight = 0.0;
+  GraspTrainer trainer(s, data, model);
+  splat::ThreadPool pool(2);
+  const double before = fixed_draw_score_loss(trainer.model(), data);
+  while (!trainer.finished()) trainer.run_epoch(pool);
+  const double after = fixed_draw_score_loss(trainer.model(), data);
+  std::printf("score-matching loss on fixed draws: %.4f before, %.4f after 6 epochs\n", before, after);
+  EXPECT_LT(after, before);
 }
 
 TEST_F(GraspTraining, ResumedRunEqualsUninterruptedAndThreadCountsAgree) {
