@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
   app.add_option("--ap-weight", settings.average_precision_weight, "weight of the AP loss")->capture_default_str();
   app.add_option("--seed", settings.seed, "seed of the initialisation and every draw")->capture_default_str();
   app.add_option("--max-validation-items", settings.max_validation_items, "cap on validation items (0 = all)")->capture_default_str();
-  app.add_option("--seeds-below", data_settings.seeds_below, "use only scenes with seed below this");
+  std::string seed_ranges;
+  app.add_option("--seeds", seed_ranges, "use only these scene seeds, e.g. 0-10,25-28 (default: every scene)");
   app.add_option("--yaw-copies", data_settings.yaw_copies, "maps turned about the vertical for augmentation (1 = none)")->check(CLI::Range(1, 64))->capture_default_str();
   app.add_option("--hidden-units", architecture.hidden_units, "hidden units of both layers")->capture_default_str();
   app.add_option("--head", head, "unnormalized or normalized")->check(CLI::IsMember({"unnormalized", "normalized"}))->capture_default_str();
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
 
   try {
     settings.validate();
+    if (!seed_ranges.empty()) data_settings.seed_ranges = parse_seed_ranges(seed_ranges);
     std::vector<std::string> shards;
     for (const std::string& p : data_paths) {
       if (std::filesystem::is_directory(p)) {
@@ -82,6 +84,7 @@ int main(int argc, char** argv) {
     std::printf("data: %zu shards, %zu scenes (train %d, validation %d, test %d), %s, loaded in %.1f s\n", shards.size(),
                 data.scenes.size(), data.scene_count(Split::kTrain), data.scene_count(Split::kValidation),
                 data.scene_count(Split::kTest), data.hash.c_str(), load_s);
+    std::printf("  seeds %s\n", format_seed_ranges(data.seeds).c_str());
     for (Split s : {Split::kTrain, Split::kValidation, Split::kTest})
       std::printf("  %-10s grasps %d (successes %d), items (grasp x map) %zu\n", to_string(s), data.grasp_count(s),
                   data.success_count(s), data.items(s).size());

@@ -161,7 +161,10 @@ TrainingData load_training_data(const std::vector<std::string>& shard_paths, con
         continue;
       }
       const std::uint64_t seed = record.at("seed").get<std::uint64_t>();
-      if (seed >= settings.seeds_below) continue;
+      if (!settings.seed_ranges.empty() &&
+          std::none_of(settings.seed_ranges.begin(), settings.seed_ranges.end(),
+                       [&](const auto& r) { return seed >= r.first && seed <= r.second; }))
+        continue;
       by_seed.emplace(seed, std::move(record));
     }
   }
@@ -173,12 +176,55 @@ TrainingData load_training_data(const std::vector<std::string>& shard_paths, con
       continue;
     }
     fnv1a(hash, record.dump());
+    data.seeds.push_back(seed);
     data.scenes.push_back(std::move(scene));
   }
   char text[32];
   std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
   data.hash = text;
   return data;
+}
+
+std::vector<std::pair<std::uint64_t, std::uint64_t>> parse_seed_ranges(const std::string& text) {
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> out;
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    std::size_t end = text.find(',', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string part = text.substr(begin, end - begin);
+    const std::size_t dash = part.find('-');
+    try {
+      std::size_t used = 0;
+      if (dash == std::string::npos) {
+        const std::uint64_t v = std::stoull(part, &used);
+        if (used != part.size()) throw std::invalid_argument("");
+        out.emplace_back(v, v);
+      } else {
+        const std::string a = part.substr(0, dash), b = part.substr(dash + 1);
+        std::size_t ua = 0, ub = 0;
+        const std::uint64_t lo = std::stoull(a, &ua), hi = std::stoull(b, &ub);
+        if (ua != a.size() || ub != b.size() || lo > hi) throw std::invalid_argument("");
+        out.emplace_back(lo, hi);
+      }
+    } catch (const std::exception&) {
+      throw std::invalid_argument("seed ranges: bad part \"" + part + "\" (expected a, a-b, comma separated)");
+    }
+    begin = end + 1;
+  }
+  return out;
+}
+
+std::string format_seed_ranges(const std::vector<std::uint64_t>& seeds) {
+  std::string out;
+  for (std::size_t i = 0; i < seeds.size();) {
+    std::size_t j = i;
+    while (j + 1 < seeds.size() && seeds[j + 1] == seeds[j] + 1) ++j;
+    if (!out.empty()) out += ",";
+    out += std::to_string(seeds[i]);
+    if (j > i) out += "-" + std::to_string(seeds[j]);
+    i = j + 1;
+  }
+  return out;
 }
 
 std::vector<std::string> list_shards(const std::string& directory) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -53,8 +54,9 @@ struct TrainingItem {
 
 struct TrainingDataSettings {
   inference::MapPointSettings map_points;  ///< the service's extraction settings
-  /// Scenes with seed >= this are ignored (reproduces a run on a dataset that has grown since).
-  std::uint64_t seeds_below = UINT64_MAX;
+  /// Only scenes whose seed lies in one of these inclusive ranges (empty: every scene). Reproduces
+  /// a run on a dataset that has grown since.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> seed_ranges;
   /// Probabilities are clamped to [clamp, 1 - clamp] before the logit.
   double probability_clamp = 1e-4;
   /// Copies of every map turned about the vertical (training augmentation); 1 = none.
@@ -63,6 +65,7 @@ struct TrainingDataSettings {
 
 struct TrainingData {
   std::vector<TrainingScene> scenes;   ///< sorted by seed, duplicates (same seed twice) dropped
+  std::vector<std::uint64_t> seeds;   ///< seeds of `scenes`
   std::string hash;                    ///< FNV-1a 64 over the used scene records, in seed order (hex)
   int skipped_error_records = 0;       ///< records with an "error" field
   int skipped_maps = 0;                ///< maps the extraction refused (the reason is the service's)
@@ -94,6 +97,11 @@ bool scene_from_record(const nlohmann::json& record, const TrainingDataSettings&
 /// with an "error" field. Throws std::runtime_error on unreadable shards.
 TrainingData load_training_data(const std::vector<std::string>& shard_paths, const TrainingDataSettings& settings,
                                 const inference::GraspEnergyModel& model);
+
+/// "0-10,25-28,40" into inclusive ranges. Throws std::invalid_argument on bad text.
+std::vector<std::pair<std::uint64_t, std::uint64_t>> parse_seed_ranges(const std::string& text);
+/// The inverse of parse_seed_ranges, with consecutive seeds merged ("0-10,25-28").
+std::string format_seed_ranges(const std::vector<std::uint64_t>& sorted_seeds);
 
 /// The shard files (shard_*.zst) of a directory, sorted by name.
 std::vector<std::string> list_shards(const std::string& directory);

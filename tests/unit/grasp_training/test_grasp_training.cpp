@@ -142,9 +142,12 @@ TEST_F(GraspTraining, LoadsScenesMapsAndSplits) {
     EXPECT_NEAR(s.maps.front().points.centre_world.x(), 0.5, 0.01);
   }
   TrainingDataSettings below;
-  below.seeds_below = 5;
+  below.seed_ranges = parse_seed_ranges("0-2,5,7-8");
   const TrainingData fewer = load_training_data(list_shards(dir_->string()), below, model);
-  EXPECT_EQ(fewer.scenes.size(), 5u);
+  EXPECT_EQ(fewer.scenes.size(), 6u);
+  EXPECT_EQ(format_seed_ranges(fewer.seeds), "0-2,5,7-8");
+  EXPECT_THROW(parse_seed_ranges("3-1"), std::invalid_argument);
+  EXPECT_THROW(parse_seed_ranges("a"), std::invalid_argument);
   EXPECT_NE(fewer.hash, data.hash);
   EXPECT_EQ(load_training_data(list_shards(dir_->string()), {}, model).hash, data.hash);
 }
