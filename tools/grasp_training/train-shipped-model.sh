@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Reproduces the shipped grasp model services/inference/models/grasp_model.agdds-grasp-model
+# (docs/grasp_model.md, Training): the same scenes (by seed), seed and settings, 2 threads.
+# Usage: bash tools/grasp_training/train-shipped-model.sh [DATASET_DIR]   (default data/grasp_dataset)
+# The run checkpoints into build/grasp_training.ckpt after every epoch: rerun the same command to
+# continue a stopped run (bitwise the same weights). The training-set hash printed at the start
+# must read TRAINING_SET_HASH below, else the shards hold other scenes under these seeds.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+DATA="${1:-data/grasp_dataset}"
+SEEDS="@SEEDS@"
+TRAINING_SET_HASH="@HASH@"
+EPOCHS=@EPOCHS@
+BUILD_DIR="${BUILD_DIR:-build}"
+cmake --build "$BUILD_DIR" -j2 --target agdds_train_grasp_model
+"$BUILD_DIR/bin/agdds_train_grasp_model" --data "$DATA" --seeds "$SEEDS" --epochs "$EPOCHS" --seed 1 --threads 2 \
+  --decay-every @DECAY@ --checkpoint "$BUILD_DIR/grasp_training.ckpt" \
+  --out services/inference/models/grasp_model.agdds-grasp-model \
+  --history services/inference/models/grasp_model_training.json \
+  --curves docs/images/grasp_training_curves.png
+grep -q "\"training_set_hash\": \"$TRAINING_SET_HASH\"" services/inference/models/grasp_model_training.json ||
+  { echo "training set hash differs from $TRAINING_SET_HASH: other scenes under these seeds" >&2; exit 1; }
