@@ -40,6 +40,18 @@ void TrainingSettings::validate() const {
   if (max_validation_items < 0) fail("max_validation_items < 0");
 }
 
+std::string TrainingSettings::fingerprint() const {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "seed %llu batch %d lr %.17g decay %.17g every %d adam %.17g %.17g %.17g weights %.17g %.17g bins %d "
+                "k_sm %.17g %.17g k_ap %.17g %.17g k_val %.17g eps %.17g chunk %d",
+                static_cast<unsigned long long>(seed), batch_size, learning_rate, learning_rate_decay, decay_every_epochs,
+                adam_beta1, adam_beta2, adam_epsilon, score_matching_weight, average_precision_weight,
+                average_precision_bins, score_k_min, score_k_max, ap_k_min, ap_k_max, validation_k,
+                finite_difference_step, chunk_size);
+  return text;
+}
+
 double noise_sigma(double k) { return std::sqrt((std::pow(0.5, 2.0 * k) - 1.0) / (2.0 * std::log(0.5))); }
 
 namespace {
@@ -353,7 +365,7 @@ void read_doubles(std::ifstream& in, Eigen::VectorXd& v, const std::string& path
 void GraspTrainer::save_checkpoint(const std::string& path) const {
   nlohmann::json header = {{"epochs_done", epochs_done_}, {"adam_step", adam_.step},
                            {"parameter_count", model_.parameter_count()}, {"training_set_hash", data_.hash},
-                           {"seed", settings_.seed}};
+                           {"seed", settings_.seed}, {"settings", settings_.fingerprint()}};
   nlohmann::json history = nlohmann::json::array();
   for (const EpochRecord& r : history_)
     history.push_back({r.epoch, r.loss, r.score_matching_loss, r.average_precision_loss, r.validation_ap_success,
@@ -389,6 +401,9 @@ void GraspTrainer::load_checkpoint(const std::string& path) {
                              " parameters, the model " + std::to_string(model_.parameter_count()));
   if (header.at("seed").get<std::uint64_t>() != settings_.seed)
     throw std::runtime_error(path + ": checkpoint of seed " + std::to_string(header.at("seed").get<std::uint64_t>()));
+  if (header.at("settings").get<std::string>() != settings_.fingerprint())
+    throw std::runtime_error(path + ": checkpoint of other settings (" + header.at("settings").get<std::string>() + " vs " +
+                             settings_.fingerprint() + ")");
   const int p = model_.parameter_count();
   Eigen::VectorXd params(p), m(p), v(p);
   read_doubles(in, params, path);

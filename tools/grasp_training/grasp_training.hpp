@@ -54,6 +54,9 @@ struct TrainingSettings {
 
   /// Throws std::invalid_argument naming the first setting out of range.
   void validate() const;
+  /// Every setting that shapes the result except epochs and max_validation_items, as text (a
+  /// checkpoint only continues a run with the same one; more epochs may be asked for).
+  std::string fingerprint() const;
 };
 
 /// sigma(k) = sqrt((0.5^{2k} - 1) / (2 ln 0.5)) (the sampler's schedule, langevin_sigma).
@@ -134,6 +137,7 @@ ValidationFigures validate_model(const inference::GraspEnergyModel& model, const
 class GraspTrainer {
  public:
   /// Preconditions: settings valid, data has train items with both labels (std::invalid_argument).
+  /// `data` must outlive the trainer (it is not copied).
   GraspTrainer(const TrainingSettings& settings, const TrainingData& data, inference::GraspEnergyModel model);
 
   /// Runs one epoch (shuffled by (seed, epoch)) and validates. Returns its record.
@@ -146,7 +150,8 @@ class GraspTrainer {
   /// Writes the full state (parameters, Adam moments and step, epochs done, history) to `path`
   /// atomically (temporary file + rename). Throws std::runtime_error.
   void save_checkpoint(const std::string& path) const;
-  /// Restores a state saved by save_checkpoint; the data hash and the parameter count must match
+  /// Restores a state saved by save_checkpoint; the data hash, the settings' fingerprint, the seed
+  /// and the parameter count must match
   /// (std::runtime_error naming the mismatch).
   void load_checkpoint(const std::string& path);
 

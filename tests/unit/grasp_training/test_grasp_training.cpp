@@ -334,6 +334,14 @@ TEST_F(GraspTraining, ResumedRunEqualsUninterruptedAndThreadCountsAgree) {
   other.seed = 6;
   GraspTrainer wrong_seed(other, data, model);
   EXPECT_THROW(wrong_seed.load_checkpoint(checkpoint), std::runtime_error);
+  TrainingSettings other_rate = s;
+  other_rate.learning_rate *= 2;
+  GraspTrainer wrong_rate(other_rate, data, model);
+  EXPECT_THROW(wrong_rate.load_checkpoint(checkpoint), std::runtime_error);
+  TrainingSettings longer = s;
+  longer.epochs = 5;  // more epochs continue the same run
+  GraspTrainer extended(longer, data, model);
+  EXPECT_NO_THROW(extended.load_checkpoint(checkpoint));
 }
 
 TEST_F(GraspTraining, ToolWritesWeightsFileWithHashAndCommandLine) {
