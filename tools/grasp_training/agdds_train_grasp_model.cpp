@@ -117,6 +117,24 @@ int main(int argc, char** argv) {
                                   std::to_string(data.scene_count(Split::kTrain)) + " train scenes, " + data.hash);
     }
     const double train_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - train_start).count();
+    // The final model on the validation items, split by the number of views fused into the map.
+    nlohmann::json per_views = nlohmann::json::array();
+    const std::vector<TrainingItem> validation = data.items(Split::kValidation);
+    for (int views = 2; views <= 5; ++views) {
+      std::vector<TrainingItem> subset;
+      for (const TrainingItem& it : validation)
+        if (data.scenes[it.scene].maps[it.map].view_count == views) subset.push_back(it);
+      if (subset.empty()) continue;
+      const ValidationFigures f = validate_model(trainer.model(), data, subset, noise_sigma(settings.validation_k), pool);
+      std::printf("validation after %d views: %d items, success rate %.3f, mean p_S %.3f, AP_S %.4f, ECE_S %.4f, AP_F %.4f\n",
+                  views, f.item_count, f.success_rate, f.mean_p_success, f.ap_success, f.ece_success, f.ap_failure);
+      per_views.push_back({{"views", views}, {"items", f.item_count}, {"success_rate", f.success_rate},
+                           {"mean_p_success", f.mean_p_success}, {"ap_success", f.ap_success},
+                           {"ece_success", f.ece_success}, {"ap_failure", f.ap_failure}});
+    }
+    const ValidationFigures all = validate_model(trainer.model(), data, validation, noise_sigma(settings.validation_k), pool);
+    std::printf("validation, all maps: %d items, success rate %.3f, mean p_S %.3f, AP_S %.4f, ECE_S %.4f, AP_F %.4f\n",
+                all.item_count, all.success_rate, all.mean_p_success, all.ap_success, all.ece_success, all.ap_failure);
     inference::save_grasp_model(out_path, trainer.model(), data.hash, command_line);
     if (!history_path.empty()) {
       nlohmann::json h = nlohmann::json::array();
@@ -126,6 +144,13 @@ int main(int argc, char** argv) {
                      {"validation_ap_failure", r.validation_ap_failure}, {"validation_ece_success", r.validation_ece_success},
                      {"seconds", r.seconds}});
       std::ofstream(history_path) << nlohmann::json{{"training_set_hash", data.hash}, {"command_line", command_line},
+                                                    {"seeds", format_seed_ranges(data.seeds)},
+                                                    {"train_grasps", data.grasp_count(Split::kTrain)},
+                                                    {"train_successes", data.success_count(Split::kTrain)},
+                                                    {"validation_grasps", data.grasp_count(Split::kValidation)},
+                                                    {"validation_successes", data.success_count(Split::kValidation)},
+                                                    {"train_seconds_this_run", train_s}, {"threads", threads},
+                                                    {"validation_by_views", per_views},
                                                     {"epochs", h}}.dump(1)
                                   << '\n';
     }
