@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   agdds::dds::DdsOptions dds_options;
   agdds::dds::add_dds_cli_options(app, dds_options);
   agdds::inference::InferenceServiceConfig config;
-  config.model_path = std::string(AGDDS_INFERENCE_MODELS_DIR) + "/grasp_model.agm";
+  config.model_path = std::string(AGDDS_INFERENCE_MODELS_DIR) + "/grasp_model.agdds-grasp-model";
   app.add_option("--model", config.model_path, "grasp model weights file");
   app.add_option("--threads", config.threads, "sampling threads")->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
