@@ -2,6 +2,9 @@
 
 #include <zstd.h>
 
+#include <algorithm>
+#include <random>
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -137,6 +140,47 @@ MapPoints decode_map_points(const json& j) {
     p.opacity.push_back(opacity[i] / 255.0f);
   }
   return p;
+}
+
+const char* split_of(std::uint64_t seed) { return seed % 10 == 9 ? "test" : seed % 10 == 8 ? "validation" : "train"; }
+
+SceneChoice scene_choice(std::uint64_t seed) {
+  std::mt19937 rng(static_cast<std::uint32_t>(seed * 2654435761u + 12345u));
+  const double u = std::uniform_real_distribution<double>(0, 1)(rng);
+  if (u < 0.7) return {"pile", std::uniform_int_distribution<int>(4, 10)(rng)};
+  if (u < 0.9) return {"packed", std::uniform_int_distribution<int>(4, 8)(rng)};
+  return {"single", 1};
+}
+
+json pose_json(const geometry::Pose& T) {
+  const Eigen::Quaterniond q(T.linear());
+  const Eigen::Vector3d p = T.translation();
+  return json::array({p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()});
+}
+
+geometry::Pose pose_from_json(const json& j) {
+  Eigen::Quaterniond q(j.at(3).get<double>(), j.at(4).get<double>(), j.at(5).get<double>(), j.at(6).get<double>());
+  q.normalize();
+  return geometry::make_pose(Eigen::Vector3d(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()), q);
+}
+
+bool scene_points_from_stored_map(const MapPoints& stored, const inference::MapPointSettings& settings,
+                                  inference::MapPointSet* out, inference::MapPointError* error) {
+  const int n = static_cast<int>(stored.offsets_m.cols());
+  static constexpr float kClamp = 1e-4f;
+  auto logit = [](float p) {
+    p = std::min(1.0f - kClamp, std::max(kClamp, p));
+    return std::log(p / (1.0f - p));
+  };
+  splat::GaussianMap map;
+  map.set_zero(n);
+  const Eigen::Vector3f origin = stored.origin_world.cast<float>();
+  for (int i = 0; i < n; ++i) {
+    map.means.row(i) = (origin + stored.offsets_m.col(i)).transpose();
+    map.opacity_logits(i) = logit(stored.opacity[i]);
+    map.target_logits(i) = logit(stored.target_prob[i]);
+  }
+  return inference::extract_map_points(map, settings, out, error);
 }
 
 namespace {

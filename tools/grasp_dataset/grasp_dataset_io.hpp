@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "agdds/geometry/se3.hpp"
+#include "agdds/inference/map_point_set.hpp"
 #include "agdds/splat/gaussian_map.hpp"
 
 namespace agdds::grasp_dataset {
@@ -39,6 +41,30 @@ MapPoints select_map_points(const splat::GaussianMap& map, const Eigen::Vector3d
 nlohmann::json encode_map_points(const MapPoints& points);
 /// The inverse of encode_map_points (values quantised). Throws std::runtime_error on bad data.
 MapPoints decode_map_points(const nlohmann::json& j);
+
+/// The grasp model's ScenePoints of a stored map, exactly as training sees them: a GaussianMap
+/// with means = origin + offsets, opacity_logits = logit(opacity) and target_logits =
+/// logit(target_prob) (both probabilities clamped to [1e-4, 1 - 1e-4]; the other parameters are
+/// irrelevant to the extraction), then inference::extract_map_points with `settings`.
+/// Returns false with `error` set when the map cannot condition the model (see extract_map_points).
+bool scene_points_from_stored_map(const MapPoints& stored, const inference::MapPointSettings& settings,
+                                  inference::MapPointSet* out, inference::MapPointError* error);
+
+/// Pose as stored in records: [x, y, z, qw, qx, qy, qz].
+nlohmann::json pose_json(const geometry::Pose& pose);
+/// The inverse of pose_json (quaternion normalised). Throws nlohmann::json::exception on bad data.
+geometry::Pose pose_from_json(const nlohmann::json& j);
+
+/// Which scene a seed makes: 70 % piles of 4-10 objects, 20 % packed (4-8), 10 % single objects.
+struct SceneChoice {
+  std::string kind;
+  int objects = 1;
+};
+
+/// Training split by seed: 0-7 train, 8 validation, 9 test (the last digit of the seed).
+const char* split_of(std::uint64_t seed);
+
+SceneChoice scene_choice(std::uint64_t seed);
 
 std::string base64_encode(const std::uint8_t* data, std::size_t size);
 std::vector<std::uint8_t> base64_decode(const std::string& text);
