@@ -143,6 +143,8 @@ class Evaluator {
       if (ok) s.successes.push_back(p);
     }
     const std::uint64_t seed = record.at("seed").get<std::uint64_t>();
+    std::fprintf(stderr, "seed %llu: %zu labelled grasps (%zu successes); regenerating the scene for trials\n",
+                 (unsigned long long)seed, s.labelled.size(), s.successes.size());
     try {
       auto scene = std::make_unique<arm_sim::Scene>(grasp_dataset::generate_dataset_scene(seed));
       if (std::to_string(scene->pose_hash()) == record.value("pose_hash", std::string())) {
@@ -421,7 +423,13 @@ int run(int argc, char** argv) {
   CLI::App app{"Evaluate grasp-model weights on held-out scenes: AP, ECE, Ang/Trans acc./rec., executed ECE, best-grasp success"};
   Options o;
   bool quick = false;
-  app.add_option("--model", o.models, "weights file (repeat: one row each)")->required()->check(CLI::ExistingFile);
+  app.add_option("--model", o.models, "weights file (repeat: one row each)")->check(CLI::ExistingFile);
+  std::string random_model, random_head = "unnormalized";
+  std::uint64_t random_seed = 1;
+  app.add_option("--write-random-model", random_model,
+                 "write a randomly initialised weights file (default architecture, --random-head, --random-seed) and exit");
+  app.add_option("--random-head", random_head, "head of --write-random-model")->check(CLI::IsMember({"unnormalized", "normalized"}));
+  app.add_option("--random-seed", random_seed, "initialisation seed of --write-random-model");
   app.add_option("--shards", o.shards, "shard files or folders of shard_*.zst (read only)");
   app.add_option("--split", o.split, "records of this split are evaluated");
   app.add_option("--max-scenes", o.max_scenes, "at most this many shard scenes, in seed order (0 = all)")->check(CLI::Range(0, 1000000));
@@ -444,6 +452,17 @@ int run(int argc, char** argv) {
     if (!app.count("--fit-steps")) o.fit_steps = 20;
     if (!app.count("--trials-per-map")) o.trials_per_map = 4;
   }
+  if (!random_model.empty()) {
+    inference::GraspEnergyArchitecture arch;
+    arch.head = random_head == "normalized" ? inference::ProbabilityHead::kNormalized : inference::ProbabilityHead::kUnnormalized;
+    inference::save_grasp_model(random_model, inference::GraspEnergyModel(arch, random_seed), "untrained",
+                                "agdds_eval_grasp_model --write-random-model " + random_model + " --random-head " + random_head +
+                                    " --random-seed " + std::to_string(random_seed));
+    std::printf("wrote %s (untrained, %s head, seed %llu)\n", random_model.c_str(), random_head.c_str(),
+                (unsigned long long)random_seed);
+    return 0;
+  }
+  if (o.models.empty()) throw std::runtime_error("give at least one --model (or --write-random-model)");
   const auto t0 = Clock::now();
   const std::string urdf = std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf";
   const robot::RobotDescription robot = robot::parse_urdf_file(urdf);
@@ -490,9 +509,11 @@ int run(int argc, char** argv) {
   std::vector<image_io::RgbImage> rows;
   const auto cal = evaluator.calibrations();
   for (std::size_t k = 0; k < cal.size(); ++k) {
-    const std::string name = std::filesystem::path(o.models[k]).filename().string() + " (" + r["rows"][k]["head"].get<std::string>() + ")";
+    std::string name = std::filesystem::path(o.models[k]).stem().string();
+    if (name.size() > 24) name = name.substr(0, 22) + "..";
+    name += " (" + r["rows"][k]["head"].get<std::string>() + ")";
     rows.push_back(image_io::hstack({grasp_eval::draw_reliability_diagram(cal[k].first, name + ": labels"),
-                                     grasp_eval::draw_reliability_diagram(cal[k].second, name + ": executed samples")}));
+                                     grasp_eval::draw_reliability_diagram(cal[k].second, name + ": executed")}));
   }
   image_io::write_png(o.out_dir + "/reliability.png", image_io::vstack(rows));
   std::printf("%s", markdown(r, o, seconds_since(t0)).c_str());

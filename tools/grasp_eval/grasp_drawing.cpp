@@ -95,7 +95,7 @@ image_io::RgbImage draw_grasps(const image_io::RgbImage& background, const camer
   // Colour bar on the right.
   const int bar_w = std::max(70, camera.width / 6), h = camera.height;
   cv::Mat bar(h, bar_w, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int top = 30, bottom = h - 20, x0 = 10, x1 = 28;
+  const int top = 44, bottom = h - 20, x0 = 10, x1 = 28;
   for (int y = top; y <= bottom; ++y) {
     const double p = static_cast<double>(bottom - y) / std::max(1, bottom - top);
     cv::line(bar, {x0, y}, {x1, y}, rgb_scalar(p_success_colour(p)));
@@ -107,7 +107,7 @@ image_io::RgbImage draw_grasps(const image_io::RgbImage& background, const camer
     std::snprintf(text, sizeof(text), "%.2f", k / 4.0);
     cv::putText(bar, text, {x1 + 4, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  cv::putText(bar, "p_S", {x0, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(bar, "p_S", {x0, 36}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::Mat out;
   cv::hconcat(image, bar, out);
   if (!caption.empty()) {
@@ -131,8 +131,10 @@ image_io::RgbImage draw_reliability_diagram(const Calibration& c, const std::str
     // The gap to the bin's mean confidence.
     cv::rectangle(m, {px(lo) + 1, std::min(py(bin.accuracy), py(bin.mean_confidence))},
                   {px(hi) - 1, std::max(py(bin.accuracy), py(bin.mean_confidence))}, cv::Scalar(230, 80, 60), 1);
-    cv::putText(m, std::to_string(bin.count), {px(lo) + 1, py(0) - 3 - (b % 2) * 10}, cv::FONT_HERSHEY_SIMPLEX, 0.28,
-                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    // The bin's count above its bar (alternating heights so neighbours do not overlap).
+    cv::putText(m, std::to_string(bin.count),
+                {px(lo) + 1, std::min(py(bin.accuracy), py(bin.mean_confidence)) - 4 - (b % 2) * 10},
+                cv::FONT_HERSHEY_SIMPLEX, 0.28, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
   }
   cv::line(m, {px(0), py(0)}, {px(1), py(1)}, cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
   cv::rectangle(m, {px(0), py(1)}, {px(1), py(0)}, cv::Scalar(0, 0, 0));
@@ -144,8 +146,8 @@ image_io::RgbImage draw_reliability_diagram(const Calibration& c, const std::str
   }
   cv::putText(m, "predicted p_S", {px(0.35), bottom + 30}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   char line[96];
-  std::snprintf(line, sizeof(line), "n %d, ECE %.3f (success rate per bin)", c.count, c.expected_calibration_error);
-  cv::putText(m, title, {6, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  std::snprintf(line, sizeof(line), "n %d, ECE %.3f; bars: success rate, red: mean p_S", c.count, c.expected_calibration_error);
+  cv::putText(m, title, {6, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.36, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(m, line, {6, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.36, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return from_mat(m);
 }

@@ -16,6 +16,7 @@
 #include "agdds/geometry/se3.hpp"
 #include "agdds/grasp/gripper.hpp"
 #include "agdds/inference/grasp_model_file.hpp"
+#include "agdds/splat/ply_io.hpp"
 #include "grasp_dataset_io.hpp"
 #include "grasp_dataset_scene.hpp"
 #include "grasp_eval_metrics.hpp"
@@ -227,6 +228,25 @@ TEST_F(EvalTool, GivenATinyShardAndTwoRandomModelsThenEveryColumnIsWrittenForBot
             0)
       << std::ifstream(dir / "log2.txt").rdbuf();
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
+
+  // And of a 3DGS .ply: the synthetic map as Gaussians, rendered by the splat renderer.
+  const grasp_dataset::MapPoints m = synthetic_map(centre);
+  splat::GaussianMap map;
+  map.set_zero(static_cast<int>(m.offsets_m.cols()));
+  for (int i = 0; i < map.size(); ++i) {
+    map.means.row(i) = (centre.cast<float>() + m.offsets_m.col(i)).transpose();
+    map.log_scales(i) = std::log(0.004f);
+    map.opacity_logits(i) = 2.0f;
+    map.target_logits(i) = m.target_prob[i] > 0.5f ? 3.0f : -3.0f;
+  }
+  const std::string ply = (dir / "map.ply").string(), png2 = (dir / "grasps_ply.png").string();
+  splat::write_3dgs_ply(ply, map);
+  ASSERT_EQ(run_command(std::string(AGDDS_BIN_GRASP_PICTURES) + " --model " + normalized + " --ply " + ply +
+                        " --samples 8 --steps 5 --fit-steps 2 --width 160 --height 120 --threads 1 -o " + png2 + " > " +
+                        (dir / "log3.txt").string() + " 2>&1"),
+            0)
+      << std::ifstream(dir / "log3.txt").rdbuf();
+  EXPECT_GT(std::filesystem::file_size(png2), 1000u);
 }
 
 }  // namespace
