@@ -377,7 +377,7 @@ std::string markdown(const json& r, const Options& o, double seconds) {
                 }().c_str(),
                 o.samples, o.steps, o.fit_steps, o.trials_per_map, (unsigned long long)o.seed, seconds);
   md += buf;
-  md += "| model | head | labels (successes) | AP | ECE labels | Ang acc. (deg) | Trans acc. (cm) | Ang rec. (deg) | "
+  md += "| model | head | (map, label) pairs (successes) | AP | ECE labels | Ang acc. (deg) | Trans acc. (cm) | Ang rec. (deg) | "
         "Trans rec. (cm) | executed (successes) | ECE executed |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const json& row : r.at("rows")) {
     std::snprintf(buf, sizeof(buf), "| %s | %s | %d (%d) | %s | %s | %s | %s | %s | %s | %d (%d) | %s |\n",
