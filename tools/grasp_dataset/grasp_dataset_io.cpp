@@ -164,23 +164,27 @@ geometry::Pose pose_from_json(const json& j) {
   return geometry::make_pose(Eigen::Vector3d(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()), q);
 }
 
-bool scene_points_from_stored_map(const MapPoints& stored, const inference::MapPointSettings& settings,
-                                  inference::MapPointSet* out, inference::MapPointError* error) {
-  const int n = static_cast<int>(stored.offsets_m.cols());
-  static constexpr float kClamp = 1e-4f;
-  auto logit = [](float p) {
-    p = std::min(1.0f - kClamp, std::max(kClamp, p));
-    return std::log(p / (1.0f - p));
+splat::GaussianMap gaussian_map_from_stored_map(const MapPoints& stored, double probability_clamp) {
+  auto logit = [probability_clamp](double p) {
+    p = std::clamp(p, probability_clamp, 1.0 - probability_clamp);
+    return static_cast<float>(std::log(p / (1.0 - p)));
   };
+  const int n = static_cast<int>(stored.offsets_m.cols());
   splat::GaussianMap map;
   map.set_zero(n);
-  const Eigen::Vector3f origin = stored.origin_world.cast<float>();
   for (int i = 0; i < n; ++i) {
-    map.means.row(i) = (origin + stored.offsets_m.col(i)).transpose();
+    const Eigen::Vector3d mean = stored.origin_world + stored.offsets_m.col(i).cast<double>();
+    map.means.row(i) = mean.cast<float>().transpose();
+    map.log_scales(i) = static_cast<float>(std::log(0.002));
     map.opacity_logits(i) = logit(stored.opacity[i]);
     map.target_logits(i) = logit(stored.target_prob[i]);
   }
-  return inference::extract_map_points(map, settings, out, error);
+  return map;
+}
+
+bool scene_points_from_stored_map(const MapPoints& stored, const inference::MapPointSettings& settings,
+                                  inference::MapPointSet* out, inference::MapPointError* error, double probability_clamp) {
+  return inference::extract_map_points(gaussian_map_from_stored_map(stored, probability_clamp), settings, out, error);
 }
 
 namespace {

@@ -42,13 +42,18 @@ nlohmann::json encode_map_points(const MapPoints& points);
 /// The inverse of encode_map_points (values quantised). Throws std::runtime_error on bad data.
 MapPoints decode_map_points(const nlohmann::json& j);
 
-/// The grasp model's ScenePoints of a stored map, exactly as training sees them: a GaussianMap
-/// with means = origin + offsets, opacity_logits = logit(opacity) and target_logits =
-/// logit(target_prob) (both probabilities clamped to [1e-4, 1 - 1e-4]; the other parameters are
-/// irrelevant to the extraction), then inference::extract_map_points with `settings`.
-/// Returns false with `error` set when the map cannot condition the model (see extract_map_points).
+/// The GaussianMap a stored map stands for, as training and evaluation see it: means = origin +
+/// offsets (in double, then float), opacity_logits = logit(opacity), target_logits =
+/// logit(target_prob), both probabilities clamped to [clamp, 1 - clamp]; log_scales log(2 mm) and
+/// colours 0 (the extraction ignores both).
+splat::GaussianMap gaussian_map_from_stored_map(const MapPoints& stored, double probability_clamp = 1e-4);
+
+/// The grasp model's ScenePoints of a stored map: inference::extract_map_points with `settings` on
+/// gaussian_map_from_stored_map(stored, probability_clamp). The one conversion for training and
+/// evaluation. Returns false with `error` set when the map cannot condition the model.
 bool scene_points_from_stored_map(const MapPoints& stored, const inference::MapPointSettings& settings,
-                                  inference::MapPointSet* out, inference::MapPointError* error);
+                                  inference::MapPointSet* out, inference::MapPointError* error,
+                                  double probability_clamp = 1e-4);
 
 /// Pose as stored in records: [x, y, z, qw, qx, qy, qz].
 nlohmann::json pose_json(const geometry::Pose& pose);
