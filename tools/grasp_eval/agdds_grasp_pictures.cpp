@@ -51,6 +51,8 @@ int run(int argc, char** argv) {
   app.add_option("--steps", steps, "annealed Langevin steps")->check(CLI::Range(1, 100000));
   app.add_option("--fit-steps", fit_steps, "noise-free fit steps")->check(CLI::Range(0, 100000));
   app.add_option("--sample-seed", seed, "sampling seed");
+  bool labelled = false;
+  app.add_flag("--labelled", labelled, "with --shard: draw the scene's labelled successful grasps (at their stored opening) instead of samples, coloured by the model's p_S");
   app.add_option("--top", top, "draw only the TOP highest-p_S grasps (0 = all)")->check(CLI::Range(0, 100000));
   app.add_option("--eye", eye, "camera position x,y,z (m, world)")->delimiter(',')->expected(3);
   app.add_option("--look-at", look, "point the optical axis passes through (default: the target centre)")->delimiter(',')->expected(3);
@@ -93,13 +95,29 @@ int run(int argc, char** argv) {
   const inference::ScenePointIndex index = file.model.make_index(points.points);
   inference::LangevinSettings ls;
   ls.sample_count = samples, ls.annealed_steps = steps, ls.fit_steps = fit_steps, ls.seed = seed;
-  const inference::LangevinResult sampled = inference::sample_grasps(file.model, index, ls, pool);
-  const auto evaluated = inference::evaluate_batch(file.model, index, sampled.grasps, sampled.final_sigma, false, pool);
+  std::vector<Pose> centre_T_tcp;
+  std::vector<double> openings_m;
+  if (labelled) {
+    if (shard.empty()) throw std::runtime_error("--labelled needs --shard");
+    for (const auto& g : record.at("grasps")) {
+      if (g.at("outcome").get<std::string>() != "success") continue;
+      Pose p = grasp_dataset::pose_from_json(g.at("world_T_tcp"));
+      p.translation() -= points.points.centre_world;
+      centre_T_tcp.push_back(p);
+      openings_m.push_back(g.value("opening_m", 2 * grasp::PandaLikeGripper::kFingerStrokeM));
+    }
+    samples = static_cast<int>(centre_T_tcp.size());
+  } else {
+    centre_T_tcp = inference::sample_grasps(file.model, index, ls, pool).grasps;
+    openings_m.assign(centre_T_tcp.size(), 2 * grasp::PandaLikeGripper::kFingerStrokeM);
+  }
+  const auto evaluated = inference::evaluate_batch(file.model, index, centre_T_tcp,
+                                                   inference::langevin_sigma(ls.min_phase, ls.sigma_base), false, pool);
   std::vector<grasp_eval::GraspDrawing> grasps;
-  for (std::size_t i = 0; i < sampled.grasps.size(); ++i) {
-    Pose g = sampled.grasps[i];
+  for (std::size_t i = 0; i < centre_T_tcp.size(); ++i) {
+    Pose g = centre_T_tcp[i];
     g.translation() += points.points.centre_world;
-    grasps.push_back({g, 2 * grasp::PandaLikeGripper::kFingerStrokeM, evaluated[i].head.p_success});
+    grasps.push_back({g, openings_m[i], evaluated[i].head.p_success});
   }
   std::stable_sort(grasps.begin(), grasps.end(), [](const auto& a, const auto& b) { return a.p_success > b.p_success; });
   if (top > 0 && static_cast<int>(grasps.size()) > top) grasps.resize(top);
@@ -129,9 +147,9 @@ int run(int argc, char** argv) {
     background = {frame.width, frame.height, frame.rgb};
   }
   char caption[256];
-  std::snprintf(caption, sizeof(caption), "%s | %s head | %zu of %d grasps, best p_S %.2f", what.c_str(),
+  std::snprintf(caption, sizeof(caption), "%s | %s head | %zu of %d %s, best p_S %.2f", what.c_str(),
                 inference::to_string(file.model.architecture().head), grasps.size(), samples,
-                grasps.empty() ? 0.0 : grasps.front().p_success);
+                labelled ? "labelled successes" : "sampled grasps", grasps.empty() ? 0.0 : grasps.front().p_success);
   image_io::write_png(out, grasp_eval::draw_grasps(background, cam, world_T_camera, grasps, caption));
   std::printf("%s: %zu grasps drawn (best p_S %.3f) -> %s\n", what.c_str(), grasps.size(),
               grasps.empty() ? 0.0 : grasps.front().p_success, out.c_str());
