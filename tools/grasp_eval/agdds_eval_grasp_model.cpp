@@ -97,7 +97,9 @@ struct ModelTotals {
   json maps = json::array();
 };
 
-std::vector<std::string> shard_files(const std::vector<std::string>& paths) {
+/// The shard files of `paths` (files, or folders of *.zst sorted by name). A missing path throws,
+/// unless `missing_ok` (extra seeds given): then it is reported and skipped.
+std::vector<std::string> shard_files(const std::vector<std::string>& paths, bool missing_ok) {
   std::vector<std::string> files;
   for (const std::string& p : paths) {
     if (std::filesystem::is_directory(p)) {
@@ -108,6 +110,8 @@ std::vector<std::string> shard_files(const std::vector<std::string>& paths) {
       files.insert(files.end(), in_dir.begin(), in_dir.end());
     } else if (std::filesystem::exists(p)) {
       files.push_back(p);
+    } else if (missing_ok) {
+      std::fprintf(stderr, "no shard file or folder %s: only the extra seeds are evaluated from it\n", p.c_str());
     } else {
       throw std::runtime_error("no shard file or folder " + p);
     }
@@ -470,7 +474,7 @@ int run(int argc, char** argv) {
 
   int from_shards = 0;
   std::set<std::uint64_t> seen;
-  for (const std::string& file : shard_files(o.shards)) {
+  for (const std::string& file : shard_files(o.shards, !o.extra_seeds.empty())) {
     for (json& rec : grasp_dataset::read_shard(file)) {
       if (o.max_scenes && from_shards >= o.max_scenes) break;
       if (rec.value("type", "") != "scene" || rec.value("split", "") != o.split) continue;
