@@ -61,6 +61,7 @@ struct Options {
   std::vector<std::string> models;
   std::vector<std::string> shards = {"data/grasp_dataset"};
   std::string split = "test";
+  std::vector<std::string> extra_shards;  ///< every scene record of these counts, whatever its split
   std::string extra_seeds;  ///< FIRST:END or empty
   int extra_steps_per_view = 1000;
   int max_scenes = 0;       ///< 0 = every held-out record
@@ -370,10 +371,11 @@ std::string markdown(const json& r, const Options& o, double seconds) {
   std::string md = "# Grasp model evaluation\n\n";
   char buf[512];
   std::snprintf(buf, sizeof(buf),
-                "%zu held-out scenes (split \"%s\"%s), maps after %s views; %d sampled grasps per map (%d + %d "
+                "%zu held-out scenes (split \"%s\" of the shards%s%s), maps after %s views; %d sampled grasps per map (%d + %d "
                 "Langevin steps), %d of them and the best executed per map (floating trial after the hand pre-check); "
                 "seed %llu; %.0f s.\n\n",
-                r.at("scenes").size(), o.split.c_str(), o.extra_seeds.empty() ? "" : (", extra seeds " + o.extra_seeds).c_str(),
+                r.at("scenes").size(), o.split.c_str(), o.extra_shards.empty() ? "" : ", every scene of the extra shards",
+                o.extra_seeds.empty() ? "" : (", extra seeds " + o.extra_seeds).c_str(),
                 [&] {
                   std::string v;
                   for (int x : o.views) v += (v.empty() ? "" : ",") + std::to_string(x);
@@ -437,6 +439,8 @@ int run(int argc, char** argv) {
   app.add_option("--shards", o.shards, "shard files or folders of shard_*.zst (read only)");
   app.add_option("--split", o.split, "records of this split are evaluated");
   app.add_option("--max-scenes", o.max_scenes, "at most this many shard scenes, in seed order (0 = all)")->check(CLI::Range(0, 1000000));
+  app.add_option("--extra-shards", o.extra_shards,
+                 "shards of scenes generated apart from the training set (agdds_grasp_dataset --seeds 1000000:...): every record counts");
   app.add_option("--extra-seeds", o.extra_seeds, "also scenes FIRST:END generated now (use seeds never trained on, e.g. 1000000:1000004)");
   app.add_option("--extra-steps-per-view", o.extra_steps_per_view, "mapping steps per view for the extra scenes")->check(CLI::Range(1, 100000));
   app.add_option("--views", o.views, "maps after these numbers of views")->delimiter(',')->check(CLI::Range(2, 5));
@@ -483,6 +487,12 @@ int run(int argc, char** argv) {
     }
   }
   std::fprintf(stderr, "%d %s scenes from the shards\n", from_shards, o.split.c_str());
+  int from_extra_shards = 0;
+  for (const std::string& file : shard_files(o.extra_shards, false))
+    for (json& rec : grasp_dataset::read_shard(file))
+      if (rec.value("type", "") == "scene" && seen.insert(rec.at("seed").get<std::uint64_t>()).second)
+        from_extra_shards += evaluator.add_scene(std::move(rec));
+  if (!o.extra_shards.empty()) std::fprintf(stderr, "%d scenes from the extra shards\n", from_extra_shards);
   if (!o.extra_seeds.empty()) {
     std::uint64_t first = 0, end = 0;
     if (std::sscanf(o.extra_seeds.c_str(), "%lu:%lu", &first, &end) != 2 || end <= first)
