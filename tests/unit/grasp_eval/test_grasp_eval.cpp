@@ -172,9 +172,10 @@ TEST_F(EvalTool, GivenATinyShardAndTwoRandomModelsThenEveryColumnIsWrittenForBot
                                          i % 2 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
     grasps.push_back({{"world_T_tcp", grasp_dataset::pose_json(g)}, {"outcome", outcomes[i]}});
   }
-  grasp_dataset::append_record(shard, {{"type", "scene"}, {"seed", seed}, {"split", "test"}, {"kind", "single"},
-                                       {"objects", 1}, {"pose_hash", std::to_string(scene.pose_hash())},
-                                       {"maps", maps}, {"grasps", grasps}});
+  const json test_record = {{"type", "scene"}, {"seed", seed}, {"split", "test"}, {"kind", "single"},
+                             {"objects", 1}, {"pose_hash", std::to_string(scene.pose_hash())},
+                             {"maps", maps}, {"grasps", grasps}};
+  grasp_dataset::append_record(shard, test_record);
   // A training record is not evaluated.
   grasp_dataset::append_record(shard, {{"type", "scene"}, {"seed", 10}, {"split", "train"}, {"maps", maps}, {"grasps", grasps}});
 
@@ -219,6 +220,28 @@ TEST_F(EvalTool, GivenATinyShardAndTwoRandomModelsThenEveryColumnIsWrittenForBot
   ASSERT_EQ(run_command(again), 0);
   const json r2 = json::parse(std::ifstream(out2 + "/eval.json"));
   EXPECT_EQ(r2.at("rows"), r.at("rows"));
+
+  // The same record in an extra shard counts whatever its split (here relabelled "train").
+  const std::string extra = (dir / "extra.zst").string();
+  json relabelled = test_record;
+  relabelled["split"] = "train";
+  grasp_dataset::append_record(extra, relabelled);
+  const std::string out3 = (dir / "eval3").string();
+  ASSERT_EQ(run_command(std::string(AGDDS_BIN_EVAL_GRASP_MODEL) + " --model " + unnormalized + " --shards " +
+                        (dir / "missing").string() + " --extra-shards " + extra + " --views 2 --samples 4 --steps 3" +
+                        " --fit-steps 1 --trials-per-map 0 --threads 1 --out-dir " + out3 + " > " +
+                        (dir / "log4.txt").string() + " 2>&1"),
+            1)
+      << "a missing shard path fails when no extra seeds are given";
+  ASSERT_EQ(run_command(std::string(AGDDS_BIN_EVAL_GRASP_MODEL) + " --model " + unnormalized + " --shards " + extra +
+                        " --split none --extra-shards " + extra + " --views 2 --samples 4 --steps 3 --fit-steps 1" +
+                        " --trials-per-map 0 --threads 1 --out-dir " + out3 + " > " + (dir / "log4.txt").string() + " 2>&1"),
+            0)
+      << std::ifstream(dir / "log4.txt").rdbuf();
+  const json r3 = json::parse(std::ifstream(out3 + "/eval.json"));
+  ASSERT_EQ(r3.at("scenes").size(), 1u);
+  EXPECT_EQ(r3["rows"][0].at("label_count").get<int>(), 5);
+  EXPECT_EQ(r3["rows"][0].at("best_grasp_by_views").at("2").at("trials").get<int>(), 1);
 
   // Pictures of the same stored map.
   const std::string png = (dir / "grasps.png").string();
