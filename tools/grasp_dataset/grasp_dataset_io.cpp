@@ -2,6 +2,9 @@
 
 #include <zstd.h>
 
+#include <algorithm>
+#include <random>
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -148,6 +151,52 @@ MapPoints decode_map_points(const json& j) {
     p.opacity.push_back(opacity[i] / 255.0f);
   }
   return p;
+}
+
+const char* split_of(std::uint64_t seed) { return seed % 10 == 9 ? "test" : seed % 10 == 8 ? "validation" : "train"; }
+
+SceneChoice scene_choice(std::uint64_t seed) {
+  std::mt19937 rng(static_cast<std::uint32_t>(seed * 2654435761u + 12345u));
+  const double u = std::uniform_real_distribution<double>(0, 1)(rng);
+  if (u < 0.7) return {"pile", std::uniform_int_distribution<int>(4, 10)(rng)};
+  if (u < 0.9) return {"packed", std::uniform_int_distribution<int>(4, 8)(rng)};
+  return {"single", 1};
+}
+
+json pose_json(const geometry::Pose& T) {
+  const Eigen::Quaterniond q(T.linear());
+  const Eigen::Vector3d p = T.translation();
+  return json::array({p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()});
+}
+
+geometry::Pose pose_from_json(const json& j) {
+  Eigen::Quaterniond q(j.at(3).get<double>(), j.at(4).get<double>(), j.at(5).get<double>(), j.at(6).get<double>());
+  q.normalize();
+  return geometry::make_pose(Eigen::Vector3d(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()), q);
+}
+
+splat::GaussianMap gaussian_map_from_stored_map(const MapPoints& stored, double probability_clamp) {
+  auto logit = [probability_clamp](double p) {
+    p = std::clamp(p, probability_clamp, 1.0 - probability_clamp);
+    return static_cast<float>(std::log(p / (1.0 - p)));
+  };
+  const int n = static_cast<int>(stored.offsets_m.cols());
+  splat::GaussianMap map;
+  map.set_zero(n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d mean = stored.origin_world + stored.offsets_m.col(i).cast<double>();
+    map.means.row(i) = mean.cast<float>().transpose();
+    map.log_scales(i) = static_cast<float>(std::log(0.002));
+    map.opacity_logits(i) = logit(stored.opacity[i]);
+    map.target_logits(i) = logit(stored.target_prob[i]);
+  }
+  return map;
+}
+
+Expected<inference::MapPointSet> scene_points_from_stored_map(const MapPoints& stored,
+                                                              const inference::MapPointSettings& settings,
+                                                              double probability_clamp) {
+  return inference::extract_map_points(gaussian_map_from_stored_map(stored, probability_clamp), settings);
 }
 
 namespace {

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "agdds/geometry/se3.hpp"
+#include "agdds/inference/map_point_set.hpp"
 #include "agdds/splat/gaussian_map.hpp"
 
 namespace agdds::grasp_dataset {
@@ -50,6 +52,35 @@ MapPoints select_map_points(const splat::GaussianMap& map, const Eigen::Vector3d
 nlohmann::json encode_map_points(const MapPoints& points);
 /// The inverse of encode_map_points (values quantised). Throws std::runtime_error on bad data.
 MapPoints decode_map_points(const nlohmann::json& j);
+
+/// The GaussianMap a stored map stands for, as training and evaluation see it: means = origin +
+/// offsets (in double, then float), opacity_logits = logit(opacity), target_logits =
+/// logit(target_prob), both probabilities clamped to [clamp, 1 - clamp]; log_scales log(2 mm) and
+/// colours 0 (the extraction ignores both).
+splat::GaussianMap gaussian_map_from_stored_map(const MapPoints& stored, double probability_clamp = 1e-4);
+
+/// The grasp model's ScenePoints of a stored map: inference::extract_map_points with `settings` on
+/// gaussian_map_from_stored_map(stored, probability_clamp). The one conversion for training and
+/// evaluation. A Failure with the reason when the map cannot condition the model.
+Expected<inference::MapPointSet> scene_points_from_stored_map(const MapPoints& stored,
+                                                              const inference::MapPointSettings& settings = {},
+                                                              double probability_clamp = 1e-4);
+
+/// Pose as stored in records: [x, y, z, qw, qx, qy, qz].
+nlohmann::json pose_json(const geometry::Pose& pose);
+/// The inverse of pose_json (quaternion normalised). Throws nlohmann::json::exception on bad data.
+geometry::Pose pose_from_json(const nlohmann::json& j);
+
+/// Which scene a seed makes: 70 % piles of 4-10 objects, 20 % packed (4-8), 10 % single objects.
+struct SceneChoice {
+  std::string kind;
+  int objects = 1;
+};
+
+/// Training split by seed: 0-7 train, 8 validation, 9 test (the last digit of the seed).
+const char* split_of(std::uint64_t seed);
+
+SceneChoice scene_choice(std::uint64_t seed);
 
 std::string base64_encode(const std::uint8_t* data, std::size_t size);
 std::vector<std::uint8_t> base64_decode(const std::string& text);

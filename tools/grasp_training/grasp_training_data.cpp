@@ -33,11 +33,6 @@ Split split_from_string(const std::string& s) {
   throw std::runtime_error("unknown split \"" + s + "\"");
 }
 
-double clamped_logit(double p, double clamp) {
-  p = std::clamp(p, clamp, 1.0 - clamp);
-  return std::log(p / (1.0 - p));
-}
-
 void fnv1a(std::uint64_t& h, const std::string& bytes) {
   for (unsigned char c : bytes) {
     h ^= c;
@@ -78,37 +73,6 @@ int TrainingData::scene_count(Split split) const {
 
 double yaw_rad(int k, int count) { return 2.0 * 3.14159265358979323846 * k / count; }
 
-Pose pose_from_json(const json& j) {
-  if (!j.is_array() || j.size() != 7) throw std::runtime_error("world_T_tcp: expected [x, y, z, qw, qx, qy, qz]");
-  double v[7];
-  for (int i = 0; i < 7; ++i) {
-    v[i] = j[i].get<double>();
-    if (!std::isfinite(v[i])) throw std::runtime_error("world_T_tcp: non-finite entry");
-  }
-  Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-  if (q.norm() < 1e-9) throw std::runtime_error("world_T_tcp: zero quaternion");
-  q.normalize();
-  Pose pose = Pose::Identity();
-  pose.linear() = q.toRotationMatrix();
-  pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-  return pose;
-}
-
-splat::GaussianMap gaussian_map_from_record(const json& map_points, double probability_clamp) {
-  const grasp_dataset::MapPoints points = grasp_dataset::decode_map_points(map_points);
-  const int n = static_cast<int>(points.offsets_m.cols());
-  splat::GaussianMap map;
-  map.set_zero(n);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d mean = points.origin_world + points.offsets_m.col(i).cast<double>();
-    map.means.row(i) = mean.cast<float>().transpose();
-    map.log_scales(i) = static_cast<float>(std::log(0.002));
-    map.opacity_logits(i) = static_cast<float>(clamped_logit(points.opacity[i], probability_clamp));
-    map.target_logits(i) = static_cast<float>(clamped_logit(points.target_prob[i], probability_clamp));
-  }
-  return map;
-}
-
 bool scene_from_record(const json& record, const TrainingDataSettings& settings, const inference::GraspEnergyModel& model,
                        TrainingScene* out, int* skipped_maps) {
   TrainingScene scene;
@@ -119,20 +83,19 @@ bool scene_from_record(const json& record, const TrainingDataSettings& settings,
     const std::string outcome = g.at("outcome").get<std::string>();
     if (outcome != "success" && outcome != "drop" && outcome != "fail")
       throw std::runtime_error("seed " + std::to_string(scene.seed) + ": unknown outcome \"" + outcome + "\"");
-    scene.world_T_tcp.push_back(pose_from_json(g.at("world_T_tcp")));
+    scene.world_T_tcp.push_back(grasp_dataset::pose_from_json(g.at("world_T_tcp")));
     scene.success.push_back(outcome == "success" ? 1 : 0);
   }
   for (const json& m : record.at("maps")) {
-    const splat::GaussianMap map = gaussian_map_from_record(m.at("points"), settings.probability_clamp);
-    inference::MapPointSet set;
-    inference::MapPointError error;
-    if (!inference::extract_map_points(map, settings.map_points, &set, &error)) {
+    Expected<inference::MapPointSet> set = grasp_dataset::scene_points_from_stored_map(
+        grasp_dataset::decode_map_points(m.at("points")), settings.map_points, settings.probability_clamp);
+    if (!set) {
       if (skipped_maps) ++*skipped_maps;
       continue;
     }
     TrainingMap tm;
     tm.view_count = m.value("views", 0);
-    tm.points = std::move(set.points);
+    tm.points = std::move(set->points);
     tm.index = std::make_shared<const inference::ScenePointIndex>(model.make_index(tm.points));
     tm.yaw_indices.push_back(tm.index);
     for (int k = 1; k < std::max(1, settings.yaw_copies); ++k) {

@@ -78,15 +78,6 @@ struct TrainingData {
   int scene_count(Split split) const;
 };
 
-/// world_T_tcp from the dataset's [x, y, z, qw, qx, qy, qz] (quaternion normalised).
-/// Precondition: 7 finite numbers (std::runtime_error).
-Pose pose_from_json(const nlohmann::json& j);
-
-/// The GaussianMap that a stored map stands for: means = origin + offsets,
-/// opacity_logits = logit(opacity), target_logits = logit(target probability), both probabilities
-/// clamped to [clamp, 1 - clamp]; log_scales log(2 mm), colours 0 (the extraction ignores both).
-splat::GaussianMap gaussian_map_from_record(const nlohmann::json& map_points, double probability_clamp);
-
 /// One scene record into a TrainingScene (maps extracted and indexed with `model`'s cell size).
 /// Returns false (and counts the refused maps into *skipped_maps) when no map is usable or the
 /// scene has no grasp.
