@@ -153,16 +153,6 @@ MapPoints decode_map_points(const json& j) {
   return p;
 }
 
-const char* split_of(std::uint64_t seed) { return seed % 10 == 9 ? "test" : seed % 10 == 8 ? "validation" : "train"; }
-
-SceneChoice scene_choice(std::uint64_t seed) {
-  std::mt19937 rng(static_cast<std::uint32_t>(seed * 2654435761u + 12345u));
-  const double u = std::uniform_real_distribution<double>(0, 1)(rng);
-  if (u < 0.7) return {"pile", std::uniform_int_distribution<int>(4, 10)(rng)};
-  if (u < 0.9) return {"packed", std::uniform_int_distribution<int>(4, 8)(rng)};
-  return {"single", 1};
-}
-
 json pose_json(const geometry::Pose& T) {
   const Eigen::Quaterniond q(T.linear());
   const Eigen::Vector3d p = T.translation();

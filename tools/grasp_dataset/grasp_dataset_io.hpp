@@ -71,17 +71,6 @@ nlohmann::json pose_json(const geometry::Pose& pose);
 /// The inverse of pose_json (quaternion normalised). Throws nlohmann::json::exception on bad data.
 geometry::Pose pose_from_json(const nlohmann::json& j);
 
-/// Which scene a seed makes: 70 % piles of 4-10 objects, 20 % packed (4-8), 10 % single objects.
-struct SceneChoice {
-  std::string kind;
-  int objects = 1;
-};
-
-/// Training split by seed: 0-7 train, 8 validation, 9 test (the last digit of the seed).
-const char* split_of(std::uint64_t seed);
-
-SceneChoice scene_choice(std::uint64_t seed);
-
 std::string base64_encode(const std::uint8_t* data, std::size_t size);
 std::vector<std::uint8_t> base64_decode(const std::string& text);
 
