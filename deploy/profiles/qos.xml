@@ -20,7 +20,7 @@
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
     </data_reader>
 
-    <!-- Replies and events (progress, frame status, results): reliable, volatile, KEEP_ALL, 64 deep. -->
+    <!-- Events (progress, results): reliable, volatile, KEEP_ALL, 64 deep. -->
     <data_writer profile_name="event.writer">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>64</max_samples><max_instances>1</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>

@@ -15,8 +15,11 @@ inline constexpr const char* kParticipantProfile = "agdds_participant";
 inline constexpr const char* kDomainEnv = "AGDDS_DOMAIN_ID";
 inline constexpr const char* kProfileEnv = "AGDDS_DDS_PROFILE";
 
-/// Highest domain id whose ports stay below 65536 with our port mapping (7400 + 250 * id + ...).
-inline constexpr int kMaxDomainId = 232;
+/// Highest domain id whose ports all stay below 65536 with our profile: a participant's user
+/// unicast port is 7400 + 250 * id + 11 + 2 * participant_id, and the loopback profile probes
+/// participant ids 0..63 as initial peers (maxInitialPeersRange 64), so id 232 would need port
+/// 65537 ("Calculated port number is too high"); 231 tops out at 65287.
+inline constexpr int kMaxDomainId = 231;
 
 /// Options common to every binary (see add_dds_cli_options in cli.hpp).
 struct DdsOptions {

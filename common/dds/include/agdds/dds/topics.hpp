@@ -94,7 +94,9 @@ inline TopicSpec<msg::GraspOutcome> grasp_execute_reply() { return {TOPIC_GRASP_
 inline TopicSpec<msg::GaussianMap> gaussian_map() { return {TOPIC_GAUSSIAN_MAP, "state"}; }
 inline TopicSpec<msg::FisherDiagonal> fisher_diagonal() { return {TOPIC_FISHER_DIAGONAL, "state"}; }
 inline TopicSpec<msg::MappingProgress> mapping_progress() { return {TOPIC_MAPPING_PROGRESS, "event"}; }
-inline TopicSpec<msg::FrameStatus> frame_status() { return {TOPIC_FRAME_STATUS, "event"}; }
+// One status answers each frame, so it is a reply: TRANSIENT_LOCAL, or a status written before the
+// mapping writer matched the sender's reader would be lost (discovery is not symmetric in time).
+inline TopicSpec<msg::FrameStatus> frame_status() { return {TOPIC_FRAME_STATUS, "reply"}; }
 
 inline TopicSpec<msg::GraspSampleRequest> grasp_sample_request() { return {TOPIC_GRASP_SAMPLE_REQUEST, "request"}; }
 inline TopicSpec<msg::GraspSet> grasp_sample_reply() { return {TOPIC_GRASP_SET, "reply"}; }
