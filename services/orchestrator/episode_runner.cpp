@@ -5,42 +5,48 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <nlohmann/json.hpp>
 
-#include "agdds/dds/request_reply.hpp"
-#include "agdds/dds/status_publisher.hpp"
-#include "agdds/image_io/image_io.hpp"
+#include "agdds/dds/time.hpp"
 #include "agdds/msg_convert/convert.hpp"
-#include "agdds/msg_convert/frame_convert.hpp"
-#include "agdds/msg_convert/map_convert.hpp"
-#include "agdds/msg_convert/map_versions.hpp"
-#include "agdds/frames/map_pictures.hpp"
-#include "agdds/splat/splat_renderer.hpp"
 #include "agdds/views/candidate_views.hpp"
+#include "episode_pictures.hpp"
 
 namespace agdds::orchestrator {
 namespace {
 
-using dds::Millis;
 using Clock = std::chrono::steady_clock;
 using json = nlohmann::json;
-
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+msg::SceneKind scene_kind(const std::string& k) {
+  if (k == "packed") return msg::SCENE_PACKED;
+  if (k == "single") return msg::SCENE_SINGLE;
+  return msg::SCENE_PILE;
+}
+
+msg::ViewMethod view_method(const std::string& m) {
+  if (m == "fisherrf") return msg::VIEW_FISHER_RF;
+  if (m == "breyer") return msg::VIEW_BREYER;
+  if (m == "random") return msg::VIEW_RANDOM;
+  if (m == "fixed") return msg::VIEW_FIXED;
+  return msg::VIEW_INFORMATION_GAIN;
+}
+
+double round_to(double v, double unit) { return std::round(v / unit) * unit; }
+
+// Progress lines on stdout and on the episode progress topic.
 class Progress {
  public:
   Progress(dds::Node& node, const EpisodeOptions& o) : writer_(node, dds::topics::episode_progress()), o_(o) {}
-  void report(msg::EpisodePhase phase, uint32_t views, uint32_t planned, const std::string& text) {
-    std::printf("[episode %s] %6.1f s  %s\n", o_.episode_id.c_str(), since(t0_), text.c_str());
+  void operator()(msg::EpisodePhase phase, std::uint32_t views, const std::string& text) {
+    std::printf("[%s] %6.1f s  %s\n", o_.episode_id.c_str(), since(t0_), text.c_str());
     std::fflush(stdout);
     msg::EpisodeProgress p;
     p.header().stamp(dds::now_stamp());
     p.episode_id(o_.episode_id);
     p.phase(phase);
     p.views_captured(views);
-    p.views_planned(planned);
+    p.views_planned(static_cast<std::uint32_t>(o_.fixed_views + (o_.method == "fixed" ? 0 : o_.active_views)));
     p.elapsed_s(since(t0_));
     p.message(text.substr(0, 255));
     writer_.write(p);
@@ -53,319 +59,376 @@ class Progress {
   Clock::time_point t0_ = Clock::now();
 };
 
-// Services seen on the status topic within `wait`, by name.
-std::map<std::string, msg::ServiceStatus> running_services(dds::Reader<msg::ServiceStatus>& status, Millis wait) {
-  std::map<std::string, msg::ServiceStatus> out;
-  const auto deadline = Clock::now() + wait;
-  while (Clock::now() < deadline)
-    if (auto s = status.take(Millis(100)))
-      if (s->state() != msg::SERVICE_STOPPING) out[s->service_name().to_string()] = *s;
-  return out;
-}
+// The episode's state while it runs: what every phase reads and adds to.
+struct Episode {
+  const EpisodeOptions& o;
+  EpisodeServices& s;
+  Progress& progress;
+  EpisodeRecord& rec;
+  EpisodePictures pictures;
+  Eigen::Vector3d target = Eigen::Vector3d(0.5, 0, 0);
+  std::vector<CapturedView> views;
+  std::optional<msg_convert::MapVersion> map;
 
-msg::SceneKind scene_kind(const std::string& k) {
-  if (k == "pile") return msg::SCENE_PILE;
-  if (k == "packed") return msg::SCENE_PACKED;
-  if (k == "single") return msg::SCENE_SINGLE;
-  throw std::invalid_argument("unknown scene kind '" + k + "' (pile, packed, single)");
-}
+  std::uint32_t n() const { return static_cast<std::uint32_t>(views.size()); }
+  std::vector<std::uint32_t> view_ids() const {
+    std::vector<std::uint32_t> ids;
+    for (const auto& v : views) ids.push_back(v.frame.view_id());
+    return ids;
+  }
+  Expected<void> fail(const std::string& phase, const Failure& f) {
+    rec.failed_phase = phase;
+    rec.failure = f.reason;
+    progress(msg::PHASE_ABORTED, n(), phase + " failed: " + f.reason);
+    return f;
+  }
+};
 
-
-// Waits for the mapping service's map of the captured views, relaying its progress; records the
-// map in the report and draws map.png (the map rendered at each captured camera next to the image).
-bool map_fixed_views(const EpisodeOptions& o, const std::vector<msg::RgbdFrame>& frames,
-                     const msg_convert::MapVersionStore& map_versions,
-                     dds::Reader<msg::MappingProgress>& mapping_progress, dds::Reader<msg::FrameStatus>& frame_status,
-                     Progress& progress, json& report) {
-  namespace fs = std::filesystem;
+Expected<void> reset_scene(Episode& e) {
   const auto t = Clock::now();
-  std::vector<uint32_t> ids;
-  for (const auto& f : frames) ids.push_back(f.view_id());
-  const uint32_t n = static_cast<uint32_t>(frames.size());
-  auto covers_views = [&](const msg::GaussianMap& m) {
-    if (m.episode_id().to_string() != o.episode_id) return false;
-    for (uint32_t id : ids)
-      if (std::find(m.view_ids().begin(), m.view_ids().end(), id) == m.view_ids().end()) return false;
-    return true;
-  };
-  progress.report(msg::PHASE_MAPPING, n, o.fixed_views, "mapping: waiting for the map of views " + json(ids).dump());
-  std::optional<msg_convert::MapVersion> found;
-  const auto deadline = Clock::now() + std::chrono::duration<double>(o.mapping_timeout_s);
-  uint32_t last_step_reported = 0;
-  while (!found && Clock::now() < deadline) {
-    found = map_versions.wait_latest(o.episode_id, covers_views, Millis(200));
-    for (const auto& st : frame_status.take_all()) {
-      if (st.episode_id().to_string() == o.episode_id && !st.accepted()) {
-        progress.report(msg::PHASE_MAPPING, n, o.fixed_views,
-                        "mapping rejected view " + std::to_string(st.view_id()) + ": " + st.reason().to_string());
-        report["stages"].push_back({{"stage", "mapping"}, {"ok", false}, {"detail", st.reason().to_string()}, {"time_s", since(t)}});
-        return false;
-      }
-    }
-    for (const auto& p : mapping_progress.take_all()) {
-      if (p.episode_id().to_string() != o.episode_id) continue;
-      if (p.step() == p.total_steps() || p.step() >= last_step_reported + 250) {
-        last_step_reported = p.step() == p.total_steps() ? 0 : p.step();
-        char line[160];
-        std::snprintf(line, sizeof(line), "mapping: map v%llu step %u/%u, loss %.4f, %u Gaussians",
-                      static_cast<unsigned long long>(p.map_version()), p.step(), p.total_steps(), p.loss(),
-                      p.num_gaussians());
-        progress.report(msg::PHASE_MAPPING, n, o.fixed_views, line);
-      }
+  msg::SceneResetRequest reset;
+  reset.episode_id(e.o.episode_id);
+  reset.kind(scene_kind(e.o.scene_kind));
+  reset.seed(e.o.seed);
+  reset.num_objects(e.o.num_objects);
+  reset.target_object_id(-1);
+  e.progress(msg::PHASE_SCENE_RESET, 0,
+             "scene reset: " + e.o.scene_kind + ", seed " + std::to_string(e.o.seed) + ", " +
+                 std::to_string(e.o.num_objects) + " objects (settling in Simbody)");
+  Expected<msg::SceneDescription> d = e.s.reset_scene(reset);
+  e.rec.times.scene_reset_s += since(t);
+  if (!d) return e.fail("scene", d.failure());
+  json objects = json::array();
+  std::string target_family;
+  for (const auto& ob : d->objects()) {
+    const Eigen::Vector3d p = msg_convert::to_eigen(ob.pose().position());
+    objects.push_back({{"id", ob.object_id()}, {"family", ob.shape_family().to_string()},
+                       {"position_m", {p.x(), p.y(), p.z()}}, {"mass_kg", ob.mass_kg()}});
+    if (ob.object_id() == d->target_object_id()) {
+      e.target = p + Eigen::Vector3d(0, 0, 0.5 * ob.extent_m().z());
+      target_family = ob.shape_family().to_string();
     }
   }
-  if (!found) {
-    const std::string why = "no map of the captured views within " + std::to_string(int(o.mapping_timeout_s)) + " s";
-    progress.report(msg::PHASE_ABORTED, n, o.fixed_views, "mapping: " + why);
-    report["stages"].push_back({{"stage", "mapping"}, {"ok", false}, {"detail", why}, {"time_s", since(t)}});
-    return false;
-  }
-  const msg::GaussianMap* map = &found->map;
-  const uint64_t version = map->map_version();
-  // The mapping service publishes H_D before the map, so it is normally there already.
-  const auto h = found->fisher ? found->fisher : map_versions.wait_fisher(o.episode_id, version, Millis(5000));
-  double h_sum = 0;
-  if (h)
-    for (float v : h->h_means()) h_sum += v;
+  char hash[32];
+  std::snprintf(hash, sizeof(hash), "%016llx", static_cast<unsigned long long>(d->scene_hash()));
+  json& scene = e.rec.report["scene"];
+  scene["objects"] = objects;
+  scene["target_object_id"] = d->target_object_id();
+  scene["target_family"] = target_family;
+  scene["target_centre_m"] = {e.target.x(), e.target.y(), e.target.z()};
+  scene["hash"] = hash;
+  e.progress(msg::PHASE_SCENE_RESET, 0,
+             "scene ready: " + std::to_string(d->objects().size()) + " objects, target " +
+                 std::to_string(d->target_object_id()) + " (" + target_family + "), hash " + hash);
+  return {};
+}
 
-  // The map at each captured camera, at the camera's resolution.
-  json psnr = json::array();
-  std::vector<image_io::RgbImage> rows;
-  try {
-    const splat::GaussianMap gm = msg_convert::to_splat_map(*map);
-    splat::SplatRenderer renderer(splat::RenderSettings{1});
-    splat::RenderImages img;
-    msg_convert::FrameConversionSettings full;
-    full.downsample = 1;
-    for (const auto& f : frames) {
-      const Expected<frames::TrainingFrame> tf = msg_convert::to_training_frame(f, full);
-      if (!tf) continue;
-      const frames::TrainingFrame& frame = *tf;
-      renderer.render(gm, frame.camera, frame.world_T_camera, img);
-      psnr.push_back(std::round(100 * frames::rgb_psnr(img.rgb, frame.rgb)) / 100);
-      rows.push_back(frames::camera_vs_map_row(frame, img, "view " + std::to_string(f.view_id())));
-    }
-    if (!rows.empty()) image_io::write_png((fs::path(o.out_dir) / "map.png").string(), image_io::vstack(rows));
-  } catch (const std::exception& e) {
-    progress.report(msg::PHASE_MAPPING, n, o.fixed_views, std::string("map picture failed: ") + e.what());
+// Moves, captures, records the view (how it was chosen in `how`) and draws it.
+Expected<void> capture_view(Episode& e, const geometry::Pose& world_T_camera, const json& how) {
+  const std::uint32_t id = e.n();
+  e.progress(msg::PHASE_CAPTURE, e.n(), "view " + std::to_string(id) + ": moving the camera");
+  Expected<CapturedView> v = e.s.capture(e.o.episode_id, id, msg_convert::to_msg(world_T_camera));
+  if (!v) return v.failure();
+  e.rec.times.camera_moves_s += v->wall_s;
+  e.rec.times.arm_motion_sim_s += v->move.motion_time_s();
+  const msg::RgbdFrame& f = v->frame;
+  std::size_t valid = 0, target_px = 0;
+  for (std::size_t i = 0; i < f.depth_m().size(); ++i) {
+    valid += f.depth_m()[i] > 0;
+    target_px += f.target_mask()[i] != 0;
   }
-  report["map"] = {{"version", version},
-                   {"view_ids", map->view_ids()},
-                   {"num_gaussians", map->num_gaussians()},
-                   {"training_steps", map->training_steps()},
-                   {"final_loss", map->final_loss()},
-                   {"h_d_received", h.has_value()},
-                   {"h_d_sum", h_sum},
-                   {"psnr_at_views_db", psnr},
-                   {"time_s", since(t)}};
-  report["stages"].push_back({{"stage", "mapping"}, {"ok", true},
-                              {"detail", "map v" + std::to_string(version) + ", " + std::to_string(map->num_gaussians()) + " Gaussians"},
-                              {"time_s", since(t)}});
+  const double pixels = std::max<double>(1, f.depth_m().size());
+  const Eigen::Vector3d p = msg_convert::to_eigen(v->move.achieved_camera_pose().position());
+  json view = how;
+  view.update({{"view_id", id},
+               {"camera_position_m", {p.x(), p.y(), p.z()}},
+               {"position_error_m", v->move.position_error_m()},
+               {"arm_motion_s", v->move.motion_time_s()},
+               {"valid_depth_ratio", valid / pixels},
+               {"target_pixels", target_px},
+               {"time_s", v->wall_s}});
+  e.rec.report["views"].push_back(view);
+  e.pictures.add_view(f);
+  char line[200];
+  std::snprintf(line, sizeof(line), "view %u captured: %.0f%% valid depth, %zu target pixels (arm moved %.1f s simulated; %.1f s)",
+                id, 100.0 * valid / pixels, target_px, v->move.motion_time_s(), v->wall_s);
+  e.progress(msg::PHASE_CAPTURE, e.n() + 1, line);
+  e.views.push_back(std::move(*v));
+  return {};
+}
+
+Expected<void> map_views(Episode& e) {
+  const auto t = Clock::now();
+  const std::vector<std::uint32_t> ids = e.view_ids();
+  e.progress(msg::PHASE_MAPPING, e.n(), "mapping: waiting for the map of views " + json(ids).dump());
+  Expected<msg_convert::MapVersion> m =
+      e.s.wait_for_map(e.o.episode_id, ids, [&](const std::string& line) { e.progress(msg::PHASE_MAPPING, e.n(), line); });
+  e.rec.times.mapping_s += since(t);
+  if (!m) return m.failure();
+  e.map = std::move(*m);
+  const msg::GaussianMap& map = e.map->map;
+  double h_sum = 0;
+  for (float h : e.map->fisher->h_means()) h_sum += h;
+  const json psnr = e.pictures.add_map(map, e.views);
+  e.rec.report["maps"].push_back({{"version", map.map_version()},
+                                  {"view_ids", map.view_ids()},
+                                  {"num_gaussians", map.num_gaussians()},
+                                  {"training_steps", map.training_steps()},
+                                  {"final_loss", map.final_loss()},
+                                  {"h_d_sum", h_sum},
+                                  {"psnr_at_views_db", psnr},
+                                  {"picture", "map_v" + std::to_string(map.map_version()) + ".png"},
+                                  {"time_s", since(t)}});
   char line[200];
   std::snprintf(line, sizeof(line), "mapping: map v%llu of %u views: %u Gaussians, %u steps, PSNR at the views %s dB (%.1f s)",
-                static_cast<unsigned long long>(version), n, map->num_gaussians(), map->training_steps(),
+                static_cast<unsigned long long>(map.map_version()), e.n(), map.num_gaussians(), map.training_steps(),
                 psnr.dump().c_str(), since(t));
-  progress.report(msg::PHASE_MAPPING, n, o.fixed_views, line);
-  return true;
+  e.progress(msg::PHASE_MAPPING, e.n(), line);
+  return {};
+}
+
+Expected<msg::GraspSet> sample_grasps(Episode& e, std::uint32_t count, std::uint32_t steps, std::uint32_t fit_steps,
+                                      bool gradient, std::uint32_t seed) {
+  const auto t = Clock::now();
+  msg::GraspSampleRequest r;
+  r.episode_id(e.o.episode_id);
+  r.map_version(e.map->map.map_version());
+  r.num_grasps(count);
+  r.langevin_steps(steps);
+  r.fit_steps(fit_steps);
+  r.seed(seed);
+  r.with_entropy_gradient(gradient);
+  e.progress(msg::PHASE_GRASP_SAMPLING, e.n(),
+             "inference: " + std::to_string(count) + " grasps by Langevin (T = " + std::to_string(steps) + ", T_fit = " +
+                 std::to_string(fit_steps) + ")" + (gradient ? " with the entropy gradient" : "") + " on map v" +
+                 std::to_string(e.map->map.map_version()));
+  Expected<msg::GraspSet> g = e.s.sample_grasps(r);
+  e.rec.times.inference_s += since(t);
+  if (!g) return g;
+  char line[200];
+  std::snprintf(line, sizeof(line), "inference: %zu grasps, best p_S %.3f, mean entropy %.4f nats (%.1f s, %.1f s in the service)",
+                g->grasps().size(), g->grasps().empty() ? 0.0 : g->grasps().front().p_success(), g->mean_entropy(),
+                since(t), g->compute_s());
+  e.progress(msg::PHASE_GRASP_SAMPLING, e.n(), line);
+  return g;
+}
+
+// One active step: (grasps with the entropy gradient,) the next view, its capture and the new map.
+Expected<void> active_step(Episode& e, int step) {
+  json rec_step{{"step", step}};
+  const std::uint32_t seed = e.o.seed * 1000u + 10u * static_cast<std::uint32_t>(step);
+  if (e.o.method == "activegrasp") {
+    Expected<msg::GraspSet> g = sample_grasps(e, e.o.ig_grasps, e.o.ig_steps, e.o.ig_fit_steps, true, seed);
+    if (!g) return g.failure();
+    rec_step["mean_entropy"] = g->mean_entropy();
+    rec_step["inference_compute_s"] = g->compute_s();
+  }
+  const auto t = Clock::now();
+  msg::ViewSelectRequest r;
+  r.episode_id(e.o.episode_id);
+  r.map_version(e.map->map.map_version());
+  r.method(view_method(e.o.method));
+  r.max_candidates(e.o.candidates);
+  r.seed(seed + 1);
+  r.target_center(msg_convert::to_msg(e.target));
+  r.lambda(e.o.lambda);
+  e.progress(msg::PHASE_VIEW_SELECTION, e.n(),
+             "view selection: " + e.o.method + " over " + std::to_string(e.o.candidates) + " candidates on map v" +
+                 std::to_string(e.map->map.map_version()));
+  Expected<msg::ViewSelectReply> sel = e.s.select_view(r);
+  e.rec.times.view_selection_s += since(t);
+  if (!sel) return sel.failure();
+  if (sel->best().candidate_index() >= sel->candidates().size())
+    return Failure{msg::STATUS_INTERNAL, "view_selection chose no view for method " + e.o.method};
+  int reachable = 0;
+  for (const auto& c : sel->candidates()) reachable += c.reachable();
+  char line[200];
+  std::snprintf(line, sizeof(line), "view selection: candidate %u of %zu (%d reachable), score %.4g (%.2f s, %.2f s in the service)",
+                sel->best().candidate_index(), sel->candidates().size(), reachable, sel->best().score(), since(t),
+                sel->compute_time_s());
+  e.progress(msg::PHASE_VIEW_SELECTION, e.n(), line);
+  rec_step.update({{"candidates", sel->candidates().size()},
+                   {"reachable", reachable},
+                   {"chosen_index", sel->best().candidate_index()},
+                   {"chosen_score", sel->best().score()},
+                   {"view_selection_compute_s", sel->compute_time_s()},
+                   {"picture", "candidates_step" + std::to_string(step) + ".png"}});
+  e.pictures.add_candidates(step, e.map->map, e.target, *sel, e.views);
+
+  // The best reachable candidates in score order: arm_sim also checks the path, which may be blocked.
+  std::vector<std::uint32_t> order;
+  for (std::uint32_t i = 0; i < sel->candidates().size(); ++i)
+    if (sel->candidates()[i].reachable()) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return sel->candidates()[a].score() > sel->candidates()[b].score();
+  });
+  order.erase(std::remove(order.begin(), order.end(), sel->best().candidate_index()), order.end());
+  order.insert(order.begin(), sel->best().candidate_index());
+  Failure last{msg::STATUS_UNREACHABLE, "no candidate"};
+  for (std::size_t k = 0; k < order.size() && k < static_cast<std::size_t>(std::max(1, e.o.view_retries)); ++k) {
+    const auto& c = sel->candidates()[order[k]];
+    Expected<void> got = capture_view(e, msg_convert::to_pose(c.camera_pose()),
+                                      {{"kind", "active"}, {"method", e.o.method}, {"step", step},
+                                       {"candidate_index", order[k]}, {"score", c.score()}, {"rank", k}});
+    if (got) {
+      rec_step["captured_rank"] = k;
+      e.rec.report["active_steps"].push_back(rec_step);
+      Expected<void> mapped = map_views(e);
+      return mapped;
+    }
+    last = got.failure();
+    if (last.status != msg::STATUS_UNREACHABLE) return last;
+    e.progress(msg::PHASE_CAPTURE, e.n(), "candidate " + std::to_string(order[k]) + " not reached: " + last.reason);
+  }
+  return last.within("no chosen view could be reached: ");
+}
+
+Expected<void> execute(Episode& e) {
+  Expected<msg::GraspSet> g =
+      sample_grasps(e, e.o.exec_grasps, e.o.exec_steps, e.o.exec_fit_steps, false, e.o.seed * 1000u + 999u);
+  if (!g) return g.failure();
+  e.rec.mean_entropy_final = g->mean_entropy();
+  e.pictures.add_grasps(*g, e.map->map, e.views.back().frame);
+  const auto t = Clock::now();
+  msg::GraspExecuteRequest r;
+  r.episode_id(e.o.episode_id);
+  for (std::size_t i = 0; i < g->grasps().size() && i < e.o.execute_top; ++i) r.candidates().push_back(g->grasps()[i]);
+  e.progress(msg::PHASE_GRASP_EXECUTION, e.n(),
+             "grasp execution: the first the arm can reach of the " + std::to_string(r.candidates().size()) +
+                 " best grasps (p_S " +
+                 (r.candidates().empty() ? std::string("-")
+                                         : std::to_string(r.candidates().front().p_success()).substr(0, 5) + " .. " +
+                                               std::to_string(r.candidates().back().p_success()).substr(0, 5)) +
+                 ")");
+  Expected<msg::GraspOutcome> out = e.s.execute_grasp(r);
+  e.rec.times.execution_s += since(t);
+  if (!out) return out.failure();
+  e.rec.times.arm_motion_sim_s += out->transit_time_s() + out->sim_time_s();
+  e.rec.outcome = *out;
+  e.pictures.add_executed(*out, e.map->map, e.views.back().frame);
+  e.rec.report["grasps"] = {{"sampled", g->grasps().size()},
+                            {"mean_entropy", g->mean_entropy()},
+                            {"best_p_success", g->grasps().empty() ? 0.0 : g->grasps().front().p_success()},
+                            {"sent_to_arm", r.candidates().size()},
+                            {"inference_compute_s", g->compute_s()},
+                            {"picture", "grasps.png"}};
+  const Eigen::Vector3d gp = msg_convert::to_eigen(out->executed().pose().position());
+  e.rec.report["execution"] = {{"outcome", outcome_name(out->outcome())},
+                               {"executed_index", out->executed_index()},
+                               {"p_success", out->executed().p_success()},
+                               {"width_m", out->executed().width_m()},
+                               {"grasp_position_m", {gp.x(), gp.y(), gp.z()}},
+                               {"final_width_m", out->final_width_m()},
+                               {"target_contact", out->target_contact()},
+                               {"lifted_object_id", out->lifted_object_id()},
+                               {"target_lift_m", out->target_lift_m()},
+                               {"transit_sim_s", out->transit_time_s()},
+                               {"grasp_sim_s", out->sim_time_s()},
+                               {"wall_s", out->wall_time_s()},
+                               {"details", out->details().to_string()},
+                               {"picture", "executed.png"}};
+  char line[300];
+  std::snprintf(line, sizeof(line), "grasp execution: %s (candidate %d, p_S %.3f, target lifted %.1f cm; %.1f s): %s",
+                outcome_name(out->outcome()), out->executed_index(), out->executed().p_success(),
+                100 * out->target_lift_m(), since(t), out->details().to_string().c_str());
+  e.progress(msg::PHASE_GRASP_EXECUTION, e.n(), line);
+  return {};
 }
 
 }  // namespace
 
-int run_episode(dds::Node& node, const EpisodeOptions& o) {
-  namespace fs = std::filesystem;
-  fs::create_directories(fs::path(o.out_dir) / "views");
-  Progress progress(node, o);
-  dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
-  dds::Client<msg::SceneResetRequest, msg::SceneDescription> scene_client(node, dds::topics::scene_reset_request(),
-                                                                          dds::topics::scene_reset_reply());
-  dds::Client<msg::CameraMoveRequest, msg::CameraMoveReply> camera_client(node, dds::topics::camera_move_request(),
-                                                                          dds::topics::camera_move_reply());
-  dds::Reader<msg::RgbdFrame> frames(node, dds::topics::rgbd_frames(), nullptr, 8);
-  json report{{"episode_id", o.episode_id},
-              {"scene", {{"kind", o.scene_kind}, {"seed", o.seed}, {"num_objects", o.num_objects}}},
-              {"stages", json::array()}};
-  auto stage = [&](const std::string& name, bool ok, const std::string& detail, double secs) {
-    report["stages"].push_back({{"stage", name}, {"ok", ok}, {"detail", detail}, {"time_s", secs}});
+const char* outcome_name(msg::GraspOutcomeKind kind) {
+  switch (kind) {
+    case msg::GRASP_SUCCESS: return "success";
+    case msg::GRASP_DROP: return "drop";
+    case msg::GRASP_FAIL: return "fail";
+    case msg::GRASP_INVALID: return "invalid";
+  }
+  return "unknown";
+}
+
+json ModuleTimes::to_json() const {
+  return {{"scene_reset_s", round_to(scene_reset_s, 1e-3)},   {"camera_moves_s", round_to(camera_moves_s, 1e-3)},
+          {"arm_motion_sim_s", round_to(arm_motion_sim_s, 1e-3)}, {"mapping_s", round_to(mapping_s, 1e-3)},
+          {"inference_s", round_to(inference_s, 1e-3)},       {"view_selection_s", round_to(view_selection_s, 1e-3)},
+          {"execution_s", round_to(execution_s, 1e-3)},       {"total_s", round_to(total_s, 1e-3)}};
+}
+
+EpisodeRecord run_episode(EpisodeServices& services, const EpisodeOptions& o) {
+  EpisodeRecord rec;
+  rec.options = o;
+  rec.report = {{"episode_id", o.episode_id},
+                {"method", o.method},
+                {"scene", {{"kind", o.scene_kind}, {"seed", o.seed}, {"num_objects", o.num_objects}}},
+                {"settings", {{"fixed_views", o.fixed_views}, {"active_views", o.method == "fixed" ? 0 : o.active_views},
+                              {"candidates", o.candidates}, {"lambda", o.lambda},
+                              {"ig_grasps", o.ig_grasps}, {"ig_steps", o.ig_steps}, {"ig_fit_steps", o.ig_fit_steps},
+                              {"exec_grasps", o.exec_grasps}, {"exec_steps", o.exec_steps},
+                              {"exec_fit_steps", o.exec_fit_steps}, {"execute_top", o.execute_top}}},
+                {"views", json::array()},
+                {"maps", json::array()},
+                {"active_steps", json::array()}};
+  Progress progress(services.node(), o);
+  Episode e{o, services, progress, rec, EpisodePictures(o.out_dir)};
+
+  auto phases = [&]() -> Expected<void> {
+    if (auto r = reset_scene(e); !r) return r;
+    const auto fixed = views::episode_fixed_views(e.target, o.fixed_views, o.view_radius_m, o.view_polar_deg * M_PI / 180);
+    for (std::size_t v = 0; v < fixed.size(); ++v) {
+      Expected<void> got = capture_view(e, fixed[v], {{"kind", "fixed"}, {"index", v}});
+      if (!got && got.failure().status != msg::STATUS_UNREACHABLE) return e.fail("fixed", got.failure());
+      if (!got) progress(msg::PHASE_CAPTURE, e.n(), "fixed view " + std::to_string(v) + " skipped: " + got.failure().reason);
+    }
+    if (e.views.empty()) return e.fail("fixed", Failure::unreachable("none of the fixed views could be reached"));
+    if (auto r = map_views(e); !r) return e.fail("fixed", r.failure());
+    const int active = o.method == "fixed" ? 0 : o.active_views;
+    for (int step = 0; step < active; ++step)
+      if (auto r = active_step(e, step); !r) return e.fail("active", r.failure());
+    if (auto r = execute(e); !r) return e.fail("execute", r.failure());
+    return {};
   };
-  const Millis timeout(static_cast<int>(o.service_timeout_s * 1000));
-  int rc = 0;
-  std::vector<msg::RgbdFrame> captured_frames;
-  // Created before the scene exists, so nothing the services publish for this episode is missed.
-  msg_convert::MapVersionStore map_versions;  // maps and their H_D joined by (episode, version)
-  dds::Reader<msg::GaussianMap> maps(node, dds::topics::gaussian_map(),
-                                     [&](const msg::GaussianMap& m) { map_versions.add(m); });
-  dds::Reader<msg::FisherDiagonal> fisher(node, dds::topics::fisher_diagonal(),
-                                          [&](const msg::FisherDiagonal& f) { map_versions.add(f); });
-  dds::Reader<msg::MappingProgress> mapping_progress(node, dds::topics::mapping_progress(), nullptr, 4096);
-  dds::Reader<msg::FrameStatus> frame_status(node, dds::topics::frame_status(), nullptr, 1024);
+  const Expected<void> done = phases();
+  rec.completed = done.ok();
+  rec.view_ids = e.view_ids();
+  rec.times.total_s = progress.elapsed();
+  rec.report["completed"] = rec.completed;
+  if (!rec.completed) rec.report["failure"] = {{"phase", rec.failed_phase}, {"reason", rec.failure}};
+  rec.report["times"] = rec.times.to_json();
+  e.pictures.finish();
+  if (rec.completed)
+    progress(msg::PHASE_DONE, e.n(),
+             std::string("done: ") + outcome_name(rec.outcome->outcome()) + " after " + std::to_string(e.n()) + " views");
+  return rec;
+}
 
-  progress.report(msg::PHASE_IDLE, 0, o.fixed_views, "waiting for arm_sim");
-  if (!scene_client.wait_for_server(timeout) || !camera_client.wait_for_server(timeout) ||
-      !frames.wait_for_writers(1, timeout)) {
-    progress.report(msg::PHASE_ABORTED, 0, o.fixed_views, "arm_sim did not answer: is arm_sim_service running?");
-    return 1;
-  }
-
-  // 1. Scene.
-  auto t = Clock::now();
-  msg::SceneResetRequest reset;
-  reset.episode_id(o.episode_id);
-  reset.kind(scene_kind(o.scene_kind));
-  reset.seed(o.seed);
-  reset.num_objects(o.num_objects);
-  reset.target_object_id(-1);
-  progress.report(msg::PHASE_SCENE_RESET, 0, o.fixed_views,
-                  "scene reset: " + o.scene_kind + ", seed " + std::to_string(o.seed) + ", " +
-                      std::to_string(o.num_objects) + " objects (settling in Simbody)");
-  auto scene = scene_client.call(reset, Millis(300000));
-  if (!scene.ok()) {
-    const std::string why = scene ? scene.reply->reply().reason().to_string() : scene.error;
-    progress.report(msg::PHASE_ABORTED, 0, o.fixed_views, "scene reset failed: " + why);
-    stage("scene_reset", false, why, since(t));
-    rc = 1;
+msg::EpisodeResult to_result_msg(const EpisodeRecord& r) {
+  msg::EpisodeResult m;
+  m.reply().stamp(dds::now_stamp());
+  m.reply().status(r.completed ? msg::STATUS_OK : msg::STATUS_INTERNAL);
+  m.reply().reason(dds::fit_reason(r.failure));
+  m.episode_id(r.options.episode_id);
+  m.completed(r.completed);
+  m.view_method(view_method(r.options.method));
+  m.seed(r.options.seed);
+  if (r.outcome) {
+    m.outcome(r.outcome->outcome());
+    m.p_success_executed(r.outcome->executed().p_success());
   } else {
-    const auto& d = *scene.reply;
-    Eigen::Vector3d target(0.5, 0, 0);
-    std::string target_family;
-    json objects = json::array();
-    for (const auto& ob : d.objects()) {
-      const Eigen::Vector3d p = msg_convert::to_eigen(ob.pose().position());
-      objects.push_back({{"id", ob.object_id()}, {"family", ob.shape_family().to_string()},
-                         {"position_m", {p.x(), p.y(), p.z()}}, {"mass_kg", ob.mass_kg()}});
-      if (ob.object_id() == d.target_object_id()) {
-        target = p + Eigen::Vector3d(0, 0, 0.5 * ob.extent_m().z());
-        target_family = ob.shape_family().to_string();
-      }
-    }
-    report["scene"]["objects"] = objects;
-    report["scene"]["target_object_id"] = d.target_object_id();
-    char hash[32];
-    std::snprintf(hash, sizeof(hash), "%016llx", static_cast<unsigned long long>(d.scene_hash()));
-    report["scene"]["hash"] = hash;
-    stage("scene_reset", true, std::to_string(d.objects().size()) + " objects", since(t));
-    progress.report(msg::PHASE_SCENE_RESET, 0, o.fixed_views,
-                    "scene ready: " + std::to_string(d.objects().size()) + " objects, target " +
-                        std::to_string(d.target_object_id()) + " (" + target_family + "), hash " + hash);
-
-    // 2. Fixed views, evenly spread over the reachable side of the target.
-    const auto views = views::episode_fixed_views(target, o.fixed_views, o.view_radius_m, o.view_polar_deg * M_PI / 180);
-    std::vector<image_io::RgbImage> sheet_rows;
-    json views_json = json::array();
-    captured_frames.clear();
-    uint32_t captured = 0;
-    for (size_t v = 0; v < views.size(); ++v) {
-      t = Clock::now();
-      msg::CameraMoveRequest move;
-      move.episode_id(o.episode_id);
-      move.view_id(static_cast<uint32_t>(v));
-      move.target_camera_pose(msg_convert::to_msg(views[v]));
-      move.capture(true);
-      progress.report(msg::PHASE_CAPTURE, captured, o.fixed_views,
-                      "view " + std::to_string(v + 1) + "/" + std::to_string(views.size()) + ": moving the camera");
-      auto r = camera_client.call(move, Millis(60000));
-      if (!r.ok()) {
-        const std::string why = r ? r.reply->reply().reason().to_string() : r.error;
-        progress.report(msg::PHASE_CAPTURE, captured, o.fixed_views, "view " + std::to_string(v + 1) + " skipped: " + why);
-        views_json.push_back({{"view_id", v}, {"reached", false}, {"reason", why}});
-        continue;
-      }
-      auto f = frames.wait_for([&](const msg::RgbdFrame& fr) { return fr.view_id() == v && fr.episode_id() == o.episode_id; },
-                               Millis(10000));
-      if (!f) {
-        views_json.push_back({{"view_id", v}, {"reached", true}, {"reason", "frame did not arrive"}});
-        rc = 1;
-        continue;
-      }
-      ++captured;
-      captured_frames.push_back(*f);
-      const int w = static_cast<int>(f->intrinsics().width()), h = static_cast<int>(f->intrinsics().height());
-      size_t valid = 0, target_px = 0;
-      for (size_t i = 0; i < f->depth_m().size(); ++i) {
-        valid += f->depth_m()[i] > 0;
-        target_px += f->target_mask()[i] != 0;
-      }
-      image_io::RgbImage rgb{w, h, std::vector<uint8_t>(f->rgb().begin(), f->rgb().end())};
-      const auto depth = image_io::colorize_depth(w, h, f->depth_m().data());
-      const auto overlay = image_io::overlay_mask(w, h, f->rgb().data(), f->target_mask().data());
-      char name[64];
-      std::snprintf(name, sizeof(name), "view_%02zu", v);
-      const std::string base = (fs::path(o.out_dir) / "views" / name).string();
-      image_io::write_png(base + "_rgb.png", rgb);
-      image_io::write_png(base + "_depth.png", depth);
-      image_io::write_png(base + "_target.png", overlay);
-      sheet_rows.push_back(image_io::hstack({rgb, depth, overlay}, {std::string(name) + " rgb", "depth", "target"}));
-      const Eigen::Vector3d p = msg_convert::to_eigen(r.reply->achieved_camera_pose().position());
-      views_json.push_back({{"view_id", v},
-                            {"reached", true},
-                            {"camera_position_m", {p.x(), p.y(), p.z()}},
-                            {"position_error_m", r.reply->position_error_m()},
-                            {"arm_motion_s", r.reply->motion_time_s()},
-                            {"valid_depth_ratio", double(valid) / (w * h)},
-                            {"target_pixels", target_px},
-                            {"time_s", since(t)}});
-      char line[200];
-      std::snprintf(line, sizeof(line),
-                    "view %zu/%zu captured: %dx%d, %.0f%% valid depth, %zu target pixels (arm moved %.1f s simulated; %.1f s)",
-                    v + 1, views.size(), w, h, 100.0 * valid / (w * h), target_px, r.reply->motion_time_s(), since(t));
-      progress.report(msg::PHASE_CAPTURE, captured, o.fixed_views, line);
-    }
-    report["views"] = views_json;
-    stage("fixed_views", captured == views.size(), std::to_string(captured) + "/" + std::to_string(views.size()) + " captured", 0);
-    if (captured != views.size()) rc = 1;
-    if (!sheet_rows.empty()) image_io::write_png((fs::path(o.out_dir) / "views.png").string(), image_io::vstack(sheet_rows));
+    m.outcome(msg::GRASP_INVALID);
   }
-
-  // 3. Later stages run when their services are up; say plainly which are not.
-  const auto services = running_services(status, Millis(1500));
-  report["services_running"] = json::array();
-  for (const auto& [name, st] : services) report["services_running"].push_back(name);
-  if (rc == 0 && services.count("mapping") && !captured_frames.empty()) {
-    if (!map_fixed_views(o, captured_frames, map_versions, mapping_progress, frame_status, progress, report)) rc = 1;
-  }
-  json missing = json::array();
-  for (const char* s : {"mapping", "inference", "view_selection"})
-    if (!services.count(s)) missing.push_back(s);
-  if (!missing.empty()) {
-    std::string list;
-    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m.get<std::string>();
-    const bool mapped = report.contains("map");
-    report["stopped_after"] = mapped ? "mapping" : "fixed_views";
-    report["not_run"] = std::string(mapped ? "" : "mapping, ") +
-                        "grasp sampling, active view selection and grasp execution: services not running (" + list + ")";
-    progress.report(msg::PHASE_DONE, captured_frames.size(), o.fixed_views,
-                    std::string("stopping after the ") + (mapped ? "map of the fixed views" : "fixed views") + ": no " +
-                        list + " service is running in this launch");
-  }
-  report["total_time_s"] = progress.elapsed();
-
-  std::ofstream(fs::path(o.out_dir) / "report.json") << report.dump(2) << "\n";
-  std::ofstream md(fs::path(o.out_dir) / "report.md");
-  md << "# Episode " << o.episode_id << "\n\n"
-     << "Scene: " << o.scene_kind << ", seed " << o.seed << ", " << report["scene"].value("objects", json::array()).size()
-     << " objects, target " << report["scene"].value("target_object_id", -1) << ", hash "
-     << report["scene"].value("hash", std::string("-")) << "\n\n| view | reached | valid depth | target px | camera error (mm) | arm move (s, simulated) |\n|---:|---|---:|---:|---:|---:|\n";
-  for (const auto& v : report.value("views", json::array()))
-    md << "| " << v["view_id"] << " | " << (v["reached"].get<bool>() ? "yes" : "no") << " | "
-       << (v.contains("valid_depth_ratio") ? std::to_string(int(100 * v["valid_depth_ratio"].get<double>())) + " %" : "-")
-       << " | " << v.value("target_pixels", 0) << " | "
-       << (v.contains("position_error_m") ? std::to_string(1000 * v["position_error_m"].get<double>()) : "-") << " | "
-       << (v.contains("arm_motion_s") ? std::to_string(v["arm_motion_s"].get<double>()) : "-") << " |\n";
-  if (report.contains("map")) {
-    const json& m = report["map"];
-    char line[256];
-    std::snprintf(line, sizeof(line), ": %d Gaussians, %d training steps, final loss %.4f, H_D sum %.4g; ",
-                  m["num_gaussians"].get<int>(), m["training_steps"].get<int>(), m["final_loss"].get<double>(),
-                  m["h_d_sum"].get<double>());
-    char took[64];
-    std::snprintf(took, sizeof(took), " dB (%.1f s)", m["time_s"].get<double>());
-    md << "\nMap v" << m["version"] << " of views " << m["view_ids"].dump() << line
-       << "PSNR of the map at the captured views " << m["psnr_at_views_db"].dump() << took << "\n\n![map](map.png)\n";
-  }
-  if (report.contains("not_run")) md << "\nNot run: " << report["not_run"].get<std::string>() << "\n";
-  md << "\n![views](views.png)\n";
-  std::printf("[episode %s] report: %s/report.md, pictures: %s/views.png\n", o.episode_id.c_str(), o.out_dir.c_str(),
-              o.out_dir.c_str());
-  return rc;
+  m.views_captured(static_cast<std::uint32_t>(r.view_ids.size()));
+  m.view_ids(r.view_ids);
+  m.mean_entropy_final(r.mean_entropy_final);
+  m.total_time_s(r.times.total_s);
+  m.view_selection_time_s(r.times.view_selection_s);
+  m.mapping_time_s(r.times.mapping_s);
+  m.inference_time_s(r.times.inference_s);
+  m.execution_time_s(r.times.execution_s);
+  m.arm_motion_sim_s(r.times.arm_motion_sim_s);
+  m.details(dds::fit_reason(r.completed ? std::string(outcome_name(r.outcome->outcome())) + ": " +
+                                              r.outcome->details().to_string()
+                                        : r.failed_phase + ": " + r.failure));
+  return m;
 }
 
 }  // namespace agdds::orchestrator

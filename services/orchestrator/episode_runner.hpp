@@ -1,28 +1,77 @@
 #pragma once
-// Runs one episode against the services over DDS: scene reset, the fixed views, then the stages
-// whose services are running (mapping, grasp sampling, view selection, grasp execution), and
-// writes a report with pictures into the run folder.
+// One active-grasp episode over DDS, as phases (docs/method.md section 6):
+//   scene     reset the seeded scene in arm_sim
+//   fixed     the fixed views (captured, then mapped)
+//   active    per active step: grasps with the entropy gradient (activegrasp only), the next view
+//             from view_selection, the move and capture, the map of every view so far
+//   execute   the execution grasps, the best ones (by p_S) sent to arm_sim, which runs the first
+//             the arm can reach
+// A phase that cannot finish (a service missing, timing out or refusing) ends the episode with
+// that reason; the record says how far it got. Pictures and the report: episode_report.hpp.
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
-#include "agdds/dds/node.hpp"
+#include <nlohmann/json.hpp>
+
+#include "episode_services.hpp"
 
 namespace agdds::orchestrator {
 
 struct EpisodeOptions {
   std::string episode_id = "episode-0";
   std::string scene_kind = "pile";  ///< pile, packed, single
-  uint32_t seed = 0;
-  uint32_t num_objects = 10;
-  int fixed_views = 2;              ///< reference setting 2
-  double view_radius_m = 0.40;
+  std::uint32_t seed = 0;
+  std::uint32_t num_objects = 10;
+  std::string method = "activegrasp";  ///< activegrasp, fisherrf, breyer, random, fixed
+  int fixed_views = 2;                 ///< reference setting 2
+  int active_views = 2;                ///< reference setting 2 (none for the fixed method)
+  double view_radius_m = 0.40;         ///< of the fixed views
   double view_polar_deg = 35.0;
-  std::string out_dir;              ///< report, pictures
-  double service_timeout_s = 30.0;
-  double mapping_timeout_s = 600.0;  ///< how long to wait for the map of the captured views
+  std::uint32_t candidates = 192;      ///< candidate views per active step
+  double lambda = 1e-4;                ///< prior precision of the view score
+  std::uint32_t ig_grasps = 512, ig_steps = 100, ig_fit_steps = 50;        ///< grasps for the entropy gradient
+  std::uint32_t exec_grasps = 1024, exec_steps = 70, exec_fit_steps = 50;  ///< grasps for execution
+  std::uint32_t execute_top = 64;      ///< execution candidates sent to arm_sim, best p_S first
+  int view_retries = 3;                ///< next-best candidates tried when arm_sim cannot reach the best
+  std::string out_dir;                 ///< report and pictures; empty: none written
 };
 
-/// Runs the episode; prints progress lines; returns 0 when every stage that could run succeeded.
-int run_episode(dds::Node& node, const EpisodeOptions& options);
+/// Wall seconds per module, and the simulated seconds of arm motion.
+struct ModuleTimes {
+  double scene_reset_s = 0;
+  double camera_moves_s = 0;      ///< wall time of the moves and captures
+  double arm_motion_sim_s = 0;    ///< simulated: camera moves, transit to the pregrasp, the grasp
+  double mapping_s = 0;           ///< waiting for the maps (training)
+  double inference_s = 0;         ///< grasp sampling calls (with the entropy gradient)
+  double view_selection_s = 0;
+  double execution_s = 0;         ///< the grasp execution call
+  double total_s = 0;
+  nlohmann::json to_json() const;
+};
+
+struct EpisodeRecord {
+  EpisodeOptions options;
+  bool completed = false;          ///< reached the grasp outcome
+  std::string failed_phase;        ///< when not completed: scene, fixed, active, execute
+  std::string failure;             ///< and why
+  std::optional<msg::GraspOutcome> outcome;
+  std::vector<std::uint32_t> view_ids;
+  double mean_entropy_final = 0;   ///< eta of the execution grasps' map (mean binary entropy of p_S)
+  ModuleTimes times;
+  nlohmann::json report;           ///< everything the report shows (episode_report.hpp writes it)
+};
+
+/// "success", "drop", "fail", "invalid".
+const char* outcome_name(msg::GraspOutcomeKind kind);
+
+/// Runs the episode, printing progress lines and publishing them on the episode progress topic;
+/// writes pictures into options.out_dir as it goes.
+EpisodeRecord run_episode(EpisodeServices& services, const EpisodeOptions& options);
+
+/// The EpisodeResult message of a record.
+msg::EpisodeResult to_result_msg(const EpisodeRecord& record);
 
 }  // namespace agdds::orchestrator

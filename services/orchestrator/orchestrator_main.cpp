@@ -1,30 +1,114 @@
-// orchestrator: runs an active-grasp episode against the running services (see episode_runner.hpp).
+// orchestrator: runs active-grasp episodes against the running services (episode_runner.hpp) and
+// writes a report per episode. Several episodes (--episodes) use seeds seed, seed + 1, ...; one
+// that fails (a service missing, timing out, refusing) is reported with the reason and the next
+// one still runs. --results appends one JSON line per episode and skips episodes already there
+// (the benchmark resumes with it).
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
 
 #include "agdds/dds/cli.hpp"
 #include "agdds/dds/shutdown.hpp"
+#include "episode_report.hpp"
 #include "episode_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using agdds::orchestrator::EpisodeOptions;
+
+std::set<std::string> episodes_in(const std::string& results) {
+  std::set<std::string> done;
+  std::ifstream in(results);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    try {
+      const auto j = nlohmann::json::parse(line);
+      if (j.value("completed", false)) done.insert(j.at("episode_id").get<std::string>());
+    } catch (const std::exception&) {
+      // A line cut by an interrupted run: that episode runs again.
+    }
+  }
+  return done;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   agdds::dds::install_shutdown_signals();
-  CLI::App app{"Run an active-grasp episode across the services and write a report"};
+  CLI::App app{"Run active-grasp episodes across the services and write a report per episode"};
   agdds::dds::DdsOptions dds_options;
   agdds::dds::add_dds_cli_options(app, dds_options);
-  agdds::orchestrator::EpisodeOptions o;
-  o.out_dir = "out/episode";
-  app.add_option("--episode-id", o.episode_id);
+  EpisodeOptions o;
+  agdds::orchestrator::ServiceTimeouts timeouts;
+  std::string out_dir = "out/episode", episode_id, results;
+  int episodes = 1;
+  app.add_option("--episode-id", episode_id, "id of the episode (one episode only; default: <method>-<scene>-s<seed>)");
   app.add_option("--scene", o.scene_kind, "pile, packed or single")->check(CLI::IsMember({"pile", "packed", "single"}));
-  app.add_option("--seed", o.seed, "scene seed (same seed, same scene)");
+  app.add_option("--seed", o.seed, "scene seed of the first episode (same seed, same scene)");
+  app.add_option("--episodes", episodes, "episodes to run, seeds seed .. seed + episodes - 1")->check(CLI::Range(1, 100000));
   app.add_option("--objects", o.num_objects, "objects in the scene")->check(CLI::Range(1, 30));
+  app.add_option("--method", o.method, "view selection: activegrasp, fisherrf, breyer, random, fixed")
+      ->check(CLI::IsMember({"activegrasp", "fisherrf", "breyer", "random", "fixed"}));
   app.add_option("--fixed-views", o.fixed_views, "initial fixed views")->check(CLI::Range(1, 8));
-  app.add_option("--out", o.out_dir, "folder for the report and pictures");
-  app.add_option("--service-timeout-s", o.service_timeout_s, "how long to wait for a service to answer");
-  app.add_option("--mapping-timeout-s", o.mapping_timeout_s, "how long to wait for the map of the captured views");
+  app.add_option("--active-views", o.active_views, "actively selected views")->check(CLI::Range(0, 8));
+  app.add_option("--candidates", o.candidates, "candidate views per active step")->check(CLI::Range(1, 4096));
+  app.add_option("--lambda", o.lambda, "prior precision of the view score")->check(CLI::PositiveNumber);
+  app.add_option("--ig-grasps", o.ig_grasps, "grasps sampled for the entropy gradient (N)")->check(CLI::Range(1, 4096));
+  app.add_option("--ig-steps", o.ig_steps, "Langevin steps T for the entropy gradient")->check(CLI::Range(1, 1000));
+  app.add_option("--ig-fit-steps", o.ig_fit_steps, "noise-free steps T_fit for the entropy gradient")->check(CLI::Range(0, 1000));
+  app.add_option("--exec-grasps", o.exec_grasps, "grasps sampled for execution")->check(CLI::Range(1, 4096));
+  app.add_option("--exec-steps", o.exec_steps, "Langevin steps T for execution")->check(CLI::Range(1, 1000));
+  app.add_option("--exec-fit-steps", o.exec_fit_steps, "noise-free steps for execution")->check(CLI::Range(0, 1000));
+  app.add_option("--execute-top", o.execute_top, "best grasps sent to arm_sim, which runs the first it can reach")
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--out", out_dir, "folder of the report and pictures (several episodes: a sub-folder each)");
+  app.add_option("--results", results, "append one JSON line per episode here; episodes already completed in it are skipped");
+  app.add_option("--service-timeout-s", timeouts.discovery_s, "how long to wait for a service to be there");
+  app.add_option("--call-timeout-s", timeouts.inference_s, "how long to wait for grasps and for a view selection")
+      ->each([&](const std::string&) { timeouts.view_selection_s = timeouts.inference_s; });
+  app.add_option("--mapping-timeout-s", timeouts.mapping_s, "how long to wait for the map of the captured views");
   CLI11_PARSE(app, argc, argv);
   agdds::dds::setup_logging("orchestrator", dds_options.log_level);
+  if (!episode_id.empty() && episodes > 1) {
+    std::fprintf(stderr, "orchestrator: --episode-id names one episode; leave it out with --episodes %d\n", episodes);
+    return 2;
+  }
   try {
     agdds::dds::Node node("orchestrator", dds_options);
-    return agdds::orchestrator::run_episode(node, o);
+    agdds::orchestrator::EpisodeServices services(node, timeouts);
+    const std::set<std::string> done = results.empty() ? std::set<std::string>{} : episodes_in(results);
+    int completed = 0, failed = 0, skipped = 0;
+    for (int k = 0; k < episodes && !agdds::dds::shutdown_requested(); ++k) {
+      EpisodeOptions e = o;
+      e.seed = o.seed + static_cast<std::uint32_t>(k);
+      e.episode_id = !episode_id.empty() ? episode_id : e.method + "-" + e.scene_kind + "-s" + std::to_string(e.seed);
+      if (done.count(e.episode_id)) {
+        ++skipped;
+        continue;
+      }
+      e.out_dir = episodes == 1 ? out_dir : (fs::path(out_dir) / e.episode_id).string();
+      if (episodes > 1) std::printf("== episode %d of %d: %s\n", k + 1, episodes, e.episode_id.c_str());
+      const auto record = agdds::orchestrator::run_episode(services, e);
+      agdds::orchestrator::write_report(record);
+      services.publish_result(agdds::orchestrator::to_result_msg(record));
+      const auto line = agdds::orchestrator::summary_line(record);
+      if (!results.empty()) {
+        if (fs::path(results).has_parent_path()) fs::create_directories(fs::path(results).parent_path());
+        std::ofstream(results, std::ios::app) << line.dump() << "\n";
+      }
+      record.completed ? ++completed : ++failed;
+      std::printf("[%s] %s; report: %s/report.md\n", e.episode_id.c_str(),
+                  record.completed ? ("outcome " + line.at("outcome").get<std::string>()).c_str()
+                                   : ("FAILED in " + record.failed_phase + ": " + record.failure).c_str(),
+                  e.out_dir.c_str());
+      std::fflush(stdout);
+    }
+    if (episodes > 1 || skipped)
+      std::printf("orchestrator: %d completed, %d failed, %d already in %s\n", completed, failed, skipped,
+                  results.empty() ? "-" : results.c_str());
+    return failed == 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orchestrator: %s\n", e.what());
     return 1;

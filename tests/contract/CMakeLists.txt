@@ -55,10 +55,14 @@ agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap
 agdds_contract_test(NAME contract_inference SOURCES test_inference.cpp LIBS agdds_inference agdds_msg_convert
                     SERVICES inference_service TIMEOUT 180)
 
-# The main job in small: launcher + arm_sim_service + mapping_service + orchestrator, as separate processes.
+# The main job in small: launcher + every service + orchestrator (two short episodes), as separate processes.
 agdds_contract_test(NAME contract_launcher_episode SOURCES test_launcher_episode.cpp
-                    LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service orchestrator
+                    LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service inference_service orchestrator
                     TIMEOUT 400)
 
 # mapping_service fed with frames rendered by the arm_sim library (tests/contract/mapping).
 add_subdirectory(mapping)
+
+# A service killed mid-episode: that episode fails with the reason, the next one runs once it is back.
+agdds_contract_test(NAME contract_episode_faults SOURCES test_episode_faults.cpp LIBS nlohmann_json::nlohmann_json
+                    SERVICES arm_sim_service mapping_service inference_service orchestrator TIMEOUT 400)

@@ -1,6 +1,6 @@
-// The main job end to end, small: agdds_launch starts arm_sim_service and mapping_service as their
-// own processes, waits for READY, runs the orchestrator as the job, stops the services; the episode
-// report and pictures must say what happened. Also the launcher's failure paths.
+// The main job end to end, small: agdds_launch starts the services as their own processes, waits
+// for READY, runs the orchestrator as the job (two short episodes), stops the services; each
+// episode's report and pictures must say what happened. Also the launcher's failure paths.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -37,7 +37,7 @@ LaunchRun launch(const std::string& spec_text, int domain) {
   return r;
 }
 
-TEST(LauncherEpisode, RunsTheServiceAndTheJobThenReportsAndStopsCleanly) {
+TEST(LauncherEpisode, TwoShortEpisodesAcrossEveryServiceEndInAnOutcomeWithTheirReports) {
   testing::DomainLease domain;
   const auto r = launch(R"(
 name: contract_episode
@@ -47,45 +47,60 @@ services:
     args: ["--width", "160", "--height", "120"]
   - name: mapping
     executable: mapping_service
-    args: ["--steps-per-view", "100", "--downsample", "1"]
+    args: ["--steps-per-view", "60", "--downsample", "1"]
+  - name: inference
+    executable: inference_service
 job:
   executable: orchestrator
-  args: ["--scene", "packed", "--seed", "3", "--objects", "4", "--out", "${RUN_DIR}/episode"]
+  args: ["--scene", "packed", "--seed", "3", "--objects", "4", "--episodes", "2", "--method", "fixed",
+         "--exec-grasps", "64", "--exec-steps", "20", "--exec-fit-steps", "5", "--execute-top", "16",
+         "--out", "${RUN_DIR}/episodes", "--results", "${RUN_DIR}/episodes.jsonl"]
 )",
                         domain.id());
   ASSERT_EQ(r.exit_code, 0) << r.log;
   EXPECT_NE(r.log.find("arm_sim          READY"), std::string::npos) << r.log;
-  EXPECT_NE(r.log.find("| arm_sim |"), std::string::npos) << "summary table missing:\n" << r.log;
+  EXPECT_NE(r.log.find("| inference |"), std::string::npos) << "summary table missing:\n" << r.log;
   EXPECT_TRUE(fs::exists(r.run_dir + "/logs/arm_sim.log"));
+  EXPECT_NE(r.log.find("== episode 2 of 2"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("mapping: map v1 step 60/60"), std::string::npos) << "progress lines missing:\n" << r.log;
 
-  std::ifstream in(r.run_dir + "/episode/report.json");
-  ASSERT_TRUE(in) << r.log;
-  const auto report = nlohmann::json::parse(in);
-  EXPECT_EQ(report.at("scene").at("kind"), "packed");
-  EXPECT_EQ(report.at("scene").at("objects").size(), 4u);
-  ASSERT_EQ(report.at("views").size(), 2u);
-  for (const auto& v : report.at("views")) {
-    EXPECT_TRUE(v.at("reached").get<bool>()) << v.dump();
-    EXPECT_GT(v.at("valid_depth_ratio").get<double>(), 0.5) << v.dump();
+  std::ifstream lines(r.run_dir + "/episodes.jsonl");
+  int episodes = 0;
+  for (std::string line; std::getline(lines, line); ++episodes) {
+    const auto j = nlohmann::json::parse(line);
+    SCOPED_TRACE(line);
+    ASSERT_TRUE(j.at("completed").get<bool>());
+    const std::string outcome = j.at("outcome");
+    EXPECT_TRUE(outcome == "success" || outcome == "drop" || outcome == "fail" || outcome == "invalid");
+    EXPECT_EQ(j.at("seed"), 3 + episodes);
+    EXPECT_GT(j.at("times").at("mapping_s").get<double>(), 0.0);
+    EXPECT_GT(j.at("times").at("inference_s").get<double>(), 0.0);
+
+    const std::string dir = r.run_dir + "/episodes/" + j.at("episode_id").get<std::string>();
+    std::ifstream in(dir + "/report.json");
+    ASSERT_TRUE(in) << r.log;
+    const auto report = nlohmann::json::parse(in);
+    EXPECT_EQ(report.at("scene").at("kind"), "packed");
+    EXPECT_EQ(report.at("scene").at("objects").size(), 4u);
+    ASSERT_EQ(report.at("views").size(), 2u);
+    for (const auto& v : report.at("views")) {
+      EXPECT_GT(v.at("valid_depth_ratio").get<double>(), 0.5) << v.dump();
+    }
+    // The map of the two fixed views, with H_D, drawn next to the camera images.
+    ASSERT_EQ(report.at("maps").size(), 1u) << report.dump(2);
+    const auto& map = report.at("maps").at(0);
+    EXPECT_EQ(map.at("view_ids"), nlohmann::json::array({0, 1}));
+    EXPECT_EQ(map.at("training_steps"), 60);
+    EXPECT_GT(map.at("num_gaussians").get<int>(), 100);
+    EXPECT_GT(map.at("h_d_sum").get<double>(), 0.0);
+    for (const auto& p : map.at("psnr_at_views_db")) EXPECT_GT(p.get<double>(), 20.0) << map.dump();
+    EXPECT_EQ(report.at("execution").at("outcome"), outcome);
+    EXPECT_EQ(report.at("grasps").at("sampled"), 64);
+    for (const char* pic : {"views.png", "map_v1.png", "grasps.png", "views/view_00_rgb.png"})
+      EXPECT_GT(fs::file_size(dir + "/" + pic), 1000u) << pic;
+    EXPECT_NE(testing::read_text(dir + "/report.md").find("## Time per module"), std::string::npos);
   }
-  // The map of the two fixed views, with H_D, drawn next to the camera images.
-  ASSERT_TRUE(report.contains("map")) << report.dump(2) << r.log;
-  const auto& map = report.at("map");
-  EXPECT_EQ(map.at("version"), 1);
-  EXPECT_EQ(map.at("view_ids"), nlohmann::json::array({0, 1}));
-  EXPECT_EQ(map.at("training_steps"), 100);
-  EXPECT_GT(map.at("num_gaussians").get<int>(), 100);
-  EXPECT_TRUE(map.at("h_d_received").get<bool>());
-  EXPECT_GT(map.at("h_d_sum").get<double>(), 0.0);
-  ASSERT_EQ(map.at("psnr_at_views_db").size(), 2u);
-  for (const auto& p : map.at("psnr_at_views_db")) EXPECT_GT(p.get<double>(), 20.0) << map.dump();
-  EXPECT_GT(fs::file_size(r.run_dir + "/episode/map.png"), 1000u);
-  EXPECT_EQ(report.at("stopped_after"), "mapping");
-  EXPECT_NE(report.at("not_run").get<std::string>().find("grasp sampling"), std::string::npos)
-      << "the report must say which stages did not run";
-  EXPECT_NE(r.log.find("mapping: map v1 step 100/100"), std::string::npos) << "progress lines missing:\n" << r.log;
-  EXPECT_GT(fs::file_size(r.run_dir + "/episode/views.png"), 1000u);
-  EXPECT_GT(fs::file_size(r.run_dir + "/episode/views/view_00_rgb.png"), 1000u);
+  EXPECT_EQ(episodes, 2);
 }
 
 TEST(LauncherEpisode, AMissingExecutableOrAServiceThatNeverGetsReadyFailsTheLaunch) {

@@ -38,8 +38,8 @@
 #include "agdds/arm_sim/arm_world.hpp"
 #include "grasp_dataset_io.hpp"
 #include "grasp_dataset_scene.hpp"
-#include "grasp_drawing.hpp"
-#include "grasp_eval_metrics.hpp"
+#include "agdds/grasp_eval/grasp_drawing.hpp"
+#include "agdds/grasp_eval/grasp_eval_metrics.hpp"
 
 namespace agdds {
 namespace {

@@ -28,7 +28,7 @@
 #include "agdds/splat/thread_pool.hpp"
 #include "grasp_dataset_io.hpp"
 #include "grasp_dataset_scene.hpp"
-#include "grasp_drawing.hpp"
+#include "agdds/grasp_eval/grasp_drawing.hpp"
 
 namespace agdds {
 namespace {

@@ -19,7 +19,7 @@
 #include "agdds/splat/ply_io.hpp"
 #include "grasp_dataset_io.hpp"
 #include "grasp_dataset_scene.hpp"
-#include "grasp_eval_metrics.hpp"
+#include "agdds/grasp_eval/grasp_eval_metrics.hpp"
 
 namespace agdds::grasp_eval {
 namespace {

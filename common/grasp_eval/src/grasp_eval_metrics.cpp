@@ -1,4 +1,4 @@
-#include "grasp_eval_metrics.hpp"
+#include "agdds/grasp_eval/grasp_eval_metrics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,7 @@
 #include "agdds/camera/pinhole_camera.hpp"
 #include "agdds/geometry/se3.hpp"
 #include "agdds/image_io/image_io.hpp"
-#include "grasp_eval_metrics.hpp"
+#include "agdds/grasp_eval/grasp_eval_metrics.hpp"
 
 namespace agdds::grasp_eval {
 

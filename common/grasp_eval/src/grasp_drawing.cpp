@@ -1,4 +1,4 @@
-#include "grasp_drawing.hpp"
+#include "agdds/grasp_eval/grasp_drawing.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
