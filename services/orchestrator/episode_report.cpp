@@ -29,6 +29,9 @@ json summary_line(const EpisodeRecord& r) {
          {"num_objects", r.options.num_objects},
          {"completed", r.completed},
          {"views", r.view_ids.size()},
+         {"lambda", r.options.lambda},
+         {"ig_grasps", r.options.ig_grasps},
+         {"active_views", r.options.method == "fixed" ? 0 : r.options.active_views},
          {"times", r.times.to_json()}};
   if (r.completed) {
     j["outcome"] = outcome_name(r.outcome->outcome());

@@ -38,19 +38,25 @@ std::set<std::string> episodes_in(const std::string& results) {
 int main(int argc, char** argv) {
   agdds::dds::install_shutdown_signals();
   CLI::App app{"Run active-grasp episodes across the services and write a report per episode"};
+  // A flag given twice takes the last value: agdds_launch appends the caller's arguments after the spec's.
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   agdds::dds::DdsOptions dds_options;
   agdds::dds::add_dds_cli_options(app, dds_options);
   EpisodeOptions o;
   agdds::orchestrator::ServiceTimeouts timeouts;
-  std::string out_dir = "out/episode", episode_id, results;
+  std::string out_dir = "out/episode", episode_id, results, tag;
+  std::vector<std::string> methods;
   int episodes = 1;
   app.add_option("--episode-id", episode_id, "id of the episode (one episode only; default: <method>-<scene>-s<seed>)");
   app.add_option("--scene", o.scene_kind, "pile, packed or single")->check(CLI::IsMember({"pile", "packed", "single"}));
   app.add_option("--seed", o.seed, "scene seed of the first episode (same seed, same scene)");
   app.add_option("--episodes", episodes, "episodes to run, seeds seed .. seed + episodes - 1")->check(CLI::Range(1, 100000));
   app.add_option("--objects", o.num_objects, "objects in the scene")->check(CLI::Range(1, 30));
-  app.add_option("--method", o.method, "view selection: activegrasp, fisherrf, breyer, random, fixed")
-      ->check(CLI::IsMember({"activegrasp", "fisherrf", "breyer", "random", "fixed"}));
+  std::string method_list = o.method;
+  app.add_option("--method", method_list,
+                 "view selection: activegrasp, fisherrf, breyer, random or fixed; several, comma-separated, run one "
+                 "after the other on each seed's scene");
+  app.add_option("--tag", tag, "added to the episode ids (e.g. the setting of an ablation: n128)");
   app.add_option("--fixed-views", o.fixed_views, "initial fixed views")->check(CLI::Range(1, 8));
   app.add_option("--active-views", o.active_views, "actively selected views")->check(CLI::Range(0, 8));
   app.add_option("--candidates", o.candidates, "candidate views per active step")->check(CLI::Range(1, 4096));
@@ -71,7 +77,7 @@ int main(int argc, char** argv) {
   app.add_option("--mapping-timeout-s", timeouts.mapping_s, "how long to wait for the map of the captured views");
   CLI11_PARSE(app, argc, argv);
   agdds::dds::setup_logging("orchestrator", dds_options.log_level);
-  if (!episode_id.empty() && episodes > 1) {
+  if (!episode_id.empty() && episodes > 1) {  // several methods are refused below
     std::fprintf(stderr, "orchestrator: --episode-id names one episode; leave it out with --episodes %d\n", episodes);
     return 2;
   }
@@ -79,33 +85,58 @@ int main(int argc, char** argv) {
     agdds::dds::Node node("orchestrator", dds_options);
     agdds::orchestrator::EpisodeServices services(node, timeouts);
     const std::set<std::string> done = results.empty() ? std::set<std::string>{} : episodes_in(results);
-    int completed = 0, failed = 0, skipped = 0;
-    for (int k = 0; k < episodes && !agdds::dds::shutdown_requested(); ++k) {
-      EpisodeOptions e = o;
-      e.seed = o.seed + static_cast<std::uint32_t>(k);
-      e.episode_id = !episode_id.empty() ? episode_id : e.method + "-" + e.scene_kind + "-s" + std::to_string(e.seed);
-      if (done.count(e.episode_id)) {
-        ++skipped;
-        continue;
-      }
-      e.out_dir = episodes == 1 ? out_dir : (fs::path(out_dir) / e.episode_id).string();
-      if (episodes > 1) std::printf("== episode %d of %d: %s\n", k + 1, episodes, e.episode_id.c_str());
-      const auto record = agdds::orchestrator::run_episode(services, e);
-      agdds::orchestrator::write_report(record);
-      services.publish_result(agdds::orchestrator::to_result_msg(record));
-      const auto line = agdds::orchestrator::summary_line(record);
-      if (!results.empty()) {
-        if (fs::path(results).has_parent_path()) fs::create_directories(fs::path(results).parent_path());
-        std::ofstream(results, std::ios::app) << line.dump() << "\n";
-      }
-      record.completed ? ++completed : ++failed;
-      std::printf("[%s] %s; report: %s/report.md\n", e.episode_id.c_str(),
-                  record.completed ? ("outcome " + line.at("outcome").get<std::string>()).c_str()
-                                   : ("FAILED in " + record.failed_phase + ": " + record.failure).c_str(),
-                  e.out_dir.c_str());
-      std::fflush(stdout);
+    for (std::size_t a = 0; a <= method_list.size();) {
+      const std::size_t b = std::min(method_list.find(',', a), method_list.size());
+      const std::string m = method_list.substr(a, b - a);
+      if (m != "activegrasp" && m != "fisherrf" && m != "breyer" && m != "random" && m != "fixed")
+        throw std::invalid_argument("unknown method '" + m + "' (activegrasp, fisherrf, breyer, random, fixed)");
+      methods.push_back(m);
+      a = b + 1;
     }
-    if (episodes > 1 || skipped)
+    if (!episode_id.empty() && methods.size() > 1) throw std::invalid_argument("--episode-id names one episode, not one per method");
+    const int total = episodes * static_cast<int>(methods.size());
+    int completed = 0, failed = 0, skipped = 0, k = 0;
+    double run_s = 0;
+    for (int i = 0; i < episodes && !agdds::dds::shutdown_requested(); ++i) {
+      for (const std::string& method : methods) {
+        if (agdds::dds::shutdown_requested()) break;
+        ++k;
+        EpisodeOptions e = o;
+        e.method = method;
+        e.seed = o.seed + static_cast<std::uint32_t>(i);
+        e.episode_id = !episode_id.empty() ? episode_id
+                                           : method + (tag.empty() ? "" : "-" + tag) + "-" + e.scene_kind + "-s" +
+                                                 std::to_string(e.seed);
+        if (done.count(e.episode_id)) {
+          ++skipped;
+          continue;
+        }
+        e.out_dir = total == 1 ? out_dir : (fs::path(out_dir) / e.episode_id).string();
+        const int ran = completed + failed;
+        if (total > 1) {
+          char eta[64] = "";
+          if (ran > 0) std::snprintf(eta, sizeof(eta), ", ETA %.0f min", run_s / ran * (total - k + 1) / 60);
+          std::printf("== episode %d of %d: %s%s\n", k, total, e.episode_id.c_str(), eta);
+        }
+        const auto record = agdds::orchestrator::run_episode(services, e);
+        run_s += record.times.total_s;
+        agdds::orchestrator::write_report(record);
+        services.publish_result(agdds::orchestrator::to_result_msg(record));
+        auto line = agdds::orchestrator::summary_line(record);
+        if (!tag.empty()) line["tag"] = tag;
+        if (!results.empty()) {
+          if (fs::path(results).has_parent_path()) fs::create_directories(fs::path(results).parent_path());
+          std::ofstream(results, std::ios::app) << line.dump() << "\n";
+        }
+        record.completed ? ++completed : ++failed;
+        std::printf("[%s] %s; report: %s/report.md\n", e.episode_id.c_str(),
+                    record.completed ? ("outcome " + line.at("outcome").get<std::string>()).c_str()
+                                     : ("FAILED in " + record.failed_phase + ": " + record.failure).c_str(),
+                    e.out_dir.c_str());
+        std::fflush(stdout);
+      }
+    }
+    if (total > 1 || skipped)
       std::printf("orchestrator: %d completed, %d failed, %d already in %s\n", completed, failed, skipped,
                   results.empty() ? "-" : results.c_str());
     return failed == 0 ? 0 : 1;

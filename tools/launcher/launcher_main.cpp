@@ -47,10 +47,12 @@ int launch_main(int argc, char** argv) {
   dds::install_shutdown_signals();
   CLI::App app{"Start the services of a launch spec as separate processes and run its job"};
   std::string spec_path, bin_dir, run_dir;
+  std::vector<std::string> job_args;
   dds::DdsOptions options;
   app.add_option("spec", spec_path, "launch spec (YAML), e.g. deploy/launch/episode.yaml")->required()->check(CLI::ExistingFile);
   app.add_option("--bin-dir", bin_dir, "where the service executables are (default: next to agdds_launch)");
   app.add_option("--run-dir", run_dir, "folder for logs and outputs (default: out/run-<time>)");
+  app.add_option("job_args", job_args, "after --: more arguments for the job (they follow the spec's own, so they win)");
   dds::add_dds_cli_options(app, options);
   CLI11_PARSE(app, argc, argv);
   dds::setup_logging("launch", options.log_level);
@@ -106,7 +108,9 @@ int launch_main(int argc, char** argv) {
   if (rc == 0 && spec.has_job && !dds::shutdown_requested()) {
     std::printf("[launch] job: %s\n", spec.job.executable.c_str());
     std::fflush(stdout);
-    process::ChildProcess job({resolve_executable(spec.job.executable, bin_dir), child_args(spec.job), {}, ""});
+    std::vector<std::string> args = child_args(spec.job);
+    for (const auto& a : job_args) args.push_back(launch::expand(a, vars));
+    process::ChildProcess job({resolve_executable(spec.job.executable, bin_dir), args, {}, ""});
     // The job's output is this terminal's; watch the services while it runs.
     while (job.running() && !dds::shutdown_requested()) {
       for (auto& s : services)

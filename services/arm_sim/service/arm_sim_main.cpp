@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(CLI::Range(10.0, 150.0));
   app.add_option("--depth-noise", config.depth_noise.std_at_1m_m, "depth noise std at 1 m (m), grows with z^2");
   app.add_flag("!--no-robot-in-view", config.render_robot, "do not draw the arm in its own images");
+  app.add_option("--scene-cache", config.scene_cache_size, "settled scenes kept for a reset to the same seed (0: settle every time)");
   CLI11_PARSE(app, argc, argv);
   agdds::dds::setup_logging("arm_sim", dds_options.log_level);
   config.camera = agdds::camera::PinholeCamera::from_horizontal_fov(width, height, hfov_deg * M_PI / 180.0);

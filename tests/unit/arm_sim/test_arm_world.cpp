@@ -147,5 +147,28 @@ TEST_F(ArmWorldTest, GivenAGraspThatWouldPutTheWristIntoTheTableThenItIsSkipped)
   EXPECT_NE(ex.reason.find("table"), std::string::npos) << ex.reason;
 }
 
+TEST_F(ArmWorldTest, GivenAResetToASeedSettledBeforeThenTheKeptSceneIsTheSameSceneAndTheArmStartsReady) {
+  ASSERT_TRUE(world.reset(SceneKind::kPacked, 3, 4, -1));
+  const std::uint64_t first = world.scene()->pose_hash();
+  const Eigen::VectorXd ready = world.q();
+  const Eigen::Vector3d t = target_centre();
+  ASSERT_TRUE(world.move_camera(geometry::look_at(t + Eigen::Vector3d(-0.2, 0.1, 0.3), t, Eigen::Vector3d::UnitX()), false)
+                  .value()
+                  .reached);
+  ASSERT_TRUE(world.reset(SceneKind::kPacked, 4, 4, -1));
+  EXPECT_NE(world.scene()->pose_hash(), first);
+  ASSERT_TRUE(world.reset(SceneKind::kPacked, 3, 4, -1));  // kept: not settled again
+  EXPECT_EQ(world.scene()->pose_hash(), first);
+  EXPECT_TRUE(world.q().isApprox(ready));
+  ASSERT_TRUE(world.reset(SceneKind::kPacked, 3, 5, -1));  // another object count is another scene
+  EXPECT_NE(world.scene()->pose_hash(), first);
+
+  WorldConfig no_cache = config();
+  no_cache.scene_cache_size = 0;
+  ArmWorld fresh(no_cache);
+  ASSERT_TRUE(fresh.reset(SceneKind::kPacked, 3, 4, -1));  // settled again: the same scene
+  EXPECT_EQ(fresh.scene()->pose_hash(), first);
+}
+
 }  // namespace
 }  // namespace agdds::arm_sim

@@ -4,6 +4,7 @@
 // (before any scene, outside the workspace, an unknown target) comes back as a Failure with the
 // reply status; broken preconditions of tools (an empty scene given to set_scene) throw.
 
+#include <deque>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -32,6 +33,9 @@ struct WorldConfig {
   double arm_clearance_m = 0.01;
   double velocity_fraction = 0.5;   ///< of the URDF joint velocity limits, for every move
   double max_acceleration = 3.0;    ///< rad/s^2
+  /// Settled scenes kept by reset(), newest first: a benchmark that runs every policy on the same
+  /// seed settles each scene once (settling is deterministic, so a kept scene is the same scene).
+  std::size_t scene_cache_size = 16;
 };
 
 enum class SceneKind { kPile, kPacked, kSingle };
@@ -118,6 +122,13 @@ class ArmWorld {
   int camera_link_ = -1;
   Eigen::VectorXd q_;
   std::optional<Scene> scene_;
+  struct SettledScene {
+    SceneKind kind;
+    uint32_t seed;
+    int object_count;
+    Scene scene;
+  };
+  std::deque<SettledScene> settled_;  ///< scene_cache_size most recent generated scenes
   /// The scene's objects and table as obstacles: with the arm's clearance, and touching only.
   std::optional<robot::CollisionChecker> clearance_check_, touch_check_;
   std::vector<std::string> arm_links_, hand_links_;  ///< links outside / inside the hand subtree

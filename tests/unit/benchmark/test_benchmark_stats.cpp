@@ -1,0 +1,111 @@
+// The benchmark's statistics on hand-computed cases, and agdds_benchmark_report on two shards.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "benchmark_stats.hpp"
+
+namespace agdds::benchmark {
+namespace {
+
+using json = nlohmann::json;
+
+json line(const std::string& method, int seed, const std::string& outcome, double p, double vs_s = 1, double total_s = 10) {
+  json j{{"method", method}, {"seed", seed}, {"completed", outcome != "aborted"},
+         {"times", {{"view_selection_s", vs_s}, {"total_s", total_s}, {"mapping_s", 5.0}}}};
+  if (outcome == "aborted") j["failure"] = {{"phase", "active"}, {"reason", "view_selection is not running"}};
+  else {
+    j["outcome"] = outcome;
+    j["p_success"] = p;
+  }
+  return j;
+}
+
+TEST(BenchmarkStats, WilsonIntervalMatchesTheTextbookValues) {
+  const Interval a = wilson_interval(8, 10);  // 0.8 of 10: [0.490, 0.943]
+  EXPECT_NEAR(a.low, 0.4902, 1e-3);
+  EXPECT_NEAR(a.high, 0.9433, 1e-3);
+  const Interval z = wilson_interval(0, 20);
+  EXPECT_DOUBLE_EQ(z.low, 0.0);
+  EXPECT_NEAR(z.high, 0.1611, 1e-3);
+  EXPECT_DOUBLE_EQ(wilson_interval(0, 0).high, 1.0);
+}
+
+TEST(BenchmarkStats, ExactMcNemarIsTheTwoSidedBinomialTail) {
+  EXPECT_DOUBLE_EQ(mcnemar_exact_p(0, 0), 1.0);
+  EXPECT_NEAR(mcnemar_exact_p(0, 5), 2.0 / 32, 1e-12);       // 2 * 0.5^5
+  EXPECT_NEAR(mcnemar_exact_p(1, 9), 2.0 * 11 / 1024, 1e-12);  // 2 * (1 + 10) / 2^10
+  EXPECT_DOUBLE_EQ(mcnemar_exact_p(5, 5), 1.0);
+  EXPECT_NEAR(mcnemar_exact_p(40, 60), mcnemar_exact_p(60, 40), 1e-12);
+  EXPECT_LT(mcnemar_exact_p(40, 60), 0.06);
+  EXPECT_GT(mcnemar_exact_p(40, 60), 0.05);  // p = 0.0569 for 40 vs 60
+}
+
+TEST(BenchmarkStats, TableCountsOutcomesKeepsTheLastLinePerSeedAndPairsOnCommonSeeds) {
+  std::vector<EpisodeLine> lines;
+  for (const json& j : {line("activegrasp", 0, "success", 0.9), line("activegrasp", 1, "success", 0.7),
+                        line("activegrasp", 2, "aborted", 0), line("activegrasp", 2, "drop", 0.6),  // re-run wins
+                        line("activegrasp", 3, "invalid", 0), line("fixed", 0, "fail", 0.4, 0),
+                        line("fixed", 1, "success", 0.8, 0), line("fixed", 2, "success", 0.5, 0)})
+    lines.push_back(parse_episode_line(j));
+  const auto rows = policy_table(lines);
+  ASSERT_EQ(rows.size(), 2u);
+  const PolicyRow& ag = rows[0];
+  EXPECT_EQ(ag.policy, "activegrasp");
+  EXPECT_EQ(ag.episodes, 4);
+  EXPECT_EQ(ag.success, 2);
+  EXPECT_EQ(ag.drop, 1);
+  EXPECT_EQ(ag.invalid, 1);
+  EXPECT_EQ(ag.not_completed, 0);
+  EXPECT_DOUBLE_EQ(ag.sr, 0.5);
+  EXPECT_EQ(ag.executed, 3);  // the invalid one executed nothing
+  // 10 bins: 0.9 -> bin 9 (acc 1), 0.7 -> bin 7 (acc 1), 0.6 -> bin 6 (acc 0): (0.1 + 0.3 + 0.6) / 3
+  EXPECT_NEAR(ag.ece, 1.0 / 3, 1e-12);
+  EXPECT_NEAR(ag.view_selection_share, 0.1, 1e-12);
+  EXPECT_NEAR(rows[1].mean_times.at("mapping_s"), 5.0, 1e-12);
+
+  const auto pairs = paired_comparisons(lines, "activegrasp");
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0].baseline, "fixed");
+  EXPECT_EQ(pairs[0].common_seeds, 3);    // seed 3 only ran with activegrasp
+  EXPECT_EQ(pairs[0].reference_wins, 1);  // seed 0
+  EXPECT_EQ(pairs[0].baseline_wins, 1);   // seed 2
+  EXPECT_NEAR(pairs[0].sr_difference, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(pairs[0].mcnemar_p, 1.0);
+
+  json tagged = line("activegrasp", 0, "success", 0.9);
+  tagged["tag"] = "n128";
+  EXPECT_EQ(parse_episode_line(tagged).policy, "activegrasp-n128");
+  EXPECT_THROW(parse_episode_line(json{{"seed", 1}}), std::invalid_argument);
+}
+
+TEST(BenchmarkReport, TwoShardsMergeIntoOneTableWithPlots) {
+  char tmpl[] = "/tmp/agdds-bench-report-XXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  std::filesystem::create_directories(dir + "/in/a");
+  std::ofstream(dir + "/in/a/seeds_0_2.jsonl") << line("activegrasp", 0, "success", 0.9).dump() << "\n"
+                                               << line("fixed", 0, "drop", 0.3).dump() << "\n";
+  std::ofstream(dir + "/in/seeds_2_4.jsonl") << line("activegrasp", 2, "success", 0.8).dump() << "\n"
+                                             << "{not json\n"
+                                             << line("fixed", 2, "success", 0.6).dump() << "\n";
+  const std::string cmd = std::string(AGDDS_BIN_BENCHMARK_REPORT) + " " + dir + "/in --out-dir " + dir + "/out > " + dir +
+                          "/log.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream md(dir + "/out/results.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| activegrasp | 2 | 2 | 0 | 0 | 0 | 0 | 100.0 %"), std::string::npos) << text;
+  EXPECT_NE(text.find("| fixed | 2 | 1 | 1 | 0 | 0 | 0 | 50.0 %"), std::string::npos) << text;
+  EXPECT_NE(text.find("| fixed | 2 | 1 | 0 |"), std::string::npos) << "paired row:\n" << text;
+  for (const char* png : {"sr.png", "times.png", "reliability.png"})
+    EXPECT_GT(std::filesystem::file_size(dir + "/out/" + png), 1000u) << png;
+  std::ifstream log(dir + "/log.txt");
+  const std::string l((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(l.find("seeds_2_4.jsonl:2 skipped"), std::string::npos) << l;
+}
+
+}  // namespace
+}  // namespace agdds::benchmark

@@ -1,0 +1,196 @@
+// agdds_benchmark_report: the benchmark's tables and plots from episode lines (JSON Lines that the
+// orchestrator's --results writes; files or folders of *.jsonl, shards merge). Writes results.md
+// (the seed's Table 4 per policy, paired comparisons against the reference, ablation rows, time per
+// module), results.json, sr.png (SR per policy with 95 % Wilson intervals), times.png (mean time
+// per module per policy) and reliability.png (p_S of the reference policy's executed grasps).
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "agdds/grasp_eval/grasp_drawing.hpp"
+#include "agdds/grasp_eval/grasp_eval_metrics.hpp"
+#include "agdds/image_io/image_io.hpp"
+#include "benchmark_stats.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace agdds::benchmark;
+using json = nlohmann::json;
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof(b), f, v);
+  return b;
+}
+
+std::vector<EpisodeLine> read_lines(const std::vector<std::string>& inputs) {
+  std::vector<std::string> files;
+  for (const auto& in : inputs) {
+    if (fs::is_directory(in)) {
+      for (const auto& e : fs::recursive_directory_iterator(in))
+        if (e.path().extension() == ".jsonl") files.push_back(e.path().string());
+    } else {
+      files.push_back(in);
+    }
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<EpisodeLine> lines;
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    int n = 0;
+    for (std::string s; std::getline(in, s); ++n) {
+      if (s.empty()) continue;
+      try {
+        lines.push_back(parse_episode_line(json::parse(s)));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s:%d skipped: %s\n", f.c_str(), n + 1, e.what());
+      }
+    }
+  }
+  return lines;
+}
+
+cv::Mat blank(int w, int h) { return cv::Mat(h, w, CV_8UC3, cv::Scalar(255, 255, 255)); }
+void text(cv::Mat& m, const std::string& s, int x, int y, double scale = 0.45) {
+  cv::putText(m, s, cv::Point(x, y), cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+}
+void write(const cv::Mat& m, const std::string& path) {
+  agdds::image_io::write_png(path, {m.cols, m.rows, std::vector<std::uint8_t>(m.data, m.data + m.total() * 3)});
+}
+
+// SR per policy, bars with the 95 % interval.
+void plot_sr(const std::vector<PolicyRow>& rows, const std::string& path) {
+  const int bar = 60, gap = 30, left = 50, top = 30, h = 300;
+  cv::Mat m = blank(left + static_cast<int>(rows.size()) * (bar + gap) + gap, top + h + 70);
+  for (int t = 0; t <= 10; t += 2) {
+    const int y = top + h - h * t / 10;
+    cv::line(m, cv::Point(left, y), cv::Point(m.cols - 10, y), cv::Scalar(225, 225, 225));
+    text(m, fmt("%.1f", t / 10.0), 10, y + 4, 0.4);
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const int x = left + gap + static_cast<int>(i) * (bar + gap);
+    const int y = top + h - static_cast<int>(h * rows[i].sr);
+    cv::rectangle(m, cv::Point(x, y), cv::Point(x + bar, top + h), cv::Scalar(70, 130, 200), cv::FILLED);
+    const int lo = top + h - static_cast<int>(h * rows[i].sr_ci.low), hi = top + h - static_cast<int>(h * rows[i].sr_ci.high);
+    cv::line(m, cv::Point(x + bar / 2, lo), cv::Point(x + bar / 2, hi), cv::Scalar(0, 0, 0), 2);
+    cv::line(m, cv::Point(x + bar / 2 - 8, lo), cv::Point(x + bar / 2 + 8, lo), cv::Scalar(0, 0, 0), 2);
+    cv::line(m, cv::Point(x + bar / 2 - 8, hi), cv::Point(x + bar / 2 + 8, hi), cv::Scalar(0, 0, 0), 2);
+    text(m, rows[i].policy.substr(0, 14), x - 5, top + h + 18, 0.4);
+    text(m, fmt("%.0f%%", 100 * rows[i].sr) + " n=" + std::to_string(rows[i].episodes), x - 5, top + h + 36, 0.4);
+  }
+  text(m, "success rate per policy (95% Wilson interval)", left, 20);
+  write(m, path);
+}
+
+// Mean seconds per module, a stacked bar per policy.
+void plot_times(const std::vector<PolicyRow>& rows, const std::string& path) {
+  const std::vector<std::pair<std::string, cv::Scalar>> modules{
+      {"scene_reset_s", {180, 180, 180}}, {"camera_moves_s", {90, 170, 90}}, {"mapping_s", {200, 120, 60}},
+      {"inference_s", {60, 90, 210}},     {"view_selection_s", {40, 40, 200}}, {"execution_s", {160, 60, 160}}};
+  double most = 1;
+  for (const auto& r : rows) most = std::max(most, r.mean_times.count("total_s") ? r.mean_times.at("total_s") : 0.0);
+  const int bar = 60, gap = 30, left = 60, top = 30, h = 300;
+  cv::Mat m = blank(left + static_cast<int>(rows.size()) * (bar + gap) + 170, top + h + 50);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const int x = left + gap + static_cast<int>(i) * (bar + gap);
+    double acc = 0;
+    for (const auto& [k, col] : modules) {
+      const double v = rows[i].mean_times.count(k) ? rows[i].mean_times.at(k) : 0.0;
+      const int y0 = top + h - static_cast<int>(h * acc / most), y1 = top + h - static_cast<int>(h * (acc + v) / most);
+      cv::rectangle(m, cv::Point(x, y1), cv::Point(x + bar, y0), col, cv::FILLED);
+      acc += v;
+    }
+    text(m, rows[i].policy.substr(0, 14), x - 5, top + h + 18, 0.4);
+    text(m, fmt("%.0f s", acc), x + 5, top + h - static_cast<int>(h * acc / most) - 5, 0.4);
+  }
+  int y = top + 10;
+  for (const auto& [k, col] : modules) {
+    const int x = m.cols - 160;
+    cv::rectangle(m, cv::Point(x, y - 10), cv::Point(x + 12, y + 2), col, cv::FILLED);
+    text(m, k.substr(0, k.size() - 2), x + 18, y, 0.4);
+    y += 20;
+  }
+  text(m, "mean wall seconds per module and episode", left, 20);
+  write(m, path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Tables and plots of benchmark episodes (JSON Lines from the orchestrator's --results)"};
+  std::vector<std::string> inputs;
+  std::string out_dir = "out/benchmark", reference = "activegrasp";
+  app.add_option("inputs", inputs, "files or folders of *.jsonl (shards merge)")->required();
+  app.add_option("--out-dir", out_dir, "where results.md, results.json and the plots go");
+  app.add_option("--reference", reference, "the policy every other one is compared with on the same seeds");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const std::vector<EpisodeLine> lines = read_lines(inputs);
+    if (lines.empty()) throw std::runtime_error("no episode lines in the inputs");
+    fs::create_directories(out_dir);
+    const auto rows = policy_table(lines);
+    const auto pairs = paired_comparisons(lines, reference);
+
+    std::ofstream md(fs::path(out_dir) / "results.md");
+    md << "# Benchmark results\n\n" << lines.size() << " episode lines from " << inputs.size() << " input(s).\n\n"
+       << "| policy | episodes | Success | Drop | Fail | Invalid | not completed | SR (95 % CI) | ECE (executed) | view selection share |\n"
+       << "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|\n";
+    json j{{"policies", json::array()}, {"paired", json::array()}};
+    for (const auto& r : rows) {
+      md << "| " << r.policy << " | " << r.episodes << " | " << r.success << " | " << r.drop << " | " << r.fail << " | "
+         << r.invalid << " | " << r.not_completed << " | " << fmt("%.1f %%", 100 * r.sr) << " ("
+         << fmt("%.1f", 100 * r.sr_ci.low) << "-" << fmt("%.1f", 100 * r.sr_ci.high) << ") | "
+         << (r.executed ? fmt("%.3f", r.ece) : "-") << " (n=" << r.executed << ") | "
+         << fmt("%.1f %%", 100 * r.view_selection_share) << " |\n";
+      j["policies"].push_back({{"policy", r.policy}, {"episodes", r.episodes}, {"success", r.success}, {"drop", r.drop},
+                               {"fail", r.fail}, {"invalid", r.invalid}, {"not_completed", r.not_completed},
+                               {"sr", r.sr}, {"sr_ci", {r.sr_ci.low, r.sr_ci.high}}, {"ece", r.ece},
+                               {"executed", r.executed}, {"mean_times", r.mean_times},
+                               {"view_selection_share", r.view_selection_share}});
+    }
+    if (!pairs.empty()) {
+      md << "\n## Paired against " << reference << " (same seeds)\n\n"
+         << "| baseline | seeds | " << reference << " wins | baseline wins | SR difference | exact McNemar p |\n"
+         << "|---|---:|---:|---:|---:|---:|\n";
+      for (const auto& c : pairs) {
+        md << "| " << c.baseline << " | " << c.common_seeds << " | " << c.reference_wins << " | " << c.baseline_wins << " | "
+           << fmt("%+.1f pp", 100 * c.sr_difference) << " | " << fmt("%.3g", c.mcnemar_p) << " |\n";
+        j["paired"].push_back({{"baseline", c.baseline}, {"common_seeds", c.common_seeds}, {"reference_wins", c.reference_wins},
+                               {"baseline_wins", c.baseline_wins}, {"sr_difference", c.sr_difference},
+                               {"mcnemar_p", c.mcnemar_p}});
+      }
+    }
+    md << "\n## Mean time per module (s, completed episodes)\n\n| policy | scene | camera moves | mapping | inference | "
+          "view selection | execution | total | arm motion (simulated) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& r : rows) {
+      auto t = [&](const char* k) { return fmt("%.1f", r.mean_times.count(k) ? r.mean_times.at(k) : 0.0); };
+      md << "| " << r.policy << " | " << t("scene_reset_s") << " | " << t("camera_moves_s") << " | " << t("mapping_s") << " | "
+         << t("inference_s") << " | " << t("view_selection_s") << " | " << t("execution_s") << " | " << t("total_s") << " | "
+         << t("arm_motion_sim_s") << " |\n";
+    }
+    md << "\n![SR](sr.png)\n\n![times](times.png)\n";
+    plot_sr(rows, (fs::path(out_dir) / "sr.png").string());
+    plot_times(rows, (fs::path(out_dir) / "times.png").string());
+    for (const auto& r : rows)
+      if (r.policy == reference && r.executed > 0) {
+        const auto cal = agdds::grasp_eval::calibrate(r.executed_p, r.executed_success, 10);
+        agdds::image_io::write_png((fs::path(out_dir) / "reliability.png").string(),
+                                   agdds::grasp_eval::draw_reliability_diagram(cal, reference + ": executed grasps"));
+        md << "\n![reliability of " << reference << "](reliability.png)\n";
+      }
+    std::ofstream(fs::path(out_dir) / "results.json") << j.dump(2) << "\n";
+    std::printf("%zu episode lines, %zu policies -> %s/results.md\n", lines.size(), rows.size(), out_dir.c_str());
+    for (const auto& r : rows)
+      std::printf("  %-24s %4d episodes  SR %5.1f %%  ECE %.3f  (S %d / D %d / F %d / I %d / not completed %d)\n",
+                  r.policy.c_str(), r.episodes, 100 * r.sr, r.ece, r.success, r.drop, r.fail, r.invalid, r.not_completed);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "agdds_benchmark_report: %s\n", e.what());
+    return 1;
+  }
+}
