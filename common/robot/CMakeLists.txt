@@ -10,7 +10,8 @@ add_library(agdds_robot
   src/robot_model.cpp
   src/inverse_kinematics.cpp
   src/joint_trajectory.cpp
-  src/collision_check.cpp)
+  src/collision_check.cpp
+  src/camera_reach.cpp)
 target_include_directories(agdds_robot PUBLIC include)
 target_link_libraries(agdds_robot PUBLIC agdds_geometry Eigen3::Eigen)
 # Simbody's headers are needed by users of simbody_robot.hpp only; the include path is public so

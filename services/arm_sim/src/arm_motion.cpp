@@ -4,24 +4,13 @@
 #include <string>
 #include <stdexcept>
 
+#include "agdds/robot/camera_reach.hpp"
 #include "arm_control.hpp"
 #include "cpu_time.hpp"
 
 namespace agdds::arm_sim {
 
-Eigen::VectorXd ready_configuration(const robot::RobotModel& model) {
-  Eigen::VectorXd q = model.neutral_q();
-  const double ready[7] = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
-  for (int j = 0; j < 7; ++j) {
-    const std::string name = "panda_joint" + std::to_string(j + 1);
-    try {
-      q(model.q_index(name)) = ready[j];
-    } catch (const std::out_of_range&) {
-      // Another arm: keep its neutral configuration for this joint.
-    }
-  }
-  return q;
-}
+Eigen::VectorXd ready_configuration(const robot::RobotModel& model) { return robot::panda_ready_q(model); }
 
 robot::JointTrajectory timed_joint_path(const robot::RobotModel& model, std::vector<Eigen::VectorXd> waypoints,
                                         double velocity_fraction, double max_acceleration) {

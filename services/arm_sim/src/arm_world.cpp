@@ -17,6 +17,11 @@ ArmWorld::ArmWorld(WorldConfig config) : config_(std::move(config)) {
   robot_ = std::make_unique<robot::RobotModel>(robot::RobotModel::from_urdf_file(config_.urdf_path));
   appearance_ = std::make_unique<RobotAppearance>(*robot_);
   camera_link_ = robot_->description().link_index("camera_link");
+  robot::CameraReachSettings reach;
+  reach.camera_link = "camera_link";
+  reach.max_reach_m = config_.max_reach_m;
+  reach.check_table = false;  // move_camera checks the arm at the pose against the whole scene
+  reach_ = std::make_unique<robot::CameraReach>(config_.urdf_path, reach);
   q_ = ready_configuration(*robot_);
   const auto& d = robot_->description();
   const std::vector<int> hand = d.subtree_links(d.link_index(GraspTrialOptions{}.hand_link));
@@ -60,6 +65,7 @@ const Scene& ArmWorld::set_scene(Scene scene) {
   robot::CollisionOptions clearance;
   clearance.margin_m = config_.arm_clearance_m;
   clearance.table_z_m = scene_->table.top_z_m;
+  reach_->set_table_z(scene_->table.top_z_m);
   robot::CollisionOptions touch = clearance;
   touch.margin_m = 0.0;
   touch.table_margin_m = 0.0;
@@ -126,16 +132,9 @@ RgbdFrame ArmWorld::render(const Pose& world_T_camera) const {
 
 Expected<CameraMoveResult> ArmWorld::move_camera(const Pose& world_T_camera, bool capture) {
   if (!scene_) return kNoScene;
-  const double reach = world_T_camera.translation().norm();
-  if (reach > config_.max_reach_m || world_T_camera.translation().z() < scene_->table.top_z_m)
-    return Failure::invalid_argument("camera position (" + std::to_string(world_T_camera.translation().x()) + ", " +
-                         std::to_string(world_T_camera.translation().y()) + ", " +
-                         std::to_string(world_T_camera.translation().z()) +
-                         ") is outside the workspace (within " + std::to_string(config_.max_reach_m) +
-                         " m of the base, above the table)");
-  robot::IkOptions ik;
-  ik.initial_q = q_;
-  const robot::IkResult r = robot::solve_ik(*robot_, camera_link_, world_T_camera, ik);
+  // The early refusal view selection shares (robot::CameraReach): the workspace, then IK from here.
+  if (const std::string why = reach_->workspace_reason(world_T_camera); !why.empty()) return Failure::invalid_argument(why);
+  const robot::IkResult r = reach_->solve(world_T_camera, q_);
   CameraMoveResult out;
   out.q = q_;
   out.achieved_world_T_camera = camera_pose();

@@ -16,6 +16,7 @@
 #include "agdds/arm_sim/scene_rendering.hpp"
 #include "agdds/camera/pinhole_camera.hpp"
 #include "agdds/expected/expected.hpp"
+#include "agdds/robot/camera_reach.hpp"
 #include "agdds/robot/collision_check.hpp"
 #include "agdds/robot/robot_model.hpp"
 
@@ -116,6 +117,7 @@ class ArmWorld {
   std::unique_ptr<robot::RobotModel> robot_;
   std::unique_ptr<RobotAppearance> appearance_;
   int camera_link_ = -1;
+  std::unique_ptr<robot::CameraReach> reach_;  ///< the workspace test and the camera IK (shared with view selection)
   Eigen::VectorXd q_;
   std::optional<Scene> scene_;
   /// The scene's objects and table as obstacles: with the arm's clearance, and touching only.
