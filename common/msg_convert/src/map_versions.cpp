@@ -65,4 +65,12 @@ std::optional<msg::FisherDiagonal> MapVersionStore::wait_fisher(const std::strin
   return found;
 }
 
+std::map<std::string, std::vector<MapVersionStore::Held>> MapVersionStore::held() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::map<std::string, std::vector<Held>> out;
+  for (const auto& [episode, versions] : episodes_)
+    for (const auto& [version, entry] : versions) out[episode].push_back({version, entry.map.has_value(), entry.fisher.has_value()});
+  return out;
+}
+
 }  // namespace agdds::msg_convert

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "agdds/msg/map.h"
 
@@ -43,6 +44,15 @@ class MapVersionStore {
   /// Waits up to `timeout` until version `version` of `episode` has its FisherDiagonal.
   std::optional<msg::FisherDiagonal> wait_fisher(const std::string& episode, std::uint64_t version,
                                                  std::chrono::milliseconds timeout) const;
+
+  /// What is held (for DESCRIBE): per episode, its versions in increasing order, each with
+  /// whether its map and its FisherDiagonal are here.
+  struct Held {
+    std::uint64_t version = 0;
+    bool map = false;
+    bool fisher = false;
+  };
+  std::map<std::string, std::vector<Held>> held() const;
 
  private:
   struct Entry {
