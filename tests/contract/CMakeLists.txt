@@ -58,7 +58,8 @@ agdds_contract_test(NAME contract_inference SOURCES test_inference.cpp LIBS agdd
 # view_selection_service: maps, H_D, entropy gradients and depth frames in, view selections out,
 # bad input refused (a real small map built with common/splat).
 agdds_contract_test(NAME contract_view_selection SOURCES test_view_selection.cpp
-                    LIBS agdds_splat agdds_views agdds_msg_convert SERVICES view_selection_service TIMEOUT 300)
+                    LIBS agdds_splat agdds_views agdds_msg_convert nlohmann_json::nlohmann_json
+                    SERVICES view_selection_service TIMEOUT 300)
 
 # The main job in small: launcher + arm_sim_service + mapping_service + orchestrator, as separate processes.
 agdds_contract_test(NAME contract_launcher_episode SOURCES test_launcher_episode.cpp

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "agdds/dds/request_reply.hpp"
@@ -237,6 +238,27 @@ TEST_F(ViewSelectionContract, EveryMethodScores192CandidatesAndRepliesTheArgmaxD
     ASSERT_TRUE(again.ok());
     expect_same(*r.reply, *again.reply);
   }
+  // DESCRIBE: the settings, what is held and the last selection.
+  dds::Client<msg::ServiceCommandRequest, msg::ServiceCommandReply> commands(
+      *node_, dds::topics::service_command_request(), dds::topics::service_command_reply());
+  ASSERT_TRUE(commands.wait_for_server(Millis(10000)));
+  msg::ServiceCommandRequest describe;
+  describe.service_name("view_selection");
+  describe.command(msg::COMMAND_DESCRIBE);
+  const auto d = commands.call(describe, Millis(10000));
+  ASSERT_TRUE(d.ok()) << d.error;
+  const std::string info = d.reply->info().to_string();
+  EXPECT_LT(info.size(), 2000u) << info;
+  const nlohmann::json j = nlohmann::json::parse(info);
+  EXPECT_EQ(j.at("threads"), 2);
+  EXPECT_EQ(j.at("hv_camera").at("width"), 160);
+  EXPECT_EQ(j.at("maps").at("ep1").at("fisher"), nlohmann::json::array({1}));
+  EXPECT_EQ(j.at("gradients").at("ep1"), nlohmann::json::array({1}));
+  EXPECT_EQ(j.at("depth_views").at("view_ids"), nlohmann::json::array({0, 1}));
+  EXPECT_EQ(j.at("last_selection").at("method"), "breyer");
+  EXPECT_EQ(j.at("selections"), 8);
+  std::printf("[ figures  ] DESCRIBE (%zu characters): %s\n", info.size(), info.c_str());
+
   // fixed: no active view; OK with no candidates and candidate_index 0xFFFFFFFF.
   const auto fixed = select(request(msg::VIEW_FIXED, 1));
   ASSERT_TRUE(fixed.ok()) << fixed.error;

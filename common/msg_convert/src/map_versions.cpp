@@ -6,10 +6,24 @@ void MapVersionStore::trim(std::map<std::uint64_t, Entry>& versions) const {
   while (versions.size() > keep_) versions.erase(versions.begin());  // the oldest (a late old sample too)
 }
 
+MapVersionStore::Episode& MapVersionStore::episode_for_add(const std::string& episode) {
+  if (max_episodes_ > 0 && !episodes_.count(episode)) {
+    while (episodes_.size() >= max_episodes_) {
+      auto stalest = episodes_.begin();
+      for (auto e = episodes_.begin(); e != episodes_.end(); ++e)
+        if (e->second.last_added < stalest->second.last_added) stalest = e;
+      episodes_.erase(stalest);
+    }
+  }
+  Episode& e = episodes_[episode];
+  e.last_added = ++add_count_;
+  return e;
+}
+
 void MapVersionStore::add(const msg::GaussianMap& map) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto& versions = episodes_[map.episode_id().to_string()];
+    auto& versions = episode_for_add(map.episode_id().to_string()).versions;
     versions[map.map_version()].map = map;
     trim(versions);
   }
@@ -19,7 +33,7 @@ void MapVersionStore::add(const msg::GaussianMap& map) {
 void MapVersionStore::add(const msg::FisherDiagonal& fisher) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto& versions = episodes_[fisher.episode_id().to_string()];
+    auto& versions = episode_for_add(fisher.episode_id().to_string()).versions;
     versions[fisher.map_version()].fisher = fisher;
     trim(versions);
   }
@@ -30,7 +44,7 @@ std::optional<MapVersion> MapVersionStore::latest_locked(const std::string& epis
                                                          const std::function<bool(const msg::GaussianMap&)>& accept) const {
   const auto it = episodes_.find(episode);
   if (it == episodes_.end()) return std::nullopt;
-  for (auto v = it->second.rbegin(); v != it->second.rend(); ++v)
+  for (auto v = it->second.versions.rbegin(); v != it->second.versions.rend(); ++v)
     if (v->second.map && (!accept || accept(*v->second.map))) return MapVersion{*v->second.map, v->second.fisher};
   return std::nullopt;
 }
@@ -57,8 +71,8 @@ std::optional<msg::FisherDiagonal> MapVersionStore::wait_fisher(const std::strin
   cv_.wait_for(lock, timeout, [&] {
     const auto e = episodes_.find(episode);
     if (e == episodes_.end()) return false;
-    const auto v = e->second.find(version);
-    if (v == e->second.end() || !v->second.fisher) return false;
+    const auto v = e->second.versions.find(version);
+    if (v == e->second.versions.end() || !v->second.fisher) return false;
     found = v->second.fisher;
     return true;
   });
@@ -68,8 +82,8 @@ std::optional<msg::FisherDiagonal> MapVersionStore::wait_fisher(const std::strin
 std::map<std::string, std::vector<MapVersionStore::Held>> MapVersionStore::held() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::map<std::string, std::vector<Held>> out;
-  for (const auto& [episode, versions] : episodes_)
-    for (const auto& [version, entry] : versions) out[episode].push_back({version, entry.map.has_value(), entry.fisher.has_value()});
+  for (const auto& [episode, e] : episodes_)
+    for (const auto& [version, entry] : e.versions) out[episode].push_back({version, entry.map.has_value(), entry.fisher.has_value()});
   return out;
 }
 

@@ -82,7 +82,7 @@ ViewSelectionAdapter::ViewSelectionAdapter(dds::ServiceRuntime& runtime, const V
         s.thread_count = config.threads;
         return s;
       }()),
-      maps_(config.maps_per_episode) {
+      maps_(config.maps_per_episode, std::max<std::size_t>(1, config.episodes)) {
   if (const std::string why = camera_.validate(); !why.empty()) throw std::invalid_argument("H_v camera: " + why);
   robot::CameraReachSettings reach;
   reach.max_reach_m = config.max_reach_m;
@@ -116,7 +116,17 @@ void ViewSelectionAdapter::on_gradient(const msg::EntropyGradient& g) {
   if (g.reply().status() != msg::STATUS_OK) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto& versions = gradients_[g.episode_id().to_string()];
+    const std::string episode = g.episode_id().to_string();
+    if (!gradients_.count(episode))
+      while (gradients_.size() >= std::max<std::size_t>(1, config_.episodes)) {  // drop the stalest episode
+        auto stalest = gradient_order_.begin();
+        for (auto e = gradient_order_.begin(); e != gradient_order_.end(); ++e)
+          if (e->second < stalest->second) stalest = e;
+        gradients_.erase(stalest->first);
+        gradient_order_.erase(stalest);
+      }
+    gradient_order_[episode] = ++gradient_count_;
+    auto& versions = gradients_[episode];
     versions[g.map_version()] = g;
     while (versions.size() > std::max<std::size_t>(1, config_.gradients_per_episode)) versions.erase(versions.begin());
   }
@@ -159,17 +169,21 @@ void ViewSelectionAdapter::on_scene(const msg::SceneDescription& s) {
 }
 
 nlohmann::json ViewSelectionAdapter::describe() const {
+  // Compact: DESCRIBE's info is bounded (2048 characters); at most `episodes` episodes are held.
   nlohmann::json maps = nlohmann::json::object();
   for (const auto& [episode, versions] : maps_.held()) {
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& h : versions) list.push_back({{"version", h.version}, {"map", h.map}, {"fisher", h.fisher}});
-    maps[episode] = list;
+    nlohmann::json with_map = nlohmann::json::array(), with_fisher = nlohmann::json::array();
+    for (const auto& h : versions) {
+      if (h.map) with_map.push_back(h.version);
+      if (h.fisher) with_fisher.push_back(h.version);
+    }
+    maps[episode] = {{"map", with_map}, {"fisher", with_fisher}};
   }
   std::lock_guard<std::mutex> lock(mutex_);
   nlohmann::json gradients = nlohmann::json::object();
   for (const auto& [episode, versions] : gradients_) {
     nlohmann::json list = nlohmann::json::array();
-    for (const auto& [v, g] : versions) list.push_back({{"version", v}, {"gaussians_with_gradient", g.indices().size()}});
+    for (const auto& [v, g] : versions) list.push_back(v);
     gradients[episode] = list;
   }
   std::vector<std::uint32_t> view_ids;
@@ -397,11 +411,16 @@ Expected<msg::ViewSelectReply> ViewSelectionAdapter::on_select(const msg::ViewSe
                r.chosen_score, compute_s, reach_s, r.scoring_seconds, waited_s);
   std::lock_guard<std::mutex> lock(mutex_);
   ++selections_;
-  last_selection_ = {{"episode", episode},     {"map_version", version},
-                     {"method", method_name(*method)}, {"candidates", r.candidates.size()},
-                     {"reachable", r.reachable_count}, {"chosen_index", r.chosen_index},
-                     {"score", r.chosen_score},       {"compute_s", compute_s},
-                     {"reachability_s", reach_s}, {"scoring_s", r.scoring_seconds},
+  last_selection_ = {{"episode", episode},
+                     {"map_version", version},
+                     {"method", method_name(*method)},
+                     {"candidates", r.candidates.size()},
+                     {"reachable", r.reachable_count},
+                     {"chosen_index", r.chosen_index},
+                     {"score", r.chosen_score},
+                     {"compute_s", compute_s},
+                     {"reachability_s", reach_s},
+                     {"scoring_s", r.scoring_seconds},
                      {"waited_s", waited_s}};
   return rep;
 }

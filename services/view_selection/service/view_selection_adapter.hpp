@@ -46,6 +46,7 @@ struct ViewSelectionServiceConfig {
   double wait_s = 10.0;           ///< how long a request waits for its map, H_D, gradient and views
   double max_reach_m = 1.0;       ///< arm_sim's workspace radius
   std::size_t maps_per_episode = 4;       ///< map versions (with H_D) kept per episode
+  std::size_t episodes = 4;               ///< episodes whose maps and gradients are kept (the freshest)
   std::size_t gradients_per_episode = 4;  ///< entropy gradients kept per episode (newest versions)
   std::size_t max_depth_views = 16;       ///< depth views kept (of the newest episode only)
   std::uint32_t max_candidates = 4096;    ///< larger max_candidates are refused
@@ -76,6 +77,8 @@ class ViewSelectionAdapter {
   mutable std::mutex mutex_;   ///< guards everything below
   std::condition_variable cv_;
   std::map<std::string, std::map<std::uint64_t, msg::EntropyGradient>> gradients_;
+  std::map<std::string, std::uint64_t> gradient_order_;  ///< episode -> arrival count of its latest gradient
+  std::uint64_t gradient_count_ = 0;
   std::string views_episode_;  ///< the episode whose depth views are held
   std::map<std::uint32_t, DepthView> views_;  ///< by view_id
   std::map<std::string, double> table_z_;     ///< table top height per episode (SceneDescription)

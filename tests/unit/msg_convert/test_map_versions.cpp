@@ -55,6 +55,22 @@ TEST(MapVersionStore, KeepsTheNewestVersionsOnly) {
   EXPECT_EQ(store.latest("ep")->map.map_version(), 4u);
 }
 
+TEST(MapVersionStore, KeepsTheEpisodesThatReceivedSamplesLatest) {
+  MapVersionStore store(2, 2);
+  store.add(map("a", 1, {}));
+  store.add(map("b", 1, {}));
+  store.add(fisher("a", 1));  // a is now the fresher of the two
+  store.add(map("c", 1, {}));  // drops b
+  EXPECT_TRUE(store.latest("a"));
+  EXPECT_FALSE(store.latest("b"));
+  EXPECT_TRUE(store.latest("c"));
+  const auto held = store.held();
+  ASSERT_EQ(held.size(), 2u);
+  ASSERT_EQ(held.at("a").size(), 1u);
+  EXPECT_TRUE(held.at("a")[0].map && held.at("a")[0].fisher);
+  EXPECT_FALSE(held.at("c")[0].fisher);
+}
+
 TEST(MapVersionStore, WaitsForAMapAndItsFisherFromAnotherThread) {
   MapVersionStore store;
   auto later = std::async(std::launch::async, [&] {

@@ -29,8 +29,11 @@ struct MapVersion {
 
 class MapVersionStore {
  public:
-  /// `keep_per_episode`: versions kept per episode (the oldest go first), >= 1.
-  explicit MapVersionStore(std::size_t keep_per_episode = 4) : keep_(keep_per_episode < 1 ? 1 : keep_per_episode) {}
+  /// `keep_per_episode`: versions kept per episode (the oldest go first), >= 1. `max_episodes`:
+  /// episodes kept, >= 1; a sample of a further episode drops the one that received nothing for
+  /// longest (0 = no limit).
+  explicit MapVersionStore(std::size_t keep_per_episode = 4, std::size_t max_episodes = 0)
+      : keep_(keep_per_episode < 1 ? 1 : keep_per_episode), max_episodes_(max_episodes) {}
 
   void add(const msg::GaussianMap& map);
   void add(const msg::FisherDiagonal& fisher);
@@ -59,14 +62,21 @@ class MapVersionStore {
     std::optional<msg::GaussianMap> map;
     std::optional<msg::FisherDiagonal> fisher;
   };
+  struct Episode {
+    std::map<std::uint64_t, Entry> versions;
+    std::uint64_t last_added = 0;  ///< add_count_ at its latest sample
+  };
   void trim(std::map<std::uint64_t, Entry>& versions) const;  // mutex held
+  Episode& episode_for_add(const std::string& episode);        // mutex held
   std::optional<MapVersion> latest_locked(const std::string& episode,
                                           const std::function<bool(const msg::GaussianMap&)>& accept) const;
 
   const std::size_t keep_;
+  const std::size_t max_episodes_;
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
-  std::map<std::string, std::map<std::uint64_t, Entry>> episodes_;
+  std::uint64_t add_count_ = 0;
+  std::map<std::string, Episode> episodes_;
 };
 
 }  // namespace agdds::msg_convert
