@@ -17,6 +17,7 @@
 #include "agdds/arm_sim/scene_rendering.hpp"
 #include "agdds/camera/pinhole_camera.hpp"
 #include "agdds/expected/expected.hpp"
+#include "agdds/robot/camera_reach.hpp"
 #include "agdds/robot/collision_check.hpp"
 #include "agdds/robot/robot_model.hpp"
 
@@ -120,6 +121,7 @@ class ArmWorld {
   std::unique_ptr<robot::RobotModel> robot_;
   std::unique_ptr<RobotAppearance> appearance_;
   int camera_link_ = -1;
+  std::unique_ptr<robot::CameraReach> reach_;  ///< the workspace test and the camera IK (shared with view selection)
   Eigen::VectorXd q_;
   std::optional<Scene> scene_;
   struct SettledScene {
