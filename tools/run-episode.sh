@@ -14,7 +14,7 @@ echo "== configure + build the episode's binaries ($BUILD_DIR)"
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release > "$BUILD_DIR/configure.log" 2>&1 \
   || { cat "$BUILD_DIR/configure.log"; exit 1; }
 set +e
-cmake --build "$BUILD_DIR" -j"$JOBS" --target agdds_launch orchestrator arm_sim_service mapping_service inference_service 2>&1 \
+cmake --build "$BUILD_DIR" -j"$JOBS" --target agdds_launch orchestrator arm_sim_service mapping_service inference_service view_selection_service 2>&1 \
   | tee "$BUILD_DIR/build-episode.log" | grep --line-buffered -E "Built target|error:"
 rc=${PIPESTATUS[0]}
 set -e

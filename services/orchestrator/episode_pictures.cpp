@@ -164,7 +164,7 @@ void EpisodePictures::add_candidates(int step, const msg::GaussianMap& map, cons
     int reachable = 0;
     for (const auto& c : reply.candidates()) reachable += c.reachable();
     char caption[200];
-    std::snprintf(caption, sizeof(caption), "step %d: %d of %zu reachable, score %.3g..%.3g (red..green)", step, reachable,
+    std::snprintf(caption, sizeof(caption), "step %d: %d/%zu reachable, score %.2g (red)..%.2g (green)", step, reachable,
                   reply.candidates().size(), worst, best);
     cv::putText(m, caption, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     cv::putText(m, "ring: chosen  squares: views taken  grey: unreachable  +: target", cv::Point(8, bg.height - 10),

@@ -63,7 +63,7 @@ agdds_contract_test(NAME contract_view_selection SOURCES test_view_selection.cpp
 
 # The main job in small: launcher + every service + orchestrator (two short episodes), as separate processes.
 agdds_contract_test(NAME contract_launcher_episode SOURCES test_launcher_episode.cpp
-                    LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service inference_service orchestrator
+                    LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service inference_service view_selection_service orchestrator
                     TIMEOUT 400)
 
 # mapping_service fed with frames rendered by the arm_sim library (tests/contract/mapping).

@@ -50,9 +50,12 @@ services:
     args: ["--steps-per-view", "60", "--downsample", "1"]
   - name: inference
     executable: inference_service
+  - name: view_selection
+    executable: view_selection_service
 job:
   executable: orchestrator
-  args: ["--scene", "packed", "--seed", "3", "--objects", "4", "--episodes", "2", "--method", "fixed",
+  args: ["--scene", "packed", "--seed", "3", "--objects", "4", "--episodes", "2", "--method", "activegrasp",
+         "--candidates", "24", "--ig-grasps", "32", "--ig-steps", "10", "--ig-fit-steps", "5",
          "--exec-grasps", "64", "--exec-steps", "20", "--exec-fit-steps", "5", "--execute-top", "16",
          "--out", "${RUN_DIR}/episodes", "--results", "${RUN_DIR}/episodes.jsonl"]
 )",
@@ -82,21 +85,33 @@ job:
     const auto report = nlohmann::json::parse(in);
     EXPECT_EQ(report.at("scene").at("kind"), "packed");
     EXPECT_EQ(report.at("scene").at("objects").size(), 4u);
-    ASSERT_EQ(report.at("views").size(), 2u);
+    // 2 fixed views, then 2 chosen by activegrasp among the candidates, each followed by a map.
+    ASSERT_EQ(report.at("views").size(), 4u);
     for (const auto& v : report.at("views")) {
       EXPECT_GT(v.at("valid_depth_ratio").get<double>(), 0.5) << v.dump();
     }
-    // The map of the two fixed views, with H_D, drawn next to the camera images.
-    ASSERT_EQ(report.at("maps").size(), 1u) << report.dump(2);
+    EXPECT_EQ(report.at("views").at(2).at("kind"), "active");
+    EXPECT_EQ(report.at("views").at(3).at("method"), "activegrasp");
+    ASSERT_EQ(report.at("active_steps").size(), 2u);
+    for (const auto& s : report.at("active_steps")) {
+      EXPECT_EQ(s.at("candidates"), 24);
+      EXPECT_GT(s.at("reachable").get<int>(), 0);
+      EXPECT_GT(s.at("chosen_score").get<double>(), 0.0) << s.dump();
+      EXPECT_GT(s.at("mean_entropy").get<double>(), 0.0) << s.dump();
+    }
+    ASSERT_EQ(report.at("maps").size(), 3u) << report.dump(2);
     const auto& map = report.at("maps").at(0);
     EXPECT_EQ(map.at("view_ids"), nlohmann::json::array({0, 1}));
     EXPECT_EQ(map.at("training_steps"), 60);
     EXPECT_GT(map.at("num_gaussians").get<int>(), 100);
     EXPECT_GT(map.at("h_d_sum").get<double>(), 0.0);
     for (const auto& p : map.at("psnr_at_views_db")) EXPECT_GT(p.get<double>(), 20.0) << map.dump();
+    EXPECT_EQ(report.at("maps").at(2).at("view_ids"), nlohmann::json::array({0, 1, 2, 3}));
     EXPECT_EQ(report.at("execution").at("outcome"), outcome);
     EXPECT_EQ(report.at("grasps").at("sampled"), 64);
-    for (const char* pic : {"views.png", "map_v1.png", "grasps.png", "views/view_00_rgb.png"})
+    EXPECT_GT(j.at("times").at("view_selection_s").get<double>(), 0.0);
+    for (const char* pic : {"views.png", "map_v1.png", "map_v3.png", "candidates_step0.png", "candidates_step1.png",
+                            "grasps.png", "views/view_03_rgb.png"})
       EXPECT_GT(fs::file_size(dir + "/" + pic), 1000u) << pic;
     EXPECT_NE(testing::read_text(dir + "/report.md").find("## Time per module"), std::string::npos);
   }
