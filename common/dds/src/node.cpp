@@ -75,7 +75,7 @@ std::vector<TopicInfo> all() {
           info(grasp_execute_reply()),    info(gaussian_map()),            info(fisher_diagonal()),
           info(mapping_progress()),       info(frame_status()),            info(grasp_sample_request()),
           info(grasp_sample_reply()),     info(entropy_gradient()),        info(view_select_request()),
-          info(view_select_reply()),      info(episode_command()),         info(episode_progress()),
+          info(view_select_reply()),      info(episode_scene()),           info(episode_command()),         info(episode_progress()),
           info(episode_result()),         info(bench_ping()),              info(bench_echo())};
 }
 }  // namespace topics

@@ -14,7 +14,9 @@
 namespace agdds::arm_sim {
 
 ArmSimAdapter::ArmSimAdapter(dds::ServiceRuntime& runtime, WorldConfig config)
-    : world_(std::move(config)), frames_(runtime.node(), dds::topics::rgbd_frames()) {
+    : world_(std::move(config)),
+      frames_(runtime.node(), dds::topics::rgbd_frames()),
+      episode_scene_(runtime.node(), dds::topics::episode_scene()) {
   runtime.describe_with([this] { return describe(); });
   runtime.serve<msg::SceneResetRequest, msg::SceneDescription>(
       dds::topics::scene_reset_request(), dds::topics::scene_reset_reply(),
@@ -86,6 +88,13 @@ Expected<msg::SceneDescription> ArmSimAdapter::on_scene_reset(const msg::SceneRe
     so.extent_m(msg_convert::to_msg(Eigen::Vector3d(hi - lo)));
     rep.objects().push_back(so);
   }
+  // The episode topic: the reply's ids make each reset a new episode for the EpisodeTracker.
+  msg::SceneDescription announced = rep;
+  announced.reply().status(msg::STATUS_OK);
+  announced.reply().client_id(req.request().client_id());
+  announced.reply().request_id(req.request().request_id());
+  announced.reply().stamp(dds::now_stamp());
+  episode_scene_.write(announced);
   spdlog::info("scene {} ({}, seed {}): {} objects, target {}, hash {:016x}, {:.2f} s", episode_id_, scene->kind,
                req.seed(), scene->objects.size(), scene->target_id, scene->pose_hash(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

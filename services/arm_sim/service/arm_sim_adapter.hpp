@@ -1,6 +1,6 @@
 #pragma once
 // DDS adapter of arm_sim: scene reset, camera move and grasp execution requests in, replies and
-// RGB-D frames out. The service kit (ServiceRuntime::serve) runs the handlers one at a time on the
+// RGB-D frames out; the scene of each new episode also on the episode topic (episode_scene). The service kit (ServiceRuntime::serve) runs the handlers one at a time on the
 // request thread; one arriving meanwhile gets BUSY.
 
 #include <mutex>
@@ -30,6 +30,7 @@ class ArmSimAdapter {
   std::string episode_id_;
   uint64_t frame_seq_ = 0;
   dds::Writer<msg::RgbdFrame> frames_;
+  dds::Writer<msg::SceneDescription> episode_scene_;
 };
 
 }  // namespace agdds::arm_sim

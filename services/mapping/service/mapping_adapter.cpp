@@ -13,10 +13,6 @@
 namespace agdds::mapping {
 namespace {
 
-std::string scene_key(const msg::SceneDescription& s) {
-  return s.reply().client_id().to_string() + "/" + std::to_string(s.reply().request_id()) + "/" + s.episode_id().to_string();
-}
-
 msg::Header world_header() {
   msg::Header h;
   h.stamp(dds::now_stamp());
@@ -41,7 +37,7 @@ MappingAdapter::MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfi
       [](const TrainRequest& running, const TrainRequest& newer) {
         return newer.episode_generation != running.episode_generation;
       });
-  runtime.subscribe<msg::SceneDescription>(dds::topics::scene_reset_reply(),
+  runtime.subscribe<msg::SceneDescription>(dds::topics::episode_scene(),
                                            [this](const msg::SceneDescription& s) { on_scene(s); });
   runtime.subscribe<msg::RgbdFrame>(dds::topics::rgbd_frames(), [this](const msg::RgbdFrame& f) { on_frame(f); });
 }
@@ -65,13 +61,10 @@ nlohmann::json MappingAdapter::describe() const {
 }
 
 void MappingAdapter::on_scene(const msg::SceneDescription& scene) {
-  if (scene.reply().status() != msg::STATUS_OK || scene.episode_id().size() == 0) return;  // no scene was made
+  if (!episodes_.update(scene)) return;  // no scene was made, or the episode is known already
   std::uint64_t generation;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::string key = scene_key(scene);
-    if (key == last_scene_key_) return;
-    last_scene_key_ = key;
     episode_id_ = scene.episode_id().to_string();
     ++episode_generation_;
     accepted_views_.clear();

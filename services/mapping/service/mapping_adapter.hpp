@@ -1,6 +1,6 @@
 #pragma once
-// DDS adapter of the mapping service. In: scene descriptions (arm_sim's scene-reset replies, which
-// open an episode) and RGB-D frames. Out: a FrameStatus for every frame (accepted, or rejected with
+// DDS adapter of the mapping service. In: the episode topic (the scene arm_sim made at each reset
+// opens an episode, dds/episode_tracker.hpp) and RGB-D frames. Out: a FrameStatus for every frame (accepted, or rejected with
 // the reason), MappingProgress while training, and per training run a GaussianMap and its
 // FisherDiagonal H_D with the same map_version.
 //
@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "agdds/dds/episode_tracker.hpp"
 #include "agdds/dds/io.hpp"
 #include "agdds/dds/service_runtime.hpp"
 #include "agdds/mapping/mapping_session.hpp"
@@ -66,7 +67,7 @@ class MappingAdapter {
   mutable std::mutex mutex_;  // guards the fields down to latest_*
   std::string episode_id_;                 ///< "" until a scene was described
   std::uint64_t episode_generation_ = 0;   ///< +1 per scene; the worker compares it with its session's
-  std::string last_scene_key_;             ///< client/request of the last scene reply taken
+  dds::EpisodeTracker episodes_;           ///< the episode topic: which scene reset is the current episode
   std::vector<std::uint32_t> accepted_views_;  ///< of the current episode, in arrival order
   int first_width_ = 0, first_height_ = 0; ///< training size of the episode's first view
   std::deque<QueuedView> queue_;

@@ -105,7 +105,7 @@ ViewSelectionAdapter::ViewSelectionAdapter(dds::ServiceRuntime& runtime, const V
   runtime.subscribe<msg::EntropyGradient>(dds::topics::entropy_gradient(),
                                           [this](const msg::EntropyGradient& g) { on_gradient(g); });
   runtime.subscribe<msg::RgbdFrame>(dds::topics::rgbd_frames(), [this](const msg::RgbdFrame& f) { on_frame(f); }, 8);
-  runtime.subscribe<msg::SceneDescription>(dds::topics::scene_reset_reply(),
+  runtime.subscribe<msg::SceneDescription>(dds::topics::episode_scene(),
                                            [this](const msg::SceneDescription& s) { on_scene(s); });
   runtime.serve<msg::ViewSelectRequest, msg::ViewSelectReply>(
       dds::topics::view_select_request(), dds::topics::view_select_reply(),

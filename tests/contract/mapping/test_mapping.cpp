@@ -41,7 +41,7 @@ class MappingContract : public ::testing::Test {
     o.domain_id = domain_.id();
     node_ = std::make_unique<dds::Node>("mapping_contract", o);
     status_ = std::make_unique<dds::Reader<msg::ServiceStatus>>(*node_, dds::topics::service_status());
-    scenes_ = std::make_unique<dds::Writer<msg::SceneDescription>>(*node_, dds::topics::scene_reset_reply());
+    scenes_ = std::make_unique<dds::Writer<msg::SceneDescription>>(*node_, dds::topics::episode_scene());
     frames_ = std::make_unique<dds::Writer<msg::RgbdFrame>>(*node_, dds::topics::rgbd_frames());
     frame_status_ = std::make_unique<dds::Reader<msg::FrameStatus>>(*node_, dds::topics::frame_status(), nullptr, 1024);
     progress_ = std::make_unique<dds::Reader<msg::MappingProgress>>(*node_, dds::topics::mapping_progress(), nullptr, 4096);

@@ -59,9 +59,9 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
     ASSERT_TRUE(arm.wait_ready(status, Millis(30000), &why)) << why;
     ASSERT_TRUE(mapping.wait_ready(status, Millis(30000), &why)) << why;
     testing::ServiceProcess recorder(AGDDS_BIN_AGDDS_RECORD, "recorder", domain.id(),
-                                     {"-o", file, "--include", "ag/arm_sim/*", "--include", "ag/mapping/*"});
+                                     {"-o", file, "--include", "ag/arm_sim/*", "--include", "ag/mapping/*", "--include", "ag/episode/*"});
     ASSERT_TRUE(testing::wait_for_log(recorder.child(), "ag/arm_sim/rgbd matched 1 writer", Millis(20000))) << recorder.log_tail();
-    ASSERT_TRUE(testing::wait_for_log(recorder.child(), "ag/arm_sim/scene_reset/reply matched 1 writer", Millis(20000)))
+    ASSERT_TRUE(testing::wait_for_log(recorder.child(), "ag/episode/scene matched 1 writer", Millis(20000)))
         << recorder.log_tail();
     ASSERT_TRUE(scene.wait_for_server(Millis(10000)));
     ASSERT_TRUE(camera.wait_for_server(Millis(10000)));
@@ -96,7 +96,7 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
     ASSERT_TRUE(rc.has_value() && *rc == 0) << recorder.log_tail();
   }
 
-  // Replay the scene description and the frames into a fresh mapping service elsewhere.
+  // Replay the episode's scene and the frames into a fresh mapping service elsewhere.
   dds::DdsOptions o;
   o.domain_id = replay_domain.id();
   dds::Node node("replay_fresh", o);
@@ -107,7 +107,7 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
   std::string why;
   ASSERT_TRUE(fresh.wait_ready(status, Millis(30000), &why)) << why;
   testing::ServiceProcess player(AGDDS_BIN_AGDDS_PLAY, "player", replay_domain.id(),
-                                 {file, "--include", "ag/arm_sim/scene_reset/reply", "--include", "ag/arm_sim/rgbd",
+                                 {file, "--include", "ag/episode/scene", "--include", "ag/arm_sim/rgbd",
                                   "--wait-readers-s", "10"});
   const Maps replayed = wait_maps(maps, fisher, "replay-ep");
   ASSERT_TRUE(replayed.map.has_value()) << fresh.log_tail() << player.log_tail();

@@ -68,7 +68,7 @@ class MappingAdapterTest : public ::testing::Test {
   dds::ServiceRuntime runtime_{"mapping", options()};
   MappingAdapter adapter_{runtime_, config()};
   dds::Node node_{"mapping_adapter_test", options()};
-  dds::Writer<msg::SceneDescription> scenes_{node_, dds::topics::scene_reset_reply()};
+  dds::Writer<msg::SceneDescription> scenes_{node_, dds::topics::episode_scene()};
   dds::Writer<msg::RgbdFrame> frames_{node_, dds::topics::rgbd_frames()};
   dds::Reader<msg::FrameStatus> status_{node_, dds::topics::frame_status(), nullptr, 64};
 };

@@ -15,9 +15,12 @@ namespace agdds::testing {
 
 DomainLease::DomainLease() {
   ::mkdir("/tmp/agdds-domains", 0777);
-  const int start = static_cast<int>(getpid() % dds::kMaxDomainId);
-  for (int k = 0; k < dds::kMaxDomainId; ++k) {
-    const int id = 1 + (start + k) % dds::kMaxDomainId;
+  // Ids 1 .. kMaxDomainId - 1: 0 is left to interactive use, kMaxDomainId to test_dds (its CMake
+  // sets AGDDS_DOMAIN_ID to it).
+  constexpr int kLeasable = dds::kMaxDomainId - 1;
+  const int start = static_cast<int>(getpid() % kLeasable);
+  for (int k = 0; k < kLeasable; ++k) {
+    const int id = 1 + (start + k) % kLeasable;
     const std::string path = "/tmp/agdds-domains/" + std::to_string(id) + ".lock";
     const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
     if (fd < 0) continue;

@@ -105,6 +105,9 @@ inline TopicSpec<msg::EntropyGradient> entropy_gradient() { return {TOPIC_ENTROP
 inline TopicSpec<msg::ViewSelectRequest> view_select_request() { return {TOPIC_VIEW_SELECT_REQUEST, "request"}; }
 inline TopicSpec<msg::ViewSelectReply> view_select_reply() { return {TOPIC_VIEW_SELECT_REPLY, "reply"}; }
 
+// The scene of the current episode, published by arm_sim after each reset; services learn of a new
+// episode here (state QoS: one that starts late still gets the current one).
+inline TopicSpec<msg::SceneDescription> episode_scene() { return {TOPIC_EPISODE_SCENE, "state"}; }
 inline TopicSpec<msg::EpisodeCommand> episode_command() { return {TOPIC_EPISODE_COMMAND, "request"}; }
 inline TopicSpec<msg::EpisodeProgress> episode_progress() { return {TOPIC_EPISODE_PROGRESS, "event"}; }
 inline TopicSpec<msg::EpisodeResult> episode_result() { return {TOPIC_EPISODE_RESULT, "event"}; }

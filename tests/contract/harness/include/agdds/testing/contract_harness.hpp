@@ -16,7 +16,7 @@
 namespace agdds::testing {
 
 /// A DDS domain id no other running test holds (an flock'd file per id in /tmp/agdds-domains),
-/// released when the object dies. Ids are taken from 1..kMaxDomainId (231); 0 is left to interactive use.
+/// released when the object dies. Ids are taken from 1..230; 0 is left to interactive use, 231 to test_dds.
 class DomainLease {
  public:
   DomainLease();
