@@ -11,6 +11,9 @@
 //   job:
 //     executable: orchestrator
 //     args: ["--episodes", "1"]
+//
+// A key other than these is an error naming it, where it is and the closest known key, so a
+// misspelling (`ready_timout_s`) never launches with the default instead.
 
 #include <string>
 #include <vector>

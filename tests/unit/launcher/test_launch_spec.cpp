@@ -52,6 +52,54 @@ TEST(LaunchSpec, ErrorsNameTheFileAndTheProblem) {
   EXPECT_THROW(load_launch_spec("/nonexistent/spec.yaml"), std::runtime_error);
 }
 
+// A misspelled key used to be ignored (its default used, silently): it must fail, naming the key,
+// where it is and the closest known key.
+TEST(LaunchSpec, UnknownKeysFailNamingTheKeyThePlaceAndTheClosestKey) {
+  auto message = [](const std::string& path) -> std::string {
+    try {
+      load_launch_spec(path);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "(loaded without an error)";
+  };
+  const std::string timeout = message(write_spec("timeout.yaml", R"(
+services:
+  - name: arm_sim
+    executable: arm_sim_service
+    ready_timout_s: 60
+)"));
+  EXPECT_NE(timeout.find("timeout.yaml"), std::string::npos) << timeout;
+  EXPECT_NE(timeout.find("'ready_timout_s'"), std::string::npos) << timeout;
+  EXPECT_NE(timeout.find("arm_sim"), std::string::npos) << "names the service: " << timeout;
+  EXPECT_NE(timeout.find("did you mean 'ready_timeout_s'?"), std::string::npos) << timeout;
+
+  const std::string arg = message(write_spec("arg.yaml", R"(
+services:
+  - {name: a, executable: x}
+job:
+  executable: orchestrator
+  arg: ["--episodes", "1"]
+)"));
+  EXPECT_NE(arg.find("job"), std::string::npos) << arg;
+  EXPECT_NE(arg.find("'arg'"), std::string::npos) << arg;
+  EXPECT_NE(arg.find("did you mean 'args'?"), std::string::npos) << arg;
+
+  const std::string top = message(write_spec("top.yaml", "name: x\nservice:\n  - {executable: y}\n"));
+  EXPECT_NE(top.find("'service'"), std::string::npos) << top;
+  EXPECT_NE(top.find("did you mean 'services'?"), std::string::npos) << top;
+
+  const std::string far = message(write_spec("far.yaml", "services:\n  - {executable: y, colour: red}\n"));
+  EXPECT_NE(far.find("'colour'"), std::string::npos) << far;
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << "no suggestion for a key like none: " << far;
+  EXPECT_NE(far.find("ready_timeout_s"), std::string::npos) << "the known keys are listed: " << far;
+}
+
+TEST(LaunchSpec, TheShippedSpecsLoad) {
+  for (const char* name : {"episode.yaml", "benchmark.yaml", "benchmark-quick.yaml"})
+    EXPECT_NO_THROW(load_launch_spec(std::string(AGDDS_SOURCE_DIR) + "/deploy/launch/" + name)) << name;
+}
+
 TEST(LaunchSpec, ExpandsKnownVariablesAndRejectsUnknownOnes) {
   const std::vector<std::pair<std::string, std::string>> vars{{"RUN_DIR", "/tmp/r"}, {"BIN_DIR", "/b"}};
   EXPECT_EQ(expand("${RUN_DIR}/episode", vars), "/tmp/r/episode");
