@@ -11,6 +11,8 @@
 // Exit code 1 on unreadable files or a failed export, 2 on bad arguments.
 
 #include <cstdio>
+#include <filesystem>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 
@@ -28,9 +30,12 @@ int run(int argc, char** argv) {
   bool separate = false;
   app.add_option("files", inputs, "MCAP files or directories of one recording")->required();
   app.add_flag("--separate", separate, "summarise each file on its own instead of as one recording");
-  app.add_option("--export", export_dir, "write RgbdFrame messages as PNG and GaussianMap messages as .ply into DIR");
-  app.add_option("--include", include, "with --export: glob of topics to export (repeatable; default: all)");
-  app.add_option("--exclude", exclude, "with --export: glob of topics not to export (repeatable)");
+  CLI::Option* export_option = app.add_option(
+      "--export", export_dir, "write RgbdFrame messages as PNG and GaussianMap messages as .ply into DIR (created if missing)");
+  // A filter without --export would silently do nothing: CLI11 refuses it (exit 2).
+  app.add_option("--include", include, "with --export: glob of topics to export (repeatable; default: all)")
+      ->needs(export_option);
+  app.add_option("--exclude", exclude, "with --export: glob of topics not to export (repeatable)")->needs(export_option);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -65,6 +70,13 @@ int run(int argc, char** argv) {
     if (rc != 0) {
       std::fprintf(stderr, "agdds_mcap_info: not exporting: a file of the recording is unreadable\n");
       return rc;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(export_dir, ec);
+    if (ec || !std::filesystem::is_directory(export_dir)) {
+      std::fprintf(stderr, "agdds_mcap_info: cannot create the export folder %s: %s\n", export_dir.c_str(),
+                   ec ? ec.message().c_str() : "a file of that name exists");
+      return 1;
     }
     try {
       const mcap_info::ExportResult r = mcap_info::export_recording(files, {export_dir, include, exclude});

@@ -173,6 +173,9 @@ TEST(McapExport, FramesToPngAndMapsToPlyAcrossParts) {
     EXPECT_NE(depth.at<cv::Vec3b>(1, 0), cv::Vec3b(0, 0, 0));
     EXPECT_NE(depth.at<cv::Vec3b>(1, 1), depth.at<cv::Vec3b>(1, 7)) << "near and far get different colours";
     EXPECT_EQ(depth.at<cv::Vec3b>(1, 3), depth.at<cv::Vec3b>(4, 3)) << "same depth, same colour";
+    // The one colour map of every tool (image_io::colorize_depth): near is warm. BGR: red is [2].
+    auto warmth = [&](int x) { const cv::Vec3b p = depth.at<cv::Vec3b>(1, x); return int(p[2]) - int(p[0]); };
+    EXPECT_GT(warmth(1), warmth(7)) << "near (x = 1, 0.6 m) must be redder than far (x = 7, 1.2 m)";
 
     const cv::Mat mask = cv::imread((frames / (stem + "_mask.png")).string(), cv::IMREAD_UNCHANGED);
     ASSERT_EQ(mask.cols, kW);
@@ -243,6 +246,32 @@ TEST(McapInfo, SeveralFilesAreOneRecordingAndBadArgumentsAreReported) {
   std::ofstream(dir / "not.mcap") << "hello";
   EXPECT_EQ(run_info("'" + (dir / "not.mcap").string() + "'", dir, &out), 1);
   EXPECT_NE(out.find("not.mcap"), std::string::npos) << out;
+}
+
+// Options that only mean something with --export are refused without it; the export folder is
+// made (parents included) even when nothing is exported, or the run fails saying why.
+TEST(McapInfo, ExportFiltersNeedExportAndTheExportFolderIsCreated) {
+  const fs::path dir = temp_dir("needs");
+  const fs::path rec = dir / "one.mcap";
+  {
+    mcap::Writer w(rec.string());
+    const Recording ch = add_channels(w);
+    const uint8_t payload[16] = {};
+    w.write(ch.other, 0, 1'000'000'000ull, 0, payload, sizeof(payload));
+    w.close();
+  }
+  std::string out;
+  EXPECT_EQ(run_info("'" + rec.string() + "' --include 'ag/camera/*'", dir, &out), 2) << out;
+  EXPECT_NE(out.find("--export"), std::string::npos) << "the message names the missing option:\n" << out;
+  EXPECT_EQ(run_info("'" + rec.string() + "' --exclude 'ag/bench/*'", dir, &out), 2) << out;
+
+  const fs::path nested = dir / "missing" / "deeper";
+  ASSERT_EQ(run_info("'" + rec.string() + "' --export '" + nested.string() + "'", dir, &out), 0) << out;
+  EXPECT_TRUE(fs::is_directory(nested)) << out;
+
+  std::ofstream(dir / "a_file") << "x";
+  EXPECT_EQ(run_info("'" + rec.string() + "' --export '" + (dir / "a_file").string() + "'", dir, &out), 1) << out;
+  EXPECT_NE(out.find("cannot create the export folder"), std::string::npos) << out;
 }
 
 }  // namespace
