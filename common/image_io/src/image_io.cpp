@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <tuple>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -71,6 +72,30 @@ RgbImage colorize_depth(int width, int height, const float* depth_m, float min_m
   for (size_t i = 0; i < n; ++i)
     if (!(depth_m[i] > 0)) coloured.at<cv::Vec3b>(int(i / width), int(i % width)) = cv::Vec3b(0, 0, 0);
   return from_mat(coloured);
+}
+
+RgbImage with_depth_legend(const RgbImage& depth, float min_m, float max_m) {
+  const int w = depth.width, bar_h = std::max(6, depth.height / 40), text_h = 16;
+  // The bar is colorize_depth itself over a ramp from min_m to max_m, so it cannot disagree.
+  std::vector<float> ramp(static_cast<size_t>(w));
+  for (int x = 0; x < w; ++x) ramp[static_cast<size_t>(x)] = min_m + (max_m - min_m) * float(x) / float(std::max(1, w - 1));
+  const RgbImage row = colorize_depth(w, 1, ramp.data(), min_m, max_m);
+  cv::Mat strip(bar_h + text_h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int y = 0; y < bar_h; ++y)
+    std::copy(row.rgb.begin(), row.rgb.end(), strip.ptr<std::uint8_t>(y));
+  char near_text[48], far_text[48];
+  std::snprintf(near_text, sizeof(near_text), "near %.3f m", min_m);
+  std::snprintf(far_text, sizeof(far_text), "far %.3f m", max_m);
+  const double scale = 0.4;
+  int baseline = 0;
+  const cv::Size far_size = cv::getTextSize(far_text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
+  cv::putText(strip, near_text, cv::Point(2, bar_h + text_h - 4), cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  cv::putText(strip, far_text, cv::Point(std::max(0, w - far_size.width - 2), bar_h + text_h - 4), cv::FONT_HERSHEY_SIMPLEX,
+              scale, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::Mat out;
+  cv::vconcat(to_mat(depth), strip, out);
+  return from_mat(out);
 }
 
 RgbImage overlay_mask(int width, int height, const std::uint8_t* rgb, const std::uint8_t* mask) {

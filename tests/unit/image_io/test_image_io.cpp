@@ -2,6 +2,8 @@
 // depth display range shared by colorize_depth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "agdds/image_io/image_io.hpp"
@@ -31,6 +33,35 @@ TEST(DepthDisplayRange, PercentilesOfValidDepthsAndAMinimumWidth) {
   // colorize_depth's default is that range: same picture as with the range passed explicitly.
   EXPECT_EQ(colorize_depth(10, 10, depth.data()).rgb, colorize_depth(10, 10, depth.data(), lo, hi).rgb);
   EXPECT_EQ(colorize_depth(10, 10, depth.data()).rgb[0], 0);  // no return: black
+}
+
+// The one depth colour map of every tool: on a ramp from near to far, each nearer pixel is warmer
+// (more red than blue) than a farther one; the legend is the same map from near (left) to far.
+TEST(ColorizeDepth, NearIsWarmAndTheLegendRunsTheSameWay) {
+  const int w = 64, h = 4;
+  std::vector<float> ramp(static_cast<size_t>(w * h));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) ramp[static_cast<size_t>(y * w + x)] = 0.3f + 0.01f * static_cast<float>(x);
+  const RgbImage img = colorize_depth(w, h, ramp.data(), 0.3f, 0.3f + 0.01f * (w - 1));
+  // Warm to cold is the hue from red (0 deg) through yellow, green and cyan to blue (240 deg).
+  auto hue = [](const RgbImage& im, int x, int y) {
+    const size_t i = 3 * static_cast<size_t>(y * im.width + x);
+    const double r = im.rgb[i], g = im.rgb[i + 1], b = im.rgb[i + 2];
+    const double mx = std::max({r, g, b}), mn = std::min({r, g, b}), c = mx - mn;
+    if (c <= 0) return 0.0;
+    const double hh = mx == r ? std::fmod((g - b) / c + 6.0, 6.0) : mx == g ? (b - r) / c + 2.0 : (r - g) / c + 4.0;
+    return 60.0 * hh;
+  };
+  EXPECT_LT(hue(img, 0, 1), 20.0) << "the nearest pixels are red";
+  EXPECT_GT(hue(img, w - 1, 1), 220.0) << "the farthest are blue";
+  for (int x = 4; x < w; x += 4) EXPECT_GT(hue(img, x, 1), hue(img, x - 4, 1)) << "x " << x << ": farther must be colder";
+
+  const RgbImage legend = with_depth_legend(img, 0.3f, 0.93f);
+  EXPECT_EQ(legend.width, w);
+  EXPECT_GT(legend.height, h) << "a strip below the picture";
+  EXPECT_EQ(std::vector<std::uint8_t>(legend.rgb.begin(), legend.rgb.begin() + 3 * w * h), img.rgb) << "picture unchanged";
+  EXPECT_LT(hue(legend, 0, h), 20.0) << "the bar starts near (warm) on the left";
+  EXPECT_GT(hue(legend, w - 1, h), 220.0) << "and ends far (cold) on the right";
 }
 
 }  // namespace

@@ -26,7 +26,11 @@ RgbImage from_unit_floats(int width, int height, const float* values, int channe
 std::pair<float, float> depth_display_range(int width, int height, const float* depth_m);
 /// Depth in metres coloured with the turbo map between min_m and max_m (both 0:
 /// depth_display_range); pixels with depth 0 are black.
+/// Near is warm (dark red), far is cold (dark blue): the one depth colour map of every tool.
 RgbImage colorize_depth(int width, int height, const float* depth_m, float min_m = 0.f, float max_m = 0.f);
+/// `depth` (a colorize_depth picture of the range min_m..max_m) with a legend strip below it: the
+/// colour bar from near (left) to far (right), labelled with both depths in metres.
+RgbImage with_depth_legend(const RgbImage& depth, float min_m, float max_m);
 
 /// The colour image with everything outside the mask (value 0) dimmed and the mask outlined.
 RgbImage overlay_mask(int width, int height, const std::uint8_t* rgb, const std::uint8_t* mask);
