@@ -194,7 +194,17 @@ void MappingAdapter::train(const TrainRequest& request, const std::atomic<bool>&
       &cancelled);
   session_broken_ = false;
   if (!version) {
-    spdlog::info("mapping: training run of episode '{}' cancelled (new scene or shutdown)", session_episode_);
+    // The worker cancels a run for one of two reasons; say which one happened.
+    std::string newer_episode;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (episode_generation_ != request.episode_generation) newer_episode = episode_id_;
+    }
+    if (!newer_episode.empty())
+      spdlog::info("mapping: training run of episode '{}' cancelled: a new scene (episode '{}') replaced it", session_episode_,
+                   newer_episode);
+    else
+      spdlog::info("mapping: training run of episode '{}' cancelled: the service is shutting down", session_episode_);
     return;
   }
   // The picture first, so a reader that sees version N finds its picture on disk.

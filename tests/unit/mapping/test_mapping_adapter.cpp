@@ -4,10 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <sstream>
+#include <thread>
 
 #include "agdds/camera/pinhole_camera.hpp"
 #include "agdds/geometry/se3.hpp"
 #include "agdds/msg_convert/convert.hpp"
+#include "agdds/dds/request_reply.hpp"
 #include "agdds/testing/contract_harness.hpp"
 #include "mapping_adapter.hpp"
 
@@ -15,6 +22,20 @@ namespace agdds::mapping {
 namespace {
 
 using dds::Millis;
+
+// A 16 x 12 frame of a grey wall 0.5 m in front of the camera.
+msg::RgbdFrame wall_frame(const std::string& episode, std::uint32_t view_id) {
+  const camera::PinholeCamera cam = camera::PinholeCamera::from_horizontal_fov(16, 12, 1.0);
+  msg::RgbdFrame m;
+  m.episode_id(episode);
+  m.view_id(view_id);
+  m.intrinsics(msg_convert::to_msg(cam));
+  m.camera_pose(msg_convert::to_msg(geometry::look_at({0.3, 0, 0.5}, {0.5, 0, 0})));
+  m.rgb().assign(16 * 12 * 3, 128);
+  m.depth_m().assign(16 * 12, 0.5f);
+  m.target_mask().assign(16 * 12, 0);
+  return m;
+}
 
 class MappingAdapterTest : public ::testing::Test {
  protected:
@@ -42,18 +63,8 @@ class MappingAdapterTest : public ::testing::Test {
     d.episode_id(episode);
     ASSERT_TRUE(scenes_.write(d));
   }
-  // A 16 x 12 frame of a grey wall 0.5 m in front of the camera.
   static msg::RgbdFrame frame(const std::string& episode, std::uint32_t view_id) {
-    const camera::PinholeCamera cam = camera::PinholeCamera::from_horizontal_fov(16, 12, 1.0);
-    msg::RgbdFrame m;
-    m.episode_id(episode);
-    m.view_id(view_id);
-    m.intrinsics(msg_convert::to_msg(cam));
-    m.camera_pose(msg_convert::to_msg(geometry::look_at({0.3, 0, 0.5}, {0.5, 0, 0})));
-    m.rgb().assign(16 * 12 * 3, 128);
-    m.depth_m().assign(16 * 12, 0.5f);
-    m.target_mask().assign(16 * 12, 0);
-    return m;
+    return wall_frame(episode, view_id);
   }
   msg::FrameStatus send(const msg::RgbdFrame& f) {
     EXPECT_TRUE(frames_.write(f));
@@ -100,6 +111,68 @@ TEST_F(MappingAdapterTest, GivenFramesThenEachIsAcceptedOrRejectedWithItsReason)
   EXPECT_EQ(j.at("service"), "mapping");
   EXPECT_EQ(j.at("accepted_views"), 1);
   EXPECT_EQ(j.at("settings").at("min_views"), 3);
+}
+
+// The log line of a cancelled training run says why it was cancelled: a new scene (naming the new
+// episode) or the service shutting down (it used to say "new scene or shutdown" for both).
+TEST(MappingAdapterCancel, TheLogSaysWhetherANewSceneOrTheShutdownCancelledTheRun) {
+  std::ostringstream log;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
+  spdlog::default_logger()->sinks().push_back(sink);
+  testing::DomainLease domain;
+  dds::DdsOptions o;
+  o.domain_id = domain.id();
+  MappingServiceConfig c;
+  c.session.min_views = 2;
+  c.session.steps_per_view = 100000000;  // runs until cancelled
+  c.session.trainer.thread_count = 1;
+  auto runtime = std::make_unique<dds::ServiceRuntime>("mapping", o);
+  auto adapter = std::make_unique<MappingAdapter>(*runtime, c);
+  std::thread service([&] { runtime->run(); });
+  dds::Node node("mapping_adapter_cancel_test", o);
+  dds::Writer<msg::SceneDescription> scenes(node, dds::topics::scene_reset_reply());
+  dds::Writer<msg::RgbdFrame> frames(node, dds::topics::rgbd_frames());
+  dds::Reader<msg::MappingProgress> progress(node, dds::topics::mapping_progress(), nullptr, 4096);
+  ASSERT_TRUE(scenes.wait_for_readers(1, Millis(5000)));
+  ASSERT_TRUE(frames.wait_for_readers(1, Millis(5000)));
+  ASSERT_TRUE(progress.wait_for_writers(1, Millis(5000)));
+  auto log_has = [&](const std::string& text) {
+    return dds::poll_until([&] { return log.str().find(text) != std::string::npos; }, Millis(10000));
+  };
+  auto start_training = [&](const std::string& episode, std::uint64_t request_id) {
+    msg::SceneDescription d;
+    d.reply().client_id("mapping_adapter_test");
+    d.reply().request_id(request_id);
+    d.episode_id(episode);
+    ASSERT_TRUE(scenes.write(d));
+    ASSERT_TRUE(log_has("new episode '" + episode + "'")) << log.str();
+    for (std::uint32_t v : {0u, 1u}) {
+      msg::RgbdFrame f = wall_frame(episode, v);
+      ASSERT_TRUE(frames.write(f));
+    }
+    ASSERT_TRUE(progress.wait_for([&](const msg::MappingProgress& p) { return p.episode_id().to_string() == episode; },
+                                  Millis(10000))
+                    .has_value())
+        << "training of " << episode << " did not start:\n" << log.str();
+  };
+  start_training("ep1", 1);
+  start_training("ep2", 2);  // the new scene cancels ep1's run
+  EXPECT_TRUE(log_has("training run of episode 'ep1' cancelled: a new scene (episode 'ep2') replaced it")) << log.str();
+
+  dds::Client<msg::ServiceCommandRequest, msg::ServiceCommandReply> client(node, dds::topics::service_command_request(),
+                                                                         dds::topics::service_command_reply());
+  ASSERT_TRUE(client.wait_for_server(Millis(5000)));
+  msg::ServiceCommandRequest req;
+  req.service_name("mapping");
+  req.command(msg::COMMAND_SHUTDOWN);
+  (void)client.call(req, Millis(5000));
+  service.join();
+  EXPECT_TRUE(log_has("training run of episode 'ep2' cancelled: the service is shutting down")) << log.str();
+  EXPECT_EQ(log.str().find("new scene or shutdown"), std::string::npos) << log.str();
+  adapter.reset();
+  runtime.reset();
+  auto& sinks = spdlog::default_logger()->sinks();
+  sinks.erase(std::remove(sinks.begin(), sinks.end(), sink), sinks.end());
 }
 
 }  // namespace
