@@ -212,6 +212,37 @@ TEST_F(PlayerContract, SigintStopsPlaybackCleanly) {
   EXPECT_LT(received(kSamples).size(), static_cast<size_t>(kSamples));
 }
 
+// "q" ends the run and the summary says so (it used to say "stopped by signal").
+TEST_F(PlayerContract, QuitFromStdinIsReportedAsQ) {
+  const std::string log = dir_ + "/player_q.log";
+  const std::string cmd = std::string("exec '") + AGDDS_BIN_AGDDS_PLAY + "' '" + file_ + "' --domain " +
+                          std::to_string(domain_.id()) + " --include ag/bench/ping --start-paused --wait-readers-s 10 > '" +
+                          log + "' 2>&1";
+  FILE* in = ::popen(cmd.c_str(), "w");
+  ASSERT_NE(in, nullptr);
+  ASSERT_TRUE(dds::poll_until([&] { return testing::read_text(log).find("paused:") != std::string::npos; }, Millis(15000)))
+      << testing::read_text(log);
+  std::fputs("q\n", in);
+  std::fflush(in);
+  const int status = ::pclose(in);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << testing::read_text(log);
+  EXPECT_NE(testing::read_text(log).find("(stopped by q)"), std::string::npos) << testing::read_text(log);
+  EXPECT_EQ(testing::read_text(log).find("stopped by signal"), std::string::npos) << testing::read_text(log);
+}
+
+// --start-paused with stdin at its end (ServiceProcess gives the child /dev/null): no command can
+// ever come, so the player says so and plays everything instead of staying paused until a signal.
+TEST_F(PlayerContract, StartPausedWithStdinAtEndOfFilePlaysInsteadOfHanging) {
+  testing::ServiceProcess p(AGDDS_BIN_AGDDS_PLAY, "player_paused_eof", domain_.id(),
+                            {file_, "--include", "ag/bench/ping", "--start-paused", "--wait-readers-s", "10"});
+  const auto rc = p.child().wait(Millis(20000));
+  ASSERT_TRUE(rc.has_value()) << "still paused 20 s later:\n" << p.log_tail();
+  EXPECT_EQ(*rc, 0) << p.log_tail();
+  EXPECT_NE(testing::read_text(p.child().log_file()).find("stdin closed (end of file) while paused"), std::string::npos)
+      << p.log_tail();
+  EXPECT_EQ(received(kSamples).size(), static_cast<size_t>(kSamples)) << p.log_tail();
+}
+
 // agdds_record records live BenchSamples; agdds_play replays that file; the same seqs arrive.
 TEST_F(PlayerContract, RecorderToPlayerRoundTripGivesTheSameSamples) {
   const std::string recorded = dir_ + "/live.mcap";

@@ -11,7 +11,8 @@
 // Prints a progress line per second and a summary with the replay timing error: the p50/p99/max
 // of |actual - scheduled| time at which write() was called. SIGINT/SIGTERM stop cleanly.
 // With --start-paused, commands are read from stdin, one per line: "s" or " " (or an empty line)
-// sends the next message, "p" pauses/resumes, "q" quits.
+// sends the next message, "p" pauses/resumes, "q" quits. When stdin reaches its end (</dev/null,
+// a closed pipe) no command can come any more: a paused player says so and plays the rest.
 
 #include <poll.h>
 #include <unistd.h>
@@ -83,6 +84,7 @@ struct Control {
   std::atomic<bool> paused{false};
   std::atomic<int> steps{0};
   std::atomic<bool> done{false};
+  std::atomic<bool> quit{false};  ///< "q" was read (the summary says so rather than "signal")
   std::thread thread;
 
   void start() {
@@ -93,7 +95,16 @@ struct Control {
         if (::poll(&p, 1, 100) <= 0) continue;
         char c;
         const ssize_t n = ::read(STDIN_FILENO, &c, 1);
-        if (n <= 0) return;  // stdin closed: keep the current state
+        if (n <= 0) {
+          // No command can come any more: staying paused would hang until a signal (e.g. stdin
+          // from /dev/null, or a closed pipe). Play the rest at the recorded timing instead.
+          if (paused) {
+            paused = false;
+            spdlog::warn("player: stdin closed (end of file) while paused: no more step/pause commands can come, so "
+                         "playing the rest at the recorded timing");
+          }
+          return;
+        }
         if (c != '\n') {
           line += c;
           continue;
@@ -106,6 +117,7 @@ struct Control {
           paused = !paused;
           std::printf("%s\n", paused ? "paused" : "playing");
         } else if (cmd == "q") {
+          quit = true;  // before the shutdown, so the summary says what stopped it
           dds::request_shutdown();
         } else {
           std::printf("commands: s (or space, or empty line) = step, p = pause/resume, q = quit\n");
@@ -161,7 +173,8 @@ int run(int argc, char** argv) {
   app.add_option("--exclude", exclude, "glob of topics not to play (repeatable)")->allow_extra_args(false);
   app.add_option("--start-offset", start_offset_s, "skip the first S seconds of the recording")->check(CLI::NonNegativeNumber);
   app.add_flag("--loop", loop, "start again from the offset at the end, until SIGINT");
-  app.add_flag("--start-paused", start_paused, "start paused; read s/space (step), p (pause/resume), q from stdin");
+  app.add_flag("--start-paused", start_paused,
+               "start paused; read s/space (step), p (pause/resume), q from stdin (at its end: play the rest)");
   app.add_option("--wait-readers-s", wait_readers_s,
                  "wait up to this long for every played topic to have a matched reader")->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
@@ -262,8 +275,8 @@ int run(int argc, char** argv) {
   Control control;
   if (start_paused) {
     control.paused = true;
-    control.start();
     std::printf("paused: s (or space, or empty line) + Enter steps, p resumes/pauses, q quits\n");
+    control.start();  // after the prompt: at end of stdin it says at once that it plays instead
   }
 
   const double span_s = static_cast<double>(items.back().log_time_ns - base_ns) * 1e-9;
@@ -328,7 +341,8 @@ int run(int argc, char** argv) {
               "timing error |actual - scheduled| p50 %.3f ms p99 %.3f ms max %.3f ms over %zu timed messages\n",
               static_cast<unsigned long long>(sent), items.size(), iteration, iteration == 1 ? "" : "es",
               static_cast<unsigned long long>(failed), static_cast<unsigned long long>(stepped), elapsed,
-              dds::shutdown_requested() ? " (stopped by signal)" : "", percentile(errors_ms, 0.5),
+              !dds::shutdown_requested() ? "" : control.quit ? " (stopped by q)" : " (stopped by signal)",
+              percentile(errors_ms, 0.5),
               percentile(errors_ms, 0.99), max_err, errors_ms.size());
   for (PlayChannel& c : channels)
     if (c.writer) node.publisher()->delete_datawriter(c.writer);
