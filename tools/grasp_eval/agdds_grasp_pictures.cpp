@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -62,9 +63,15 @@ int run(int argc, char** argv) {
   app.add_option("--height", height)->check(CLI::Range(32, 4096));
   app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(CLI::Range(5.0, 170.0));
   app.add_option("--threads", threads)->check(CLI::Range(1, 64));
-  app.add_option("-o,--out", out, "PNG to write");
+  app.add_option("-o,--out", out, "PNG to write (its folder is created if missing)");
   CLI11_PARSE(app, argc, argv);
   if (ply.empty() == shard.empty()) throw std::runtime_error("give exactly one of --ply and --shard");
+  // The PNG's folder is made before the sampling, so a typo in -o fails (or is made) at once.
+  if (const std::filesystem::path parent = std::filesystem::path(out).parent_path(); !parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec) throw std::runtime_error("cannot create the folder " + parent.string() + " of -o " + out + ": " + ec.message());
+  }
 
   const inference::GraspModelFile file = inference::load_grasp_model(model_path);
   inference::MapPointSet points;

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <system_error>
 
 #include "agdds/arm_sim/grasp_sampling.hpp"
 #include "agdds/arm_sim/grasp_trial.hpp"
@@ -130,7 +131,7 @@ int run(int argc, char** argv) {
   CLI::App app{"Grasp labels of a seeded arm_sim scene by floating-gripper trials (JSON Lines)"};
   std::string kind = "pile", out, pictures_dir;
   std::uint64_t seed = 1, grasp_seed = 0;
-  int objects = 10, target = -1, candidates = 64, pictures = 0, limit = -1;
+  int objects = 10, target = -1, candidates = 64, pictures = 8, limit = -1;
   bool resume = false;
   std::string clutter = "target-only";
   double opening_margin = 0.02, accuracy = arm_sim::GraspTrialOptions{}.accuracy;
@@ -151,9 +152,22 @@ int run(int argc, char** argv) {
                  "fingers open to the candidate's width + this (m) before the approach, as arm_sim does; < 0: full stroke");
   app.add_option("--accuracy", accuracy, "integrator relative accuracy of the trials (speed against fidelity)")
       ->check(CLI::Range(1e-4, 0.5));
-  app.add_option("--pictures", pictures_dir, "folder for PNGs of grasps before and after execution");
-  app.add_option("--picture-count", pictures, "PNGs of the first N candidates labelled in this run");
+  CLI::Option* pictures_option =
+      app.add_option("--pictures", pictures_dir, "folder (created if missing) for PNGs of grasps before and after execution");
+  app.add_option("--picture-count", pictures, "with --pictures: PNGs of the first N candidates labelled in this run")
+      ->needs(pictures_option)
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+
+  // Everything that can refuse the run without the scene is checked before its settling (~10 s).
+  const bool exists = std::filesystem::exists(out) && std::filesystem::file_size(out) > 0;
+  if (exists && !resume) throw std::runtime_error(out + " exists: pass --resume to continue it, or choose another --out");
+  for (const std::filesystem::path dir : {std::filesystem::path(out).parent_path(), std::filesystem::path(pictures_dir)}) {
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+    if (ec) throw std::runtime_error("cannot create the folder " + dir.string() + ": " + ec.message());
+  }
 
   const robot::RobotDescription robot = robot::parse_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
   arm_sim::SceneOptions so;
@@ -192,8 +206,6 @@ int run(int argc, char** argv) {
                             {"finger_force_n", trial.finger_force_n}, {"clutter", clutter},
                             {"opening_margin_m", opening_margin}, {"accuracy", accuracy}}}};
   std::set<int> done;
-  const bool exists = std::filesystem::exists(out) && std::filesystem::file_size(out) > 0;
-  if (exists && !resume) throw std::runtime_error(out + " exists: pass --resume to continue it, or choose another --out");
   if (exists) {
     const json old = read_existing(out, &done);
     if (old != header)
@@ -210,7 +222,6 @@ int run(int argc, char** argv) {
   for (int l = robot.link_index(trial.tcp_link); l != hand; l = robot.joints[robot.links[l].parent_joint].parent_link)
     hand_T_tcp = robot.joints[robot.links[l].parent_joint].parent_T_joint * hand_T_tcp;
   const arm_sim::HandAppearance hand_looks(robot, trial.hand_link);
-  if (!pictures_dir.empty()) std::filesystem::create_directories(pictures_dir);
 
   arm_sim::WorldConfig world_config;
   world_config.urdf_path = std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf";

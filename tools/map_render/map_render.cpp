@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <system_error>
 
 #include "agdds/geometry/se3.hpp"
 #include "agdds/image_io/image_io.hpp"
@@ -27,9 +29,15 @@ int main(int argc, char** argv) {
   app.add_option("--height", height)->check(CLI::Range(8, 4096));
   app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(CLI::Range(5.0, 170.0));
   app.add_option("--threads", threads)->check(CLI::Range(1, 64));
-  app.add_option("-o,--out", out, "PNG to write");
+  app.add_option("-o,--out", out, "PNG to write (its folder is created if missing)");
   CLI11_PARSE(app, argc, argv);
   try {
+    // The PNG's folder is made before the render, so a typo in -o costs nothing and writes where it says.
+    if (const std::filesystem::path parent = std::filesystem::path(out).parent_path(); !parent.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(parent, ec);
+      if (ec) throw std::runtime_error("cannot create the folder " + parent.string() + " of -o " + out + ": " + ec.message());
+    }
     const splat::GaussianMap map = splat::read_3dgs_ply(ply);
     const Eigen::Vector3d e(eye[0], eye[1], eye[2]), t(look[0], look[1], look[2]);
     if ((e - t).norm() < 1e-6) throw std::runtime_error("--eye and --look-at must differ");
@@ -40,10 +48,12 @@ int main(int argc, char** argv) {
     std::vector<float> depth = img.depth_m;
     for (std::size_t i = 0; i < depth.size(); ++i)
       if (img.alpha[i] < 0.5f) depth[i] = 0.0f;
-    image_io::write_png(out, image_io::hstack({image_io::from_unit_floats(width, height, img.rgb.data(), 3),
-                                               image_io::colorize_depth(width, height, depth.data()),
-                                               image_io::from_unit_floats(width, height, img.target.data(), 1)},
-                                              {"map rgb", "map depth", "target probability"}));
+    const auto [lo, hi] = image_io::depth_display_range(width, height, depth.data());
+    const image_io::RgbImage panels = image_io::hstack({image_io::from_unit_floats(width, height, img.rgb.data(), 3),
+                                                        image_io::colorize_depth(width, height, depth.data(), lo, hi),
+                                                        image_io::from_unit_floats(width, height, img.target.data(), 1)},
+                                                       {"map rgb", "map depth", "target probability"});
+    image_io::write_png(out, image_io::with_depth_legend(panels, lo, hi));
     std::printf("%s: %d Gaussians rendered at %dx%d from (%.3f, %.3f, %.3f) -> %s\n", ply.c_str(), map.size(), width,
                 height, e.x(), e.y(), e.z(), out.c_str());
   } catch (const std::exception& ex) {

@@ -4,41 +4,38 @@
 // (colour map, black = no return) and <view>_target_mask.png.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include <filesystem>
+#include <system_error>
 
 #include "agdds/arm_sim/scene_generation.hpp"
 #include "agdds/arm_sim/scene_rendering.hpp"
+#include "agdds/image_io/image_io.hpp"
 #include "agdds/robot/inverse_kinematics.hpp"
 
 using namespace agdds;
 
 namespace {
 
+// Depth goes through image_io::colorize_depth, the one depth colour map of the project (near =
+// warm, black = no return), with its legend, so these PNGs read like the episode and export ones.
 void write_frame(const arm_sim::RgbdFrame& f, const std::string& prefix) {
-  cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  cv::imwrite(prefix + "_rgb.png", bgr);
-  cv::Mat depth(f.height, f.width, CV_32F, const_cast<float*>(f.depth_m.data()));
-  double lo = 1e9, hi = 0;
-  for (float d : f.depth_m)
-    if (d > 0) lo = std::min(lo, double(d)), hi = std::max(hi, double(d));
-  cv::Mat scaled;
-  depth.convertTo(scaled, CV_8U, 255.0 / std::max(1e-6, hi - lo), -255.0 * lo / std::max(1e-6, hi - lo));
-  cv::Mat coloured;
-  cv::applyColorMap(scaled, coloured, cv::COLORMAP_TURBO);
-  coloured.setTo(cv::Scalar(0, 0, 0), depth <= 0);
-  cv::imwrite(prefix + "_depth.png", coloured);
-  cv::imwrite(prefix + "_target_mask.png", cv::Mat(f.height, f.width, CV_8U, const_cast<std::uint8_t*>(f.target_mask.data())));
-  std::printf("%s: valid depth %.3f, depth range %.3f..%.3f m\n", prefix.c_str(), f.valid_depth_ratio(), lo, hi);
+  image_io::write_png(prefix + "_rgb.png", {f.width, f.height, f.rgb});
+  const auto [lo, hi] = image_io::depth_display_range(f.width, f.height, f.depth_m.data());
+  image_io::write_png(prefix + "_depth.png",
+                      image_io::with_depth_legend(image_io::colorize_depth(f.width, f.height, f.depth_m.data(), lo, hi), lo, hi));
+  image_io::RgbImage mask{f.width, f.height, std::vector<std::uint8_t>(f.target_mask.size() * 3)};
+  for (std::size_t i = 0; i < f.target_mask.size(); ++i)
+    mask.rgb[3 * i] = mask.rgb[3 * i + 1] = mask.rgb[3 * i + 2] = f.target_mask[i];
+  image_io::write_png(prefix + "_target_mask.png", mask);
+  std::printf("%s: valid depth %.3f, depth range %.3f..%.3f m (colour map 2nd..98th percentile)\n", prefix.c_str(),
+              f.valid_depth_ratio(), lo, hi);
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"PNG pictures of an arm_sim scene"};
   std::uint64_t seed = 1;
   std::string kind = "pile", out = ".";
@@ -46,7 +43,7 @@ int main(int argc, char** argv) {
   double radius_m = 0.4, polar_deg = 45.0, azimuth_deg = 180.0, noise = 0.0;
   app.add_option("--seed", seed);
   app.add_option("--kind", kind)->check(CLI::IsMember({"pile", "packed"}));
-  app.add_option("--out", out, "output folder (must exist)");
+  app.add_option("--out", out, "output folder (created if missing)");
   app.add_option("--width", width)->check(CLI::PositiveNumber);
   app.add_option("--height", height)->check(CLI::PositiveNumber);
   app.add_option("--radius", radius_m, "wrist camera distance from the target, m");
@@ -54,6 +51,14 @@ int main(int argc, char** argv) {
   app.add_option("--azimuth", azimuth_deg, "wrist view azimuth about the target, deg (180 = from the robot's side)");
   app.add_option("--noise", noise, "depth noise std at 1 m, m");
   CLI11_PARSE(app, argc, argv);
+  // Before the settling (seconds): a folder that cannot be made fails now, not after the work.
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out)) {
+    std::fprintf(stderr, "scene_pictures: cannot create the output folder %s: %s\n", out.c_str(),
+                 ec ? ec.message().c_str() : "a file of that name exists");
+    return 1;
+  }
 
   arm_sim::SettleReport rep;
   const arm_sim::Scene scene = kind == "pile" ? arm_sim::generate_pile_scene(seed, {}, &rep)
@@ -89,4 +94,13 @@ int main(int argc, char** argv) {
   const auto wide = camera::PinholeCamera::from_horizontal_fov(2 * width, 2 * height, 70.0 * M_PI / 180);
   write_frame(arm_sim::render_scene(scene, wide, geometry::look_at({-0.35, -0.95, 0.85}, {0.35, 0.0, 0.2}), opt), out + "/overview");
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // e.g. a PNG that cannot be written
+    std::fprintf(stderr, "scene_pictures: %s\n", e.what());
+    return 1;
+  }
 }

@@ -24,8 +24,11 @@ int status_main(int argc, char** argv) {
   double listen_s = 2.5;
   std::string command, service = "*";
   app.add_option("--listen-s", listen_s, "how long to listen for heartbeats");
-  app.add_option("--command", command, "send a lifecycle command")->check(CLI::IsMember({"ping", "describe", "shutdown"}));
-  app.add_option("--service", service, "service the command is for (* = every service)");
+  CLI::Option* command_option =
+      app.add_option("--command", command, "send a lifecycle command")->check(CLI::IsMember({"ping", "describe", "shutdown"}));
+  // Without --command, --service would be ignored and the table of every service printed.
+  app.add_option("--service", service, "with --command: service the command is for (* = every service)")
+      ->needs(command_option);
   CLI11_PARSE(app, argc, argv);
   dds::setup_logging("status", options.log_level);
   dds::Node node("agdds_status", options);

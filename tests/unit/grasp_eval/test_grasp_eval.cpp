@@ -245,7 +245,8 @@ TEST_F(EvalTool, GivenATinyShardAndTwoRandomModelsThenEveryColumnIsWrittenForBot
   EXPECT_EQ(r3["rows"][0].at("best_grasp_by_views").at("2").at("trials").get<int>(), 1);
 
   // Pictures of the same stored map.
-  const std::string png = (dir / "grasps.png").string();
+  // -o into a folder that does not exist yet: the tool makes it (it used to fail after the sampling).
+  const std::string png = (dir / "missing" / "folder" / "grasps.png").string();
   ASSERT_EQ(run_command(std::string(AGDDS_BIN_GRASP_PICTURES) + " --model " + unnormalized + " --shard " + shard +
                         " --seed " + std::to_string(seed) + " --views 2 --samples 8 --steps 5 --fit-steps 2 --width 160" +
                         " --height 120 --threads 1 -o " + png + " > " + (dir / "log2.txt").string() + " 2>&1"),
