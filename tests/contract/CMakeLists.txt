@@ -47,6 +47,9 @@ agdds_contract_test(NAME contract_recorder SOURCES test_recorder.cpp LIBS agdds_
 # as a directory by agdds_play) and a full disk (a tmpfs in a private mount namespace).
 agdds_contract_test(NAME contract_recorder_files SOURCES test_recorder_files.cpp LIBS agdds_mcap nlohmann_json::nlohmann_json
                     SERVICES agdds_record agdds_play SERIAL TIMEOUT 120)
+# Two agdds_record on one -o: the second refuses (the output lock), the first one's file stays valid.
+agdds_contract_test(NAME contract_recorder_lock SOURCES test_recorder_lock.cpp LIBS agdds_mcap SERVICES agdds_record
+                    TIMEOUT 120)
 # The player (tools/player) replaying files of our MCAP writer and of a live agdds_record run.
 agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap SERVICES agdds_play agdds_record
                     SERIAL TIMEOUT 300)

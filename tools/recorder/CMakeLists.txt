@@ -21,6 +21,7 @@ target_link_libraries(agdds_dds_opaque PUBLIC agdds_dds)
 add_executable(agdds_record
   agdds_record.cpp
   idl_schema.cpp
+  output_lock.cpp
   topic_recorder.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/idl_files.cpp)
 target_include_directories(agdds_record PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

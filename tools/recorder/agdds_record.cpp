@@ -1,12 +1,14 @@
 // agdds_record: records the project's topics into an MCAP file without compiling against their
 // types (the serialized CDR is stored as received, "cdr" encoding, IDL text as "omgidl" schema).
 //
-//   agdds_record -o run.mcap [--include 'camera/*'] [--exclude 'bench/*'] [--compression zstd]
+//   agdds_record [-o run.mcap] [--include 'camera/*'] [--exclude 'bench/*'] [--compression zstd]
 //                [--split-size-mb 1024] [--split-duration-s 600]
 //
+// Without -o the file is ./recording_<YYYYmmdd_HHMMSS>.mcap (local time) in the current folder.
 // With a split limit the recording is a series of complete files run_0000.mcap, run_0001.mcap, ...
 // next to run.mcap (agdds_mcap_info and agdds_play take them, or their directory, as one recording).
-// SIGINT/SIGTERM close the file with its summary. Each chunk is written out when full or after
+// A second recorder with the same -o refuses (exit 1; an flock on <output>.lock) instead of
+// corrupting the first one's file. SIGINT/SIGTERM close the file with its summary. Each chunk is written out when full or after
 // --flush-interval-s, so a killed recorder leaves a file readable up to its last complete chunk.
 
 #include <sys/resource.h>
@@ -14,12 +16,14 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <memory>
 
 #include <spdlog/spdlog.h>
 
 #include "agdds/dds/cli.hpp"
 #include "agdds/dds/node.hpp"
 #include "agdds/dds/shutdown.hpp"
+#include "output_lock.hpp"
 #include "topic_filter.hpp"
 #include "topic_recorder.hpp"
 
@@ -55,7 +59,9 @@ int run(int argc, char** argv) {
   std::string compression = "none";
   double chunk_mb = 4.0, flush_interval_s = 1.0, split_mb = 0.0, split_s = 0.0, queue_mb = 512.0;
   bool list = false;
-  app.add_option("-o,--output", options.output_path, "MCAP file to write (replaced if it exists)");
+  app.add_option("-o,--output", options.output_path,
+                 "MCAP file to write (replaced if it exists and no other recorder holds it); default: "
+                 "./recording_<YYYYmmdd_HHMMSS>.mcap in the current folder, local time");
   app.add_option("--include", include, "glob of topics to record (repeatable; default: all)");
   app.add_option("--exclude", exclude, "glob of topics not to record (repeatable)");
   app.add_option("--compression", compression, "chunk compression")->check(CLI::IsMember({"none", "zstd", "lz4"}));
@@ -92,6 +98,15 @@ int run(int argc, char** argv) {
     return 2;
   }
 
+  // Before anything opens the file: a second recorder on the same -o refuses here (exit 1) and the
+  // first one's file stays whole. Held until run() returns, after the file is closed.
+  std::unique_ptr<recorder::OutputLock> lock;
+  try {
+    lock = std::make_unique<recorder::OutputLock>(options.output_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "agdds_record: %s\n", e.what());
+    return 1;
+  }
   dds::Node node("agdds_record", dds_options);
   recorder::TopicRecorder rec(node, topics, options);
   spdlog::info("recorder: recording {} topics on domain {} into {} ({})", topics.size(), node.domain_id(),
