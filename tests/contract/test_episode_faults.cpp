@@ -26,7 +26,7 @@ TEST(EpisodeFaults, InferenceKilledMidEpisodeFailsThatEpisodeWithTheReasonAndThe
 
   testing::ServiceProcess arm(AGDDS_BIN_ARM_SIM_SERVICE, "arm_sim", domain.id(), {"--width", "160", "--height", "120"});
   testing::ServiceProcess mapping(AGDDS_BIN_MAPPING_SERVICE, "mapping", domain.id(),
-                                  {"--steps-per-view", "60", "--downsample", "1"});
+                                  {"--steps-per-view", "800", "--downsample", "1"});  // seconds to kill in
   auto inference = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_INFERENCE_SERVICE, "inference", domain.id());
   std::string why;
   for (auto* s : {&arm, &mapping, inference.get()}) ASSERT_TRUE(s->wait_ready(status, Millis(60000), &why)) << why;
@@ -36,11 +36,12 @@ TEST(EpisodeFaults, InferenceKilledMidEpisodeFailsThatEpisodeWithTheReasonAndThe
       {AGDDS_BIN_ORCHESTRATOR,
        {"--domain", std::to_string(domain.id()), "--scene", "packed", "--seed", "3", "--objects", "4", "--episodes", "2",
         "--method", "fixed", "--exec-grasps", "64", "--exec-steps", "20", "--exec-fit-steps", "5", "--execute-top", "16",
-        "--call-timeout-s", "8", "--service-timeout-s", "40", "--out", dir + "/out", "--results", results_file},
+        "--call-timeout-s", "8", "--service-timeout-s", "15", "--out", dir + "/out", "--results", results_file},
        {},
        dir + "/orchestrator.log"});
 
-  // Kill inference while the first episode waits for its map: the grasp request comes next.
+  // Kill inference while the first episode waits for its map (800 steps: several seconds); the
+  // grasp request comes next and finds no inference: no reply, or no server once its lease ran out.
   auto p = progress.wait_for([](const msg::EpisodeProgress& m) { return m.phase() == msg::PHASE_MAPPING; }, Millis(120000));
   ASSERT_TRUE(p.has_value()) << orchestrator.log_tail();
   const std::string first = p->episode_id().to_string();

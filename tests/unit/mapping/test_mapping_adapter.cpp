@@ -130,7 +130,7 @@ TEST(MappingAdapterCancel, TheLogSaysWhetherANewSceneOrTheShutdownCancelledTheRu
   auto adapter = std::make_unique<MappingAdapter>(*runtime, c);
   std::thread service([&] { runtime->run(); });
   dds::Node node("mapping_adapter_cancel_test", o);
-  dds::Writer<msg::SceneDescription> scenes(node, dds::topics::scene_reset_reply());
+  dds::Writer<msg::SceneDescription> scenes(node, dds::topics::episode_scene());
   dds::Writer<msg::RgbdFrame> frames(node, dds::topics::rgbd_frames());
   dds::Reader<msg::MappingProgress> progress(node, dds::topics::mapping_progress(), nullptr, 4096);
   ASSERT_TRUE(scenes.wait_for_readers(1, Millis(5000)));
