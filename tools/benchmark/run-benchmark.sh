@@ -8,16 +8,19 @@
 # episodes already there. Shardable: run seed ranges anywhere (--seeds 0:50, --seeds 50:100) and
 # put their .jsonl files in one folder; the report merges every .jsonl under OUT/<setting>.
 # Usage: bash tools/benchmark/run-benchmark.sh [--seeds A:B] [--settings main,lambda,n] [--quick]
-#                                              [--out-dir DIR] [-- more orchestrator flags]
+#                                              [--out-dir DIR] [--domain N] [-- more orchestrator flags]
+# The services run on DDS domain 200 unless --domain says otherwise, so that a benchmark does not
+# share domain 0 (every binary's default) with an episode or a test run by hand meanwhile.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD_DIR=${BUILD_DIR:-build}
-seeds=0:10 settings=main out=results/benchmark spec=deploy/launch/benchmark.yaml extra=()
+seeds=0:10 settings=main out=results/benchmark spec=deploy/launch/benchmark.yaml domain=200 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) seeds=$2; shift 2 ;;
     --settings) settings=$2; shift 2 ;;
     --out-dir) out=$2; shift 2 ;;
+    --domain) domain=$2; shift 2 ;;
     --quick) spec=deploy/launch/benchmark-quick.yaml; out=${out/%benchmark/benchmark-quick}
              extra+=(--candidates 64 --ig-grasps 128 --ig-steps 50 --ig-fit-steps 20 --exec-grasps 256 --exec-steps 50); shift ;;
     --) shift; extra+=("$@"); break ;;
@@ -36,7 +39,7 @@ run() {  # setting, tag, orchestrator flags...
   local results="$out/$setting/seeds_${first}_${last}.jsonl"
   mkdir -p "$out/$setting"
   echo "== $setting${tag:+ ($tag)}: seeds $first..$((last - 1)) -> $results"
-  "$BUILD_DIR/bin/agdds_launch" "$spec" --run-dir "$out/runs/$setting${tag:+-$tag}-${first}_${last}" -- \
+  "$BUILD_DIR/bin/agdds_launch" "$spec" --domain "$domain" --run-dir "$out/runs/$setting${tag:+-$tag}-${first}_${last}" -- \
     --seed "$first" --episodes "$episodes" --results "$(realpath "$results")" ${tag:+--tag "$tag"} "$@" "${extra[@]}" \
     || echo "== $setting${tag:+ ($tag)}: some episodes did not complete (see above); rerun the same command to retry them"
 }
