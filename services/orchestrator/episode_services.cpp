@@ -58,7 +58,16 @@ Expected<Rep> EpisodeServices::call(dds::Client<Req, Rep>& client, const Req& re
 }
 
 Expected<msg::SceneDescription> EpisodeServices::reset_scene(const msg::SceneResetRequest& request) {
-  return call(scene_, request, "arm_sim", timeouts_.scene_reset_s);
+  const double asked_s = dds::to_seconds(dds::now_stamp());
+  Expected<msg::SceneDescription> d = call(scene_, request, "arm_sim", timeouts_.scene_reset_s);
+  // Maps held under this id are of an earlier scene (an id given again with --episode-id), and a
+  // map stamped before the reset was asked for is one too, however late it arrives (mapping's
+  // last map reaches a new reader when it matches). 1 s of slack for clocks of other hosts.
+  if (d) {
+    maps_.forget(request.episode_id().to_string());
+    maps_not_before_s_[request.episode_id().to_string()] = asked_s - 1.0;
+  }
+  return d;
 }
 
 Expected<CapturedView> EpisodeServices::capture(const std::string& episode, std::uint32_t view_id,
@@ -84,8 +93,10 @@ Expected<CapturedView> EpisodeServices::capture(const std::string& episode, std:
 Expected<msg_convert::MapVersion> EpisodeServices::wait_for_map(const std::string& episode,
                                                                 const std::vector<std::uint32_t>& view_ids,
                                                                 const std::function<void(const std::string&)>& on_progress) {
+  const auto not_before = maps_not_before_s_.find(episode);
   auto covers_views = [&](const msg::GaussianMap& m) {
     if (m.episode_id().to_string() != episode) return false;
+    if (not_before != maps_not_before_s_.end() && dds::to_seconds(m.header().stamp()) < not_before->second) return false;
     for (std::uint32_t id : view_ids)
       if (std::find(m.view_ids().begin(), m.view_ids().end(), id) == m.view_ids().end()) return false;
     return true;

@@ -7,6 +7,7 @@
 // Thread: one episode at a time calls these; maps, H_D and progress arrive on DDS listener threads.
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,8 +59,12 @@ class EpisodeServices {
   Expected<msg::ViewSelectReply> select_view(const msg::ViewSelectRequest& request);
   Expected<msg::GraspOutcome> execute_grasp(const msg::GraspExecuteRequest& request);
 
-  /// Published on the episode result topic.
-  void publish_result(const msg::EpisodeResult& result) { results_.write(result); }
+  /// Published on the episode result topic; waits (up to 2 s) until every matched reader has it,
+  /// so the last result is not lost when the orchestrator exits right after.
+  void publish_result(const msg::EpisodeResult& result) {
+    results_.write(result);
+    results_.wait_for_acknowledgments(dds::Millis(2000));
+  }
   dds::Node& node() { return node_; }
 
  private:
@@ -69,6 +74,7 @@ class EpisodeServices {
   dds::Node& node_;
   ServiceTimeouts timeouts_;
   msg_convert::MapVersionStore maps_{8};
+  std::map<std::string, double> maps_not_before_s_;  ///< per episode: maps stamped earlier are of an older scene
   dds::Reader<msg::ServiceStatus> status_;
   dds::Reader<msg::GaussianMap> map_reader_;
   dds::Reader<msg::FisherDiagonal> fisher_reader_;

@@ -1,12 +1,17 @@
 // orchestrator: runs active-grasp episodes against the running services (episode_runner.hpp) and
 // writes a report per episode. Several episodes (--episodes) use seeds seed, seed + 1, ...; one
 // that fails (a service missing, timing out, refusing) is reported with the reason and the next
-// one still runs. --results appends one JSON line per episode and skips episodes already there
-// (the benchmark resumes with it).
+// one still runs. Episode ids are unique per run (a token of the run after the seed), so that
+// services and this process never take another run's map, grasps or frames for this episode's.
+// --results appends one JSON line per episode and skips the (method, tag, scene, seed, objects)
+// already completed there (the benchmark resumes with it).
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
+
+#include <unistd.h>
 
 #include "agdds/dds/cli.hpp"
 #include "agdds/dds/shutdown.hpp"
@@ -18,6 +23,21 @@ namespace {
 namespace fs = std::filesystem;
 using agdds::orchestrator::EpisodeOptions;
 
+// What identifies an episode across runs (the episode id does not: it carries the run's token).
+std::string episode_key(const std::string& method, const std::string& tag, const std::string& scene, std::uint32_t seed,
+                        std::uint32_t objects) {
+  return method + "|" + tag + "|" + scene + "|" + std::to_string(seed) + "|" + std::to_string(objects);
+}
+
+// A token unique to this run: 6 hex digits of the clock and the pid.
+std::string run_token() {
+  const auto ns = std::chrono::system_clock::now().time_since_epoch().count();
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "%06llx",
+                static_cast<unsigned long long>((static_cast<std::uint64_t>(ns) / 1000 ^ (static_cast<std::uint64_t>(getpid()) << 20)) & 0xffffff));
+  return buf;
+}
+
 std::set<std::string> episodes_in(const std::string& results) {
   std::set<std::string> done;
   std::ifstream in(results);
@@ -25,7 +45,8 @@ std::set<std::string> episodes_in(const std::string& results) {
     if (line.empty()) continue;
     try {
       const auto j = nlohmann::json::parse(line);
-      if (j.value("completed", false)) done.insert(j.at("episode_id").get<std::string>());
+      if (j.value("completed", false))
+        done.insert(episode_key(j.at("method"), j.value("tag", std::string()), j.at("scene"), j.at("seed"), j.at("num_objects")));
     } catch (const std::exception&) {
       // A line cut by an interrupted run: that episode runs again.
     }
@@ -47,7 +68,8 @@ int main(int argc, char** argv) {
   std::string out_dir = "out/episode", episode_id, results, tag;
   std::vector<std::string> methods;
   int episodes = 1;
-  app.add_option("--episode-id", episode_id, "id of the episode (one episode only; default: <method>-<scene>-s<seed>)");
+  app.add_option("--episode-id", episode_id,
+                 "id of the episode (one episode only; default: <method>[-<tag>]-<scene>-s<seed>-<token of this run>)");
   app.add_option("--scene", o.scene_kind, "pile, packed or single")->check(CLI::IsMember({"pile", "packed", "single"}));
   app.add_option("--seed", o.seed, "scene seed of the first episode (same seed, same scene)");
   app.add_option("--episodes", episodes, "episodes to run, seeds seed .. seed + episodes - 1")->check(CLI::Range(1, 100000));
@@ -95,6 +117,7 @@ int main(int argc, char** argv) {
     }
     if (!episode_id.empty() && methods.size() > 1) throw std::invalid_argument("--episode-id names one episode, not one per method");
     const int total = episodes * static_cast<int>(methods.size());
+    const std::string token = run_token();
     int completed = 0, failed = 0, skipped = 0, k = 0;
     double run_s = 0;
     for (int i = 0; i < episodes && !agdds::dds::shutdown_requested(); ++i) {
@@ -106,8 +129,8 @@ int main(int argc, char** argv) {
         e.seed = o.seed + static_cast<std::uint32_t>(i);
         e.episode_id = !episode_id.empty() ? episode_id
                                            : method + (tag.empty() ? "" : "-" + tag) + "-" + e.scene_kind + "-s" +
-                                                 std::to_string(e.seed);
-        if (done.count(e.episode_id)) {
+                                                 std::to_string(e.seed) + "-" + token;
+        if (done.count(episode_key(method, tag, e.scene_kind, e.seed, e.num_objects))) {
           ++skipped;
           continue;
         }

@@ -1,6 +1,7 @@
 // A service dies in the middle of an episode: the orchestrator must end that episode as failed
-// with a reason naming the service, and run the next episode once the service is back. Every
-// service is its own process; the test watches the episode topics like any other subscriber.
+// with a reason naming the service, and run the next episode once the service is back. Episodes
+// run one after the other on the same services never take each other's maps. Every service is
+// its own process; the test watches the episode topics like any other subscriber.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -79,6 +80,47 @@ TEST(EpisodeFaults, InferenceKilledMidEpisodeFailsThatEpisodeWithTheReasonAndThe
   const std::string outcome = lines[1].at("outcome").get<std::string>();
   EXPECT_TRUE(outcome == "success" || outcome == "drop" || outcome == "fail" || outcome == "invalid") << outcome;
   EXPECT_NE(testing::read_text(dir + "/out/" + first + "/report.md").find("Not completed"), std::string::npos);
+}
+
+// Two orchestrator runs on the same running services, with the same --episode-id and different
+// scenes: the second must wait for the map of its own views (mapping's last map, of the first
+// scene, reaches its new reader too), so its map matches its own camera images.
+TEST(EpisodeFaults, ARunWithAnEpisodeIdUsedBeforeNeverTakesTheOldScenesMap) {
+  testing::DomainLease domain;
+  const std::string dir = testing::make_temp_dir("episode_ids");
+  dds::DdsOptions o;
+  o.domain_id = domain.id();
+  dds::Node node("episode_ids_test", o);
+  dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
+  testing::ServiceProcess arm(AGDDS_BIN_ARM_SIM_SERVICE, "arm_sim", domain.id(), {"--width", "160", "--height", "120"});
+  testing::ServiceProcess mapping(AGDDS_BIN_MAPPING_SERVICE, "mapping", domain.id(),
+                                  {"--steps-per-view", "100", "--downsample", "1"});
+  testing::ServiceProcess inference(AGDDS_BIN_INFERENCE_SERVICE, "inference", domain.id());
+  std::string why;
+  for (auto* s : {&arm, &mapping, &inference}) ASSERT_TRUE(s->wait_ready(status, Millis(60000), &why)) << why;
+  auto run = [&](int seed) {
+    const std::string out = dir + "/seed" + std::to_string(seed);
+    process::ChildProcess orchestrator({AGDDS_BIN_ORCHESTRATOR,
+                                        {"--domain", std::to_string(domain.id()), "--scene", "pile", "--objects", "6",
+                                         "--seed", std::to_string(seed), "--episode-id", "same-id", "--method", "fixed",
+                                         "--exec-grasps", "32", "--exec-steps", "10", "--exec-fit-steps", "5",
+                                         "--execute-top", "8", "--out", out},
+                                        {},
+                                        out + ".log"});
+    const auto code = orchestrator.wait(Millis(240000));
+    EXPECT_TRUE(code.has_value()) << orchestrator.log_tail();
+    std::ifstream in(out + "/report.json");
+    return in ? nlohmann::json::parse(in) : nlohmann::json();
+  };
+  const auto first = run(3);
+  const auto second = run(4);
+  ASSERT_TRUE(first.contains("maps") && second.contains("maps")) << first.dump() << second.dump();
+  ASSERT_EQ(second.at("maps").size(), 1u);
+  EXPECT_NE(first.at("scene").at("hash"), second.at("scene").at("hash"));
+  // The map of the second run was fitted to the second scene: it renders its own views well.
+  for (const auto& p : second.at("maps").at(0).at("psnr_at_views_db")) EXPECT_GT(p.get<double>(), 20.0) << second.dump(2);
+  EXPECT_EQ(second.at("maps").at(0).at("training_steps"), 100);
+  EXPECT_NE(mapping.log_tail().find("new episode 'same-id' (scene seed 4"), std::string::npos) << mapping.log_tail();
 }
 
 }  // namespace

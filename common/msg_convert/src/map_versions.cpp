@@ -30,6 +30,11 @@ void MapVersionStore::add(const msg::GaussianMap& map) {
   cv_.notify_all();
 }
 
+void MapVersionStore::forget(const std::string& episode) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  episodes_.erase(episode);
+}
+
 void MapVersionStore::add(const msg::FisherDiagonal& fisher) {
   {
     std::lock_guard<std::mutex> lock(mutex_);

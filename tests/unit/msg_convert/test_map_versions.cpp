@@ -47,6 +47,19 @@ TEST(MapVersionStore, GivenMapsAndFisherOfTwoEpisodesThenEachEpisodesLatestComes
   EXPECT_FALSE(store.latest("ep2", covers_2));
 }
 
+TEST(MapVersionStore, ForgettingAnEpisodeDropsItsMapsOnlyAndLaterOnesArriveAgain) {
+  MapVersionStore store;
+  store.add(map("ep", 1, {0, 1}));
+  store.add(fisher("ep", 1));
+  store.add(map("other", 1, {0, 1}));
+  store.forget("ep");  // a new scene under the same id: the old scene's map must not be found
+  EXPECT_FALSE(store.latest("ep"));
+  EXPECT_TRUE(store.latest("other"));
+  store.add(map("ep", 1, {0, 1}));
+  ASSERT_TRUE(store.latest("ep"));
+  EXPECT_FALSE(store.latest("ep")->fisher) << "the forgotten version's Fisher is gone too";
+}
+
 TEST(MapVersionStore, KeepsTheNewestVersionsOnly) {
   MapVersionStore store(2);
   for (std::uint64_t v = 1; v <= 4; ++v) store.add(map("ep", v, {}));

@@ -37,6 +37,9 @@ class MapVersionStore {
 
   void add(const msg::GaussianMap& map);
   void add(const msg::FisherDiagonal& fisher);
+  /// Drops everything held of `episode`: a new scene reset under an id used before must not find
+  /// the old scene's maps (a state topic delivers the last one again to a new reader).
+  void forget(const std::string& episode);
 
   /// The newest version of `episode` that satisfies `accept` (all when none is given).
   std::optional<MapVersion> latest(const std::string& episode,
