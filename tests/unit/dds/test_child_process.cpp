@@ -1,4 +1,7 @@
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
 #include <signal.h>
 
 #include <cstdio>
@@ -39,9 +42,19 @@ TEST(ChildProcess, StopAlsoEndsTheChildsOwnChildren) {
   std::fclose(f);
   EXPECT_EQ(::kill(grandchild, 0), 0) << "grandchild should be running before stop";
   c.stop(std::chrono::milliseconds(2000));
+  // Gone: no such process, or a zombie waiting for its new parent (pid 1 of a container may reap
+  // late or never) - kill(pid, 0) still succeeds on a zombie.
+  auto ended = [](int pid) {
+    if (::kill(pid, 0) != 0) return true;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto paren = line.rfind(')');
+    return paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] == 'Z';
+  };
   bool gone = false;
   for (int i = 0; i < 100 && !gone; ++i) {
-    gone = ::kill(grandchild, 0) != 0;
+    gone = ended(grandchild);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_TRUE(gone) << "the grandchild (a sleep) outlived stop()";
