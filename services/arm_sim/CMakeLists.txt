@@ -11,6 +11,7 @@ add_library(agdds_arm_sim
   src/arm_motion.cpp
   src/grasp_outcome.cpp
   src/grasp_trial.cpp
+  src/trial_system.cpp
   src/grasp_sampling.cpp
   src/grasp_precheck.cpp
   src/scene_generation.cpp
@@ -19,7 +20,7 @@ add_library(agdds_arm_sim
 target_include_directories(agdds_arm_sim PUBLIC include PRIVATE src)
 target_link_libraries(agdds_arm_sim PUBLIC agdds_robot agdds_camera agdds_geometry agdds_frames)
 # Sources that include Simbody must not see NDEBUG (see common/robot/CMakeLists.txt).
-set_source_files_properties(src/contact_model.cpp src/scene_settling.cpp src/grasp_trial.cpp src/arm_control.cpp src/arm_motion.cpp PROPERTIES COMPILE_OPTIONS "${AGDDS_SIMBODY_COMPILE_OPTIONS}")
+set_source_files_properties(src/contact_model.cpp src/scene_settling.cpp src/grasp_trial.cpp src/trial_system.cpp src/arm_control.cpp src/arm_motion.cpp PROPERTIES COMPILE_OPTIONS "${AGDDS_SIMBODY_COMPILE_OPTIONS}")
 # GCC 12 sees SimTK::Rotation's column writes (SimTKcommon Vec.h) as out of bounds in this file:
 # a false positive inside Simbody's header.
 set_property(SOURCE src/scene_settling.cpp APPEND PROPERTY COMPILE_OPTIONS -Wno-array-bounds)

@@ -1,6 +1,6 @@
 agdds_unit_test(NAME test_arm_sim
   SOURCES test_object_library.cpp test_scene_generation.cpp test_rgbd_renderer.cpp test_grasp_trial.cpp test_grasp_sampling.cpp test_grasp_precheck.cpp test_arm_motion.cpp
-          test_grasp_outcome.cpp
+          test_grasp_outcome.cpp test_grasp_schedule.cpp
   LIBS agdds_arm_sim
   TIMEOUT 120)
 

@@ -9,6 +9,7 @@
 //    (plan_arm_grasp); what arm_sim executes. Only the hand subtree has contact surfaces: the
 //    arm's own links are collision-checked geometrically before a plan runs.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -102,9 +103,31 @@ struct GraspTrialResult {
 };
 
 /// The trial's schedule, seconds from the start at the pregrasp: approach until t_approach, close
-/// until t_close, lift until t_lift, hold until t_end.
+/// until t_close, lift until t_lift, hold until t_end. The set points below are for the 10 ms
+/// tick ending at t; the trial's system (hand or arm, objects) is built apart from them.
 struct GraspSchedule {
   static constexpr double t_approach = 0.3, t_close = 0.6, t_lift = 1.0, t_end = 1.3;
+  static constexpr double tick_s = 0.01;
+
+  /// Where the floating hand should be, in F (the frame at the grasp, with the grasp's axes):
+  /// from the pregrasp to the grasp at constant speed, still while closing, up by `lift_F` at
+  /// constant speed, then held; velocity fed forward.
+  struct HandSetPoint {
+    Eigen::Vector3d position_F;
+    Eigen::Vector3d velocity_F;
+  };
+  static HandSetPoint floating_hand(double t, const Eigen::Vector3d& pregrasp_F, const Eigen::Vector3d& lift_F) {
+    if (t <= t_approach) return {pregrasp_F * (1.0 - t / t_approach), -pregrasp_F / t_approach};
+    if (t <= t_close) return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    if (t <= t_lift) return {lift_F * ((t - t_close) / (t_lift - t_close)), lift_F / (t_lift - t_close)};
+    return {lift_F, Eigen::Vector3d::Zero()};
+  }
+  /// Each finger's goal: open until the approach ends, then closed (force-limited).
+  static double finger_goal(double t, double open_m) { return t > t_approach ? 0.0 : open_m; }
+  /// The full arm starts its lift trajectory in the first tick after closing.
+  static bool arm_lift_starts(double t) { return t > t_close + 1e-9 && t <= t_close + tick_s + 1e-9; }
+  /// The tick whose end is the moment of closing (contact facts are read there).
+  static bool closing_tick(double t) { return std::abs(t - t_close) < 0.5 * tick_s; }
 };
 
 /// Joint paths of the full arm for one grasp, from IK along the approach line and the lift.
