@@ -369,7 +369,7 @@ EpisodeRecord run_episode(EpisodeServices& services, const EpisodeOptions& o) {
                 {"maps", json::array()},
                 {"active_steps", json::array()}};
   Progress progress(services.node(), o);
-  Episode e{o, services, progress, rec, EpisodePictures(o.out_dir)};
+  Episode e{o, services, progress, rec, EpisodePictures(o.out_dir), Eigen::Vector3d(0.5, 0, 0), {}, std::nullopt};
 
   auto phases = [&]() -> Expected<void> {
     if (auto r = reset_scene(e); !r) return r;

@@ -37,7 +37,7 @@ endfunction()
 agdds_contract_test(NAME contract_service_runtime SOURCES test_service_runtime.cpp SERVICES dds_bench SERIAL)
 agdds_contract_test(NAME contract_network_isolation SOURCES test_network_isolation.cpp SERVICES dds_bench SERIAL
                     TIMEOUT 180)
-agdds_contract_test(NAME contract_arm_sim SOURCES test_arm_sim.cpp LIBS agdds_msg_convert SERVICES arm_sim_service
+agdds_contract_test(NAME contract_arm_sim SOURCES test_arm_sim.cpp LIBS agdds_msg_convert agdds_service_clients SERVICES arm_sim_service
                     TIMEOUT 300)
 # The recorder (tools/recorder) against live traffic of the benchmark responder; read back with our
 # MCAP reader and, where npm is available, with @mcap/core (installed into the build tree).
@@ -55,13 +55,13 @@ agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap
                     SERIAL TIMEOUT 300)
 
 # inference_service: maps in, grasp sets and entropy gradients out, bad input refused.
-agdds_contract_test(NAME contract_inference SOURCES test_inference.cpp LIBS agdds_inference agdds_msg_convert
+agdds_contract_test(NAME contract_inference SOURCES test_inference.cpp LIBS agdds_inference agdds_msg_convert agdds_service_clients
                     SERVICES inference_service TIMEOUT 180)
 
 # view_selection_service: maps, H_D, entropy gradients and depth frames in, view selections out,
 # bad input refused (a real small map built with common/splat).
 agdds_contract_test(NAME contract_view_selection SOURCES test_view_selection.cpp
-                    LIBS agdds_splat agdds_views agdds_msg_convert nlohmann_json::nlohmann_json
+                    LIBS agdds_splat agdds_views agdds_msg_convert agdds_service_clients nlohmann_json::nlohmann_json
                     SERVICES view_selection_service TIMEOUT 300)
 
 # The main job in small: launcher + every service + orchestrator (two short episodes), as separate processes.

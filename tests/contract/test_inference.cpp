@@ -7,7 +7,7 @@
 #include <random>
 #include <thread>
 
-#include "agdds/dds/request_reply.hpp"
+#include "agdds/service_clients/service_clients.hpp"
 #include "agdds/inference/grasp_model_file.hpp"
 #include "agdds/msg_convert/convert.hpp"
 #include "agdds/msg_convert/map_convert.hpp"
@@ -17,7 +17,6 @@ namespace agdds {
 namespace {
 
 using dds::Millis;
-using SampleClient = dds::Client<msg::GraspSampleRequest, msg::GraspSet>;
 
 // A 6 cm box of target Gaussians on a table of background Gaussians, at (0.5, 0, 0).
 msg::GaussianMap box_on_table_map(const std::string& episode, std::uint64_t version, bool with_target = true) {
@@ -57,7 +56,10 @@ class InferenceContract : public ::testing::Test {
     status_ = std::make_unique<dds::Reader<msg::ServiceStatus>>(*node_, dds::topics::service_status());
     maps_ = std::make_unique<dds::Writer<msg::GaussianMap>>(*node_, dds::topics::gaussian_map());
     gradients_ = std::make_unique<dds::Reader<msg::EntropyGradient>>(*node_, dds::topics::entropy_gradient(), nullptr, 8);
-    client_ = std::make_unique<SampleClient>(*node_, dds::topics::grasp_sample_request(), dds::topics::grasp_sample_reply());
+    service_clients::ServiceTimeouts timeouts;
+    timeouts.discovery_s = 10;
+    timeouts.inference_s = 60;
+    client_ = std::make_unique<service_clients::InferenceClient>(*node_, timeouts);
   }
   void start(const std::string& model) {
     service_ = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_INFERENCE_SERVICE, "inference", domain_.id(),
@@ -67,7 +69,6 @@ class InferenceContract : public ::testing::Test {
     start(model_path_);
     std::string why;
     ASSERT_TRUE(service_->wait_ready(*status_, Millis(30000), &why)) << why;
-    ASSERT_TRUE(client_->wait_for_server(Millis(10000)));
     ASSERT_TRUE(maps_->wait_for_readers(1, Millis(10000)));
     ASSERT_TRUE(gradients_->wait_for_writers(1, Millis(10000)));
   }
@@ -75,7 +76,7 @@ class InferenceContract : public ::testing::Test {
     ASSERT_TRUE(maps_->write(m));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the service stores it on its listener thread
   }
-  dds::CallResult<msg::GraspSet> sample(const std::string& episode, std::uint64_t version, std::uint32_t n = 64,
+  Expected<msg::GraspSet> sample(const std::string& episode, std::uint64_t version, std::uint32_t n = 64,
                                         std::uint32_t steps = 20, std::uint32_t fit = 10, bool gradient = false) {
     msg::GraspSampleRequest r;
     r.episode_id(episode);
@@ -85,12 +86,13 @@ class InferenceContract : public ::testing::Test {
     r.fit_steps(fit);
     r.seed(3);
     r.with_entropy_gradient(gradient);
-    return client_->call(r, Millis(60000));
+    return client_->sample_grasps(r);
   }
-  void expect_refused(const dds::CallResult<msg::GraspSet>& r, msg::ReplyStatus status, const std::string& text) {
-    ASSERT_TRUE(r) << r.error;
-    EXPECT_EQ(r.reply->reply().status(), status) << r.reply->reply().reason();
-    EXPECT_NE(r.reply->reply().reason().to_string().find(text), std::string::npos) << r.reply->reply().reason();
+  void expect_refused(const Expected<msg::GraspSet>& r, msg::ReplyStatus status, const std::string& text) {
+    ASSERT_FALSE(r) << "expected a refusal containing: " << text;
+    EXPECT_EQ(r.failure().status, status) << r.failure().reason;
+    EXPECT_NE(r.failure().reason.find(text), std::string::npos) << r.failure().reason;
+    EXPECT_EQ(r.failure().reason.rfind("inference refused (", 0), 0u) << "an error reply, named: " << r.failure().reason;
   }
 
   testing::DomainLease domain_;
@@ -99,7 +101,7 @@ class InferenceContract : public ::testing::Test {
   std::unique_ptr<dds::Reader<msg::ServiceStatus>> status_;
   std::unique_ptr<dds::Writer<msg::GaussianMap>> maps_;
   std::unique_ptr<dds::Reader<msg::EntropyGradient>> gradients_;
-  std::unique_ptr<SampleClient> client_;
+  std::unique_ptr<service_clients::InferenceClient> client_;
   std::unique_ptr<testing::ServiceProcess> service_;
 };
 
@@ -107,8 +109,8 @@ TEST_F(InferenceContract, GivenAMapThenASortedGraspSetAndItsEntropyGradientComeB
   start_ready();
   publish(box_on_table_map("ep1", 1));
   const auto r = sample("ep1", 1, 64, 20, 10, true);
-  ASSERT_TRUE(r.ok()) << r.error << (r ? r.reply->reply().reason().to_string() : "");
-  const msg::GraspSet& set = *r.reply;
+  ASSERT_TRUE(r.ok()) << r.failure().reason;
+  const msg::GraspSet& set = *r;
   ASSERT_EQ(set.grasps().size(), 64u);
   EXPECT_EQ(set.map_version(), 1u);
   EXPECT_GT(set.compute_s(), 0.0);
@@ -125,7 +127,7 @@ TEST_F(InferenceContract, GivenAMapThenASortedGraspSetAndItsEntropyGradientComeB
   // The same request again: the same grasps (seeded).
   const auto again = sample("ep1", 1, 64, 20, 10, false);
   ASSERT_TRUE(again.ok());
-  EXPECT_EQ(again.reply->grasps()[0].pose().position().x(), set.grasps()[0].pose().position().x());
+  EXPECT_EQ(again->grasps()[0].pose().position().x(), set.grasps()[0].pose().position().x());
 
   const std::optional<msg::EntropyGradient> got = gradients_->take(Millis(5000));
   ASSERT_TRUE(got) << "the gradient was asked for";

@@ -13,6 +13,7 @@
 #include "agdds/dds/request_reply.hpp"
 #include "agdds/msg_convert/convert.hpp"
 #include "agdds/msg_convert/map_convert.hpp"
+#include "agdds/service_clients/service_clients.hpp"
 #include "agdds/splat/splat_renderer.hpp"
 #include "agdds/testing/contract_harness.hpp"
 #include "agdds/views/candidate_views.hpp"
@@ -21,7 +22,6 @@ namespace agdds {
 namespace {
 
 using dds::Millis;
-using SelectClient = dds::Client<msg::ViewSelectRequest, msg::ViewSelectReply>;
 
 const Eigen::Vector3d kTarget(0.5, 0.0, 0.05);
 const camera::PinholeCamera kTrainCamera = camera::PinholeCamera::from_horizontal_fov(160, 120, M_PI / 2);
@@ -126,12 +126,13 @@ class ViewSelectionContract : public ::testing::Test {
     fishers_ = std::make_unique<dds::Writer<msg::FisherDiagonal>>(*node_, dds::topics::fisher_diagonal());
     gradients_ = std::make_unique<dds::Writer<msg::EntropyGradient>>(*node_, dds::topics::entropy_gradient());
     frames_ = std::make_unique<dds::Writer<msg::RgbdFrame>>(*node_, dds::topics::rgbd_frames());
-    client_ = std::make_unique<SelectClient>(*node_, dds::topics::view_select_request(), dds::topics::view_select_reply());
+    service_clients::ServiceTimeouts timeouts;
+    timeouts.discovery_s = 10;
+    client_ = std::make_unique<service_clients::ViewSelectionClient>(*node_, timeouts);
     service_ = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_VIEW_SELECTION_SERVICE, "view_selection", domain_.id(),
                                                          std::vector<std::string>{"--wait-s", "2"});
     std::string why;
     ASSERT_TRUE(service_->wait_ready(*status_, Millis(30000), &why)) << why;
-    ASSERT_TRUE(client_->wait_for_server(Millis(10000)));
     ASSERT_TRUE(maps_->wait_for_readers(1, Millis(10000)));
     ASSERT_TRUE(fishers_->wait_for_readers(1, Millis(10000)));
     ASSERT_TRUE(gradients_->wait_for_readers(1, Millis(10000)));
@@ -163,12 +164,13 @@ class ViewSelectionContract : public ::testing::Test {
     r.lambda(0);  // 1e-4
     return r;
   }
-  dds::CallResult<msg::ViewSelectReply> select(const msg::ViewSelectRequest& r) { return client_->call(r, Millis(120000)); }
+  Expected<msg::ViewSelectReply> select(const msg::ViewSelectRequest& r) { return client_->select_view(r); }
   void expect_refused(const msg::ViewSelectRequest& r, msg::ReplyStatus status, const std::string& text) {
     const auto rep = select(r);
-    ASSERT_TRUE(rep) << rep.error;
-    EXPECT_EQ(rep.reply->reply().status(), status) << rep.reply->reply().reason();
-    EXPECT_NE(rep.reply->reply().reason().to_string().find(text), std::string::npos) << rep.reply->reply().reason();
+    ASSERT_FALSE(rep) << "expected a refusal containing: " << text;
+    EXPECT_EQ(rep.failure().status, status) << rep.failure().reason;
+    EXPECT_NE(rep.failure().reason.find(text), std::string::npos) << rep.failure().reason;
+    EXPECT_EQ(rep.failure().reason.rfind("view_selection refused (", 0), 0u) << "an error reply, named: " << rep.failure().reason;
   }
   // The checks every active selection's reply passes.
   static void expect_well_formed(const msg::ViewSelectReply& rep, bool positive_best) {
@@ -217,7 +219,7 @@ class ViewSelectionContract : public ::testing::Test {
   std::unique_ptr<dds::Writer<msg::FisherDiagonal>> fishers_;
   std::unique_ptr<dds::Writer<msg::EntropyGradient>> gradients_;
   std::unique_ptr<dds::Writer<msg::RgbdFrame>> frames_;
-  std::unique_ptr<SelectClient> client_;
+  std::unique_ptr<service_clients::ViewSelectionClient> client_;
   std::unique_ptr<testing::ServiceProcess> service_;
 };
 
@@ -228,15 +230,15 @@ TEST_F(ViewSelectionContract, EveryMethodScores192CandidatesAndRepliesTheArgmaxD
   for (msg::ViewMethod m : {msg::VIEW_INFORMATION_GAIN, msg::VIEW_FISHER_RF, msg::VIEW_RANDOM, msg::VIEW_BREYER}) {
     SCOPED_TRACE(static_cast<int>(m));
     const auto r = select(request(m, 1));
-    ASSERT_TRUE(r.ok()) << r.error << (r ? r.reply->reply().reason().to_string() : "");
-    EXPECT_EQ(r.reply->map_version(), 1u);
-    EXPECT_EQ(r.reply->method(), m);
-    expect_well_formed(*r.reply, true);
+    ASSERT_TRUE(r.ok()) << r.failure().reason;
+    EXPECT_EQ(r->map_version(), 1u);
+    EXPECT_EQ(r->method(), m);
+    expect_well_formed(*r, true);
     std::printf("[ figures  ] method %d: best candidate %u, score %.6g, %.3f s\n", static_cast<int>(m),
-                r.reply->best().candidate_index(), r.reply->best().score(), r.reply->compute_time_s());
+                r->best().candidate_index(), r->best().score(), r->compute_time_s());
     const auto again = select(request(m, 1));
     ASSERT_TRUE(again.ok());
-    expect_same(*r.reply, *again.reply);
+    expect_same(*r, *again);
   }
   // DESCRIBE: the settings, what is held and the last selection.
   dds::Client<msg::ServiceCommandRequest, msg::ServiceCommandReply> commands(
@@ -261,10 +263,10 @@ TEST_F(ViewSelectionContract, EveryMethodScores192CandidatesAndRepliesTheArgmaxD
 
   // fixed: no active view; OK with no candidates and candidate_index 0xFFFFFFFF.
   const auto fixed = select(request(msg::VIEW_FIXED, 1));
-  ASSERT_TRUE(fixed.ok()) << fixed.error;
-  EXPECT_TRUE(fixed.reply->candidates().empty());
-  EXPECT_EQ(fixed.reply->best().candidate_index(), 0xFFFFFFFFu);
-  EXPECT_EQ(fixed.reply->best().score(), 0.0);
+  ASSERT_TRUE(fixed.ok()) << fixed.failure().reason;
+  EXPECT_TRUE(fixed->candidates().empty());
+  EXPECT_EQ(fixed->best().candidate_index(), 0xFFFFFFFFu);
+  EXPECT_EQ(fixed->best().score(), 0.0);
 }
 
 TEST_F(ViewSelectionContract, AMapAndGradientArrivingJustAfterTheRequestAreAwaited) {
@@ -274,8 +276,8 @@ TEST_F(ViewSelectionContract, AMapAndGradientArrivingJustAfterTheRequestAreAwait
   });
   const auto r = select(request(msg::VIEW_INFORMATION_GAIN, 3));
   late.join();
-  ASSERT_TRUE(r.ok()) << r.error << (r ? r.reply->reply().reason().to_string() : "");
-  expect_well_formed(*r.reply, true);
+  ASSERT_TRUE(r.ok()) << r.failure().reason;
+  expect_well_formed(*r, true);
 }
 
 TEST_F(ViewSelectionContract, BadRequestsAreRefusedWithTheirReasonsAndTheServiceStaysReady) {
@@ -306,8 +308,8 @@ TEST_F(ViewSelectionContract, BadRequestsAreRefusedWithTheirReasonsAndTheService
   expect_refused(request(msg::VIEW_INFORMATION_GAIN, 2), msg::STATUS_INVALID_ARGUMENT, "for 10 Gaussians");
   // Still serving, and READY.
   const auto ok = select(request(msg::VIEW_INFORMATION_GAIN, 1));
-  ASSERT_TRUE(ok.ok()) << ok.error << (ok ? ok.reply->reply().reason().to_string() : "");
-  expect_well_formed(*ok.reply, true);
+  ASSERT_TRUE(ok.ok()) << ok.failure().reason;
+  expect_well_formed(*ok, true);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   std::optional<msg::ServiceStatus> last;
   for (auto& s : status_->take_all())
@@ -327,8 +329,8 @@ TEST_F(ViewSelectionContract, TimingOfEachMethodOnA10kGaussianMap) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   for (msg::ViewMethod m : {msg::VIEW_INFORMATION_GAIN, msg::VIEW_FISHER_RF, msg::VIEW_BREYER, msg::VIEW_RANDOM}) {
     const auto r = select(request(m, 1));
-    ASSERT_TRUE(r.ok()) << r.error << (r ? r.reply->reply().reason().to_string() : "");
-    expect_well_formed(*r.reply, true);
+    ASSERT_TRUE(r.ok()) << r.failure().reason;
+    expect_well_formed(*r, true);
   }
   std::istringstream log(service_->log_tail());
   for (std::string line; std::getline(log, line);)
