@@ -40,6 +40,7 @@ json summary_line(const EpisodeRecord& r) {
     j["mean_entropy_final"] = r.mean_entropy_final;
   } else {
     j["failure"] = {{"phase", r.failed_phase}, {"reason", r.failure}};
+    if (r.interrupted) j["interrupted"] = true;
   }
   return j;
 }
@@ -61,7 +62,8 @@ void write_report(const EpisodeRecord& r) {
        << ", p_S " << fmt("%.3f", r.outcome->executed().p_success()) << ", target lifted "
        << fmt("%.1f", 100 * r.outcome->target_lift_m()) << " cm): " << r.outcome->details().to_string() << "\n\n";
   else
-    md << "**Not completed**: the " << r.failed_phase << " phase failed: " << r.failure << "\n\n";
+    md << (r.interrupted ? "**Interrupted** in the " : "**Not completed**: the ") << r.failed_phase
+       << (r.interrupted ? " phase: " : " phase failed: ") << r.failure << "\n\n";
 
   md << "## Views\n\n| view | how | score | valid depth | target px | camera error (mm) | arm move (s, simulated) |\n"
      << "|---:|---|---:|---:|---:|---:|---:|\n";

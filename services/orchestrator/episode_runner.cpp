@@ -77,8 +77,10 @@ struct Episode {
     return ids;
   }
   Expected<void> fail(const std::string& phase, const Failure& f) {
+    if (!rec.failed_phase.empty()) return f;  // a phase's own failure, passed up by its caller
     rec.failed_phase = phase;
     rec.failure = f.reason;
+    rec.interrupted = service_clients::is_interrupted(f) || dds::shutdown_requested();
     progress(msg::PHASE_ABORTED, n(), phase + " failed: " + f.reason);
     return f;
   }
@@ -371,19 +373,29 @@ EpisodeRecord run_episode(EpisodeServices& services, const EpisodeOptions& o) {
   Progress progress(services.node(), o);
   Episode e{o, services, progress, rec, EpisodePictures(o.out_dir), Eigen::Vector3d(0.5, 0, 0), {}, std::nullopt};
 
+  // Safe points between calls: a signal that arrives while no call waits ends the episode here.
+  auto stop_point = [&](const char* phase) -> Expected<void> {
+    if (dds::shutdown_requested()) return e.fail(phase, service_clients::interrupted_failure("orchestrator"));
+    return {};
+  };
   auto phases = [&]() -> Expected<void> {
     if (auto r = reset_scene(e); !r) return r;
     const auto fixed = views::episode_fixed_views(e.target, o.fixed_views, o.view_radius_m, o.view_polar_deg * M_PI / 180);
     for (std::size_t v = 0; v < fixed.size(); ++v) {
+      if (auto r = stop_point("fixed"); !r) return r;
       Expected<void> got = capture_view(e, fixed[v], {{"kind", "fixed"}, {"index", v}});
       if (!got && got.failure().status != msg::STATUS_UNREACHABLE) return e.fail("fixed", got.failure());
       if (!got) progress(msg::PHASE_CAPTURE, e.n(), "fixed view " + std::to_string(v) + " skipped: " + got.failure().reason);
     }
     if (e.views.empty()) return e.fail("fixed", Failure::unreachable("none of the fixed views could be reached"));
+    if (auto r = stop_point("fixed"); !r) return r;
     if (auto r = map_views(e); !r) return e.fail("fixed", r.failure());
     const int active = o.method == "fixed" ? 0 : o.active_views;
-    for (int step = 0; step < active; ++step)
+    for (int step = 0; step < active; ++step) {
+      if (auto r = stop_point("active"); !r) return r;
       if (auto r = active_step(e, step); !r) return e.fail("active", r.failure());
+    }
+    if (auto r = stop_point("execute"); !r) return r;
     if (auto r = execute(e); !r) return e.fail("execute", r.failure());
     return {};
   };
@@ -393,6 +405,7 @@ EpisodeRecord run_episode(EpisodeServices& services, const EpisodeOptions& o) {
   rec.times.total_s = progress.elapsed();
   rec.report["completed"] = rec.completed;
   if (!rec.completed) rec.report["failure"] = {{"phase", rec.failed_phase}, {"reason", rec.failure}};
+  rec.report["interrupted"] = rec.interrupted;
   rec.report["times"] = rec.times.to_json();
   e.pictures.finish();
   if (rec.completed)

@@ -57,6 +57,7 @@ struct EpisodeRecord {
   bool completed = false;          ///< reached the grasp outcome
   std::string failed_phase;        ///< when not completed: scene, fixed, active, execute
   std::string failure;             ///< and why
+  bool interrupted = false;        ///< not completed because SIGINT/SIGTERM arrived (failure says where)
   std::optional<msg::GraspOutcome> outcome;
   std::vector<std::uint32_t> view_ids;
   double mean_entropy_final = 0;   ///< eta of the execution grasps' map (mean binary entropy of p_S)

@@ -1,8 +1,5 @@
 #include "episode_services.hpp"
 
-#include <chrono>
-#include <map>
-
 #include "agdds/dds/time.hpp"
 
 namespace agdds::orchestrator {
@@ -10,24 +7,11 @@ namespace agdds::orchestrator {
 EpisodeServices::EpisodeServices(dds::Node& node, const ServiceTimeouts& timeouts)
     : node_(node),
       timeouts_(timeouts),
-      status_(node, dds::topics::service_status(), nullptr, 4096),
       arm_sim_(node, timeouts),
       mapping_(node, timeouts),
       inference_(node, timeouts),
       views_(node, timeouts),
       results_(node, dds::topics::episode_result()) {}
-
-std::vector<std::string> EpisodeServices::running_services(dds::Millis wait) {
-  using Clock = std::chrono::steady_clock;
-  std::map<std::string, bool> seen;
-  const auto deadline = Clock::now() + wait;
-  while (Clock::now() < deadline)
-    if (auto s = status_.take(dds::Millis(100))) seen[s->service_name().to_string()] = s->state() != msg::SERVICE_STOPPING;
-  std::vector<std::string> out;
-  for (const auto& [name, up] : seen)
-    if (up) out.push_back(name);
-  return out;
-}
 
 Expected<msg::SceneDescription> EpisodeServices::reset_scene(const msg::SceneResetRequest& request) {
   const double asked_s = dds::to_seconds(dds::now_stamp());

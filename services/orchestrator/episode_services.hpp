@@ -2,7 +2,7 @@
 // The orchestrator's side of every service it drives, one call per episode step: the typed
 // clients of common/service_clients (the same the contract tests use), created once per
 // orchestrator run (so nothing a service publishes for an episode is missed) and shared by the
-// episodes it runs, plus the service status and the episode results. Each call returns the reply
+// episodes it runs, and the writer of the episode results. Each call returns the reply
 // or a Failure whose reason says which service and why, so an episode can end with that reason
 // and the next one can still run.
 // Thread: one episode at a time calls these; maps, H_D and progress arrive on DDS listener threads.
@@ -24,9 +24,6 @@ class EpisodeServices {
   EpisodeServices(dds::Node& node, const ServiceTimeouts& timeouts);
 
   const ServiceTimeouts& timeouts() const { return timeouts_; }
-
-  /// Names of the services whose status arrived within `wait` and is not STOPPING.
-  std::vector<std::string> running_services(dds::Millis wait);
 
   /// Resets arm_sim's scene; maps held under the episode id, or stamped before the reset was
   /// asked for, are of an older scene from then on (an id given again with --episode-id).
@@ -53,7 +50,6 @@ class EpisodeServices {
  private:
   dds::Node& node_;
   ServiceTimeouts timeouts_;
-  dds::Reader<msg::ServiceStatus> status_;
   service_clients::ArmSimClient arm_sim_;
   service_clients::MappingClient mapping_;
   service_clients::InferenceClient inference_;

@@ -6,6 +6,7 @@
 // --results appends one JSON line per episode and skips the (method, tag, scene, seed, objects)
 // already completed there (the benchmark resumes with it).
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -97,6 +98,10 @@ int main(int argc, char** argv) {
   app.add_option("--call-timeout-s", timeouts.inference_s, "how long to wait for grasps and for a view selection")
       ->each([&](const std::string&) { timeouts.view_selection_s = timeouts.inference_s; });
   app.add_option("--mapping-timeout-s", timeouts.mapping_s, "how long to wait for the map of the captured views");
+  app.add_option("--scene-timeout-s", timeouts.scene_reset_s, "how long to wait for a scene reset (settling a pile)");
+  app.add_option("--move-timeout-s", timeouts.camera_move_s, "how long to wait for a camera move");
+  app.add_option("--frame-timeout-s", timeouts.frame_s, "how long to wait for the frame after a move");
+  app.add_option("--execute-timeout-s", timeouts.grasp_execution_s, "how long to wait for the grasp execution");
   CLI11_PARSE(app, argc, argv);
   agdds::dds::setup_logging("orchestrator", dds_options.log_level);
   if (!episode_id.empty() && episodes > 1) {  // several methods are refused below
@@ -162,6 +167,14 @@ int main(int argc, char** argv) {
     if (total > 1 || skipped)
       std::printf("orchestrator: %d completed, %d failed, %d already in %s\n", completed, failed, skipped,
                   results.empty() ? "-" : results.c_str());
+    if (agdds::dds::shutdown_requested()) {
+      // 128 + the signal, as a shell reports a process the signal ended.
+      const int sig = agdds::dds::shutdown_signal();
+      std::printf("orchestrator: interrupted by %s; the interrupted episode's report is written\n",
+                  sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      std::fflush(stdout);
+      return 128 + (sig ? sig : SIGINT);
+    }
     return failed == 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orchestrator: %s\n", e.what());

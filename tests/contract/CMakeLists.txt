@@ -68,6 +68,15 @@ agdds_contract_test(NAME contract_view_selection SOURCES test_view_selection.cpp
 agdds_contract_test(NAME contract_launcher_episode SOURCES test_launcher_episode.cpp
                     LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service inference_service view_selection_service orchestrator
                     TIMEOUT 400)
+# agdds_status as fresh processes against the four services: '*' and named commands, a restart, shutdown '*'.
+agdds_contract_test(NAME contract_status_commands SOURCES test_status_commands.cpp
+                    SERVICES agdds_status arm_sim_service mapping_service inference_service view_selection_service
+                    TIMEOUT 400)
+
+# Ctrl-C on the main job while settling and while training: reports, exit codes, no /dev/shm left.
+agdds_contract_test(NAME contract_launcher_signals SOURCES test_launcher_signals.cpp
+                    LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service inference_service view_selection_service orchestrator
+                    SERIAL TIMEOUT 400)
 
 # mapping_service fed with frames rendered by the arm_sim library (tests/contract/mapping).
 add_subdirectory(mapping)

@@ -48,7 +48,7 @@ void check_keys(const YAML::Node& n, const std::vector<std::string>& known, cons
 ProcessSpec parse_process(const YAML::Node& n, const std::string& where) {
   ProcessSpec p;
   if (!n.IsMap()) throw std::runtime_error(where + ": expected a map");
-  check_keys(n, {"name", "executable", "args", "ready_timeout_s"}, where);
+  check_keys(n, {"name", "executable", "args", "ready_timeout_s", "restart", "max_restarts", "restart_delay_s"}, where);
   if (!n["executable"]) throw std::runtime_error(where + ": 'executable' is required");
   p.executable = n["executable"].as<std::string>();
   p.name = n["name"] ? n["name"].as<std::string>() : p.executable;
@@ -57,6 +57,17 @@ ProcessSpec parse_process(const YAML::Node& n, const std::string& where) {
     for (const auto& a : n["args"]) p.args.push_back(a.as<std::string>());
   }
   if (n["ready_timeout_s"]) p.ready_timeout_s = n["ready_timeout_s"].as<double>();
+  if (n["restart"]) {
+    const std::string r = n["restart"].as<std::string>();
+    if (r != "never" && r != "on-failure")
+      throw std::runtime_error(where + ": restart must be 'never' or 'on-failure', not '" + r + "'");
+    p.restart = r == "on-failure" ? ProcessSpec::Restart::kOnFailure : ProcessSpec::Restart::kNever;
+  }
+  if (n["max_restarts"]) p.max_restarts = n["max_restarts"].as<int>();
+  if (n["restart_delay_s"]) p.restart_delay_s = n["restart_delay_s"].as<double>();
+  if (p.max_restarts < 0 || p.max_restarts > 1000) throw std::runtime_error(where + ": max_restarts must be in 0..1000");
+  if (!(p.restart_delay_s >= 0 && p.restart_delay_s <= 600))
+    throw std::runtime_error(where + ": restart_delay_s must be in 0..600 s");
   return p;
 }
 }  // namespace
@@ -90,6 +101,8 @@ LaunchSpec load_launch_spec(const std::string& path) {
     if (root["job"]) {
       spec.has_job = true;
       spec.job = parse_process(root["job"], path + ": job");
+      if (root["job"]["restart"] || root["job"]["max_restarts"] || root["job"]["restart_delay_s"])
+        throw std::runtime_error(path + ": job: restart, max_restarts and restart_delay_s are for services (the job runs once)");
     }
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": " + e.what());

@@ -8,6 +8,9 @@
 //       executable: arm_sim_service   # relative names are looked up in --bin-dir
 //       args: ["--config", "deploy/config/arm_sim.yaml"]
 //       ready_timeout_s: 30
+//       restart: on-failure           # never (default) | on-failure: restart it when it dies
+//       max_restarts: 3               # then the launcher stops the job and exits non-zero
+//       restart_delay_s: 1            # back-off before a restart, doubled each time
 //   job:
 //     executable: orchestrator
 //     args: ["--episodes", "1"]
@@ -25,6 +28,14 @@ struct ProcessSpec {
   std::string executable;
   std::vector<std::string> args;
   double ready_timeout_s = 30.0;
+  /// What the launcher does when the service exits with a non-zero code (a crash, a kill) while
+  /// the job runs, like ROS 2 launch's respawn: nothing and stop the job (kNever), or restart it
+  /// up to max_restarts times, waiting restart_delay_s, doubled each time, before each. A clean
+  /// exit (code 0, e.g. a SHUTDOWN command) is never restarted. Services only.
+  enum class Restart { kNever, kOnFailure };
+  Restart restart = Restart::kNever;
+  int max_restarts = 3;
+  double restart_delay_s = 1.0;
 };
 
 struct LaunchSpec {

@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -27,6 +29,8 @@ struct Running {
   launch::ProcessSpec spec;
   std::unique_ptr<process::ChildProcess> child;
   std::optional<msg::ServiceStatus> last_status;
+  int restarts = 0;
+  std::optional<std::chrono::steady_clock::time_point> restarted_at;  ///< until its READY is heard
 };
 
 std::string timestamp() {
@@ -81,11 +85,16 @@ int launch_main(int argc, char** argv) {
 
   std::vector<Running> services;
   int rc = 0;
+  // Each start of a service logs to its own file: logs/<name>.log, then <name>.restart1.log, ...
+  auto start_service = [&](const launch::ProcessSpec& s, int restarts) {
+    const std::string log = run_dir + "/logs/" + s.name + (restarts ? ".restart" + std::to_string(restarts) : "") + ".log";
+    return std::make_unique<process::ChildProcess>(
+        process::ChildSpec{resolve_executable(s.executable, bin_dir), child_args(s), {}, log});
+  };
   for (const auto& s : spec.services) {
     Running r{s, nullptr, std::nullopt};
     const auto t0 = std::chrono::steady_clock::now();
-    r.child = std::make_unique<process::ChildProcess>(process::ChildSpec{
-        resolve_executable(s.executable, bin_dir), child_args(s), {}, run_dir + "/logs/" + s.name + ".log"});
+    r.child = start_service(s, 0);
     const uint32_t pid = static_cast<uint32_t>(r.child->pid());
     const auto deadline = t0 + std::chrono::milliseconds(static_cast<int>(s.ready_timeout_s * 1000));
     while (!r.last_status && std::chrono::steady_clock::now() < deadline && r.child->running() &&
@@ -105,6 +114,46 @@ int launch_main(int argc, char** argv) {
     services.push_back(std::move(r));
   }
 
+  // Keeps each service's latest status (the summary's counts) and drains the reader while the job runs.
+  auto absorb_status = [&] {
+    for (const auto& st : status.take_all())
+      for (auto& s : services) {
+        if (!s.child || st.pid() != static_cast<uint32_t>(s.child->pid())) continue;
+        s.last_status = st;
+        if (s.restarted_at && st.state() == msg::SERVICE_READY) {
+          std::printf("[launch] %-16s READY again  pid %-7u %.1f s after its restart\n", s.spec.name.c_str(), st.pid(),
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - *s.restarted_at).count());
+          std::fflush(stdout);
+          s.restarted_at.reset();
+        }
+      }
+  };
+  // A service that exited during the job: restarted when its policy allows (true), else false.
+  auto restart_if_allowed = [&](Running& s) {
+    const int code = s.child->exit_code();
+    const bool allowed = s.spec.restart == launch::ProcessSpec::Restart::kOnFailure && code != 0;
+    if (!allowed || s.restarts >= s.spec.max_restarts) {
+      std::printf("[launch] service %s exited (code %d) during the job%s; log tail:\n%s\n", s.spec.name.c_str(), code,
+                  allowed ? (", " + std::to_string(s.restarts) + " restart(s) used of " + std::to_string(s.spec.max_restarts) +
+                             ": stopping the job").c_str()
+                          : "",
+                  s.child->log_tail(2000).c_str());
+      return false;
+    }
+    const double delay_s = s.spec.restart_delay_s * std::pow(2.0, s.restarts);
+    ++s.restarts;
+    std::printf("[launch] service %s exited (code %d) during the job; restarting it (%d of %d) in %.1f s; log tail:\n%s\n",
+                s.spec.name.c_str(), code, s.restarts, s.spec.max_restarts, delay_s, s.child->log_tail(1000).c_str());
+    std::fflush(stdout);
+    if (dds::wait_for_shutdown(Millis(static_cast<long long>(delay_s * 1000)))) return true;  // stopping anyway
+    s.child = start_service(s.spec, s.restarts);
+    s.restarted_at = std::chrono::steady_clock::now();
+    std::printf("[launch] %-16s restarted pid %d, log %s\n", s.spec.name.c_str(), s.child->pid(),
+                (s.spec.name + ".restart" + std::to_string(s.restarts) + ".log").c_str());
+    std::fflush(stdout);
+    return true;
+  };
+
   if (rc == 0 && spec.has_job && !dds::shutdown_requested()) {
     std::printf("[launch] job: %s\n", spec.job.executable.c_str());
     std::fflush(stdout);
@@ -114,36 +163,40 @@ int launch_main(int argc, char** argv) {
     // The job's output is this terminal's; watch the services while it runs.
     while (job.running() && !dds::shutdown_requested()) {
       for (auto& s : services)
-        if (!s.child->running()) {
-          std::printf("[launch] service %s exited (code %d) during the job; log tail:\n%s\n", s.spec.name.c_str(),
-                      s.child->exit_code(), s.child->log_tail(2000).c_str());
-          rc = 1;
-        }
+        if (!s.child->running() && !restart_if_allowed(s)) rc = 1;
       if (rc) break;
+      absorb_status();
       dds::wait_for_shutdown(Millis(200));
     }
-    if (job.running()) job.stop(Millis(10000));
+    if (job.running()) {
+      if (dds::shutdown_requested())
+        std::printf("[launch] %s: stopping the job (SIGTERM, SIGKILL after 10 s), then the services\n",
+                    dds::shutdown_signal() == SIGTERM ? "SIGTERM" : "SIGINT");
+      std::fflush(stdout);
+      job.stop(Millis(10000));
+    }
     if (rc == 0) rc = job.exit_code();
     std::printf("[launch] job finished with exit code %d\n", job.exit_code());
   } else if (rc == 0 && !spec.has_job) {
     std::printf("[launch] all services READY; Ctrl-C stops them\n");
     std::fflush(stdout);
-    dds::wait_for_shutdown();
+    while (!dds::wait_for_shutdown(Millis(1000))) absorb_status();
   }
 
-  // Latest status of each service, for the summary.
-  while (auto st = status.take(Millis(0)))
-    for (auto& s : services)
-      if (s.child && st->pid() == static_cast<uint32_t>(s.child->pid())) s.last_status = *st;
-  std::printf("[launch] stopping services\n| service | pid | exit | served | rejected | last error |\n|---|---:|---:|---:|---:|---|\n");
+  absorb_status();
+  std::printf(
+      "[launch] stopping services\n| service | pid | exit | restarts | served | rejected | last error |\n"
+      "|---|---:|---:|---:|---:|---:|---|\n");
   for (auto it = services.rbegin(); it != services.rend(); ++it) {
     const int code = it->child->stop(Millis(10000));
     if (code != 0) rc = rc ? rc : 1;
-    std::printf("| %s | %d | %d | %lu | %lu | %s |\n", it->spec.name.c_str(), it->child->pid(), code,
+    std::printf("| %s | %d | %d | %d | %lu | %lu | %s |\n", it->spec.name.c_str(), it->child->pid(), code, it->restarts,
                 it->last_status ? (unsigned long)it->last_status->requests_served() : 0UL,
                 it->last_status ? (unsigned long)it->last_status->requests_rejected() : 0UL,
                 it->last_status ? it->last_status->last_error().c_str() : "");
   }
+  // Stopped by Ctrl-C / SIGTERM: 128 + the signal, as a shell reports it (the job's report says where it stopped).
+  if (dds::shutdown_requested() && dds::shutdown_signal() > 0) rc = 128 + dds::shutdown_signal();
   std::printf("[launch] done: exit code %d, run folder %s\n", rc, run_dir.c_str());
   return rc;
 }

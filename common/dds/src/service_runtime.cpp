@@ -1,25 +1,71 @@
 #include "agdds/dds/service_runtime.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <stdexcept>
 
 #include "agdds/dds/shutdown.hpp"
 
 namespace agdds::dds {
 
 ServiceRuntime::ServiceRuntime(const std::string& service_name, const DdsOptions& options, size_t max_pending,
-                               Millis heartbeat_period)
+                               Millis heartbeat_period, Millis duplicate_check)
     : service_name_(service_name) {
   node_ = std::make_unique<Node>(service_name, options);
+  // Another instance of this service already here? The status topic is TRANSIENT_LOCAL: each live
+  // instance's latest status arrives once its writer has matched (~0.1-0.3 s on one host).
+  if (duplicate_check.count() > 0)
+    for (const auto& s : heard_services(*node_, duplicate_check))
+      if (!other_live_instance(s).empty())
+        throw std::runtime_error("another " + service_name_ + " is already running on domain " +
+                                 std::to_string(node_->domain_id()) + " (instance " + s.instance_id().to_string() + ", " +
+                                 to_string(s.state()) + "): stop it (agdds_status --domain " +
+                                 std::to_string(node_->domain_id()) + " --command shutdown --service " + service_name_ +
+                                 ") or use another --domain");
   status_ = std::make_unique<StatusPublisher>(*node_, service_name, heartbeat_period);
   executor_ = std::make_unique<SerialExecutor>(max_pending);
   // Inline (no executor): lifecycle commands are answered even while a request runs.
   control_ = std::make_unique<Server<msg::ServiceCommandRequest, msg::ServiceCommandReply>>(
       *node_, topics::service_command_request(), topics::service_command_reply(),
       [this](const msg::ServiceCommandRequest& r) { return on_command(r); });
+  others_ = std::make_unique<Reader<msg::ServiceStatus>>(*node_, topics::service_status(),
+                                                         [this](const msg::ServiceStatus& s) { on_status_heard(s); });
   spdlog::info("{} up: domain {}, {}", service_name_, node_->domain_id(), node_->profile_source());
 }
 
+std::string ServiceRuntime::other_live_instance(const msg::ServiceStatus& s) const {
+  const std::string id = s.instance_id().to_string();
+  if (s.service_name().to_string() != service_name_ || s.state() == msg::SERVICE_STOPPING) return "";
+  if (status_ && id == status_->instance_id()) return "";
+  // "host:pid": on this host, a pid that is gone is a crashed instance whose last samples linger
+  // until its DDS lease ends.
+  char host[128] = {0};
+  gethostname(host, sizeof(host) - 1);
+  const std::size_t colon = id.rfind(':');
+  if (colon != std::string::npos && id.substr(0, colon) == host) {
+    const long pid = std::strtol(id.c_str() + colon + 1, nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) return "";
+    if (pid == getpid()) return "";
+  }
+  return id;
+}
+
+void ServiceRuntime::on_status_heard(const msg::ServiceStatus& s) {
+  const std::string other = other_live_instance(s);
+  if (other.empty()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!conflicts_reported_.insert(other).second) return;
+  }
+  spdlog::error("{}: another instance {} is on domain {}: requests and replies of the two will mix; stop one", service_name_,
+                other, node_->domain_id());
+  status_->record_error("another " + service_name_ + " instance " + other + " is on this domain");
+}
+
 ServiceRuntime::~ServiceRuntime() {
+  others_.reset();
   stop_serving();
   control_.reset();
   executor_.reset();

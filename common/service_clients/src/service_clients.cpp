@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <optional>
 
@@ -14,7 +15,19 @@ using Clock = std::chrono::steady_clock;
 dds::Millis ms(double seconds) { return dds::Millis(static_cast<long long>(seconds * 1000)); }
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+constexpr const char* kInterrupted = ": interrupted by ";
+
 }  // namespace
+
+Failure interrupted_failure(const std::string& service) {
+  const int sig = dds::shutdown_signal();
+  return Failure{msg::STATUS_INTERNAL,
+                 service + kInterrupted + (sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a shutdown request")};
+}
+
+bool is_interrupted(const Failure& failure) {
+  return failure.status == msg::STATUS_INTERNAL && failure.reason.find(kInterrupted) != std::string::npos;
+}
 
 ArmSimClient::ArmSimClient(dds::Node& node, const ServiceTimeouts& timeouts)
     : timeouts_(timeouts),
@@ -42,9 +55,13 @@ Expected<CapturedView> ArmSimClient::capture(const std::string& episode, std::ui
   Expected<msg::CameraMoveReply> reply = move_camera(move);
   if (!reply) return reply.failure();
   if (!reply->reached()) return Failure::unreachable("arm_sim: view " + std::to_string(view_id) + " not reached");
-  auto frame = frames_.wait_for(
-      [&](const msg::RgbdFrame& f) { return f.view_id() == view_id && f.episode_id().to_string() == episode; },
-      ms(timeouts_.frame_s));
+  std::optional<msg::RgbdFrame> frame;
+  for (const auto deadline = Clock::now() + ms(timeouts_.frame_s); !frame && Clock::now() < deadline;) {
+    if (dds::shutdown_requested()) return interrupted_failure("arm_sim");
+    frame = frames_.wait_for(
+        [&](const msg::RgbdFrame& f) { return f.view_id() == view_id && f.episode_id().to_string() == episode; },
+        dds::Millis(100));
+  }
   if (!frame)
     return Failure{msg::STATUS_INTERNAL, "arm_sim: the frame of view " + std::to_string(view_id) + " did not arrive within " +
                                              std::to_string(static_cast<int>(timeouts_.frame_s)) + " s"};
@@ -82,7 +99,8 @@ Expected<msg_convert::MapVersion> MappingClient::wait_for_map(const std::string&
   std::uint32_t last_step_reported = 0;
   std::optional<msg_convert::MapVersion> found;
   while (!found && Clock::now() < deadline) {
-    found = maps_.wait_latest(episode, covers_views, dds::Millis(200));
+    if (dds::shutdown_requested()) return interrupted_failure("mapping");
+    found = maps_.wait_latest(episode, covers_views, dds::Millis(100));
     for (const auto& st : frame_status_.take_all()) {
       if (st.episode_id().to_string() != episode || st.accepted()) continue;
       if (std::find(view_ids.begin(), view_ids.end(), st.view_id()) == view_ids.end()) continue;

@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   agdds::dds::setup_logging("arm_sim", dds_options.log_level);
   config.camera = agdds::camera::PinholeCamera::from_horizontal_fov(width, height, hfov_deg * M_PI / 180.0);
+  // SIGINT/SIGTERM or a SHUTDOWN command during settling ends the reset, so the service stops in
+  // well under a second instead of finishing a pile first.
+  config.cancelled = [] { return agdds::dds::shutdown_requested(); };
   try {
     agdds::dds::ServiceRuntime runtime("arm_sim", dds_options);
     agdds::arm_sim::ArmSimAdapter adapter(runtime, config);

@@ -40,6 +40,7 @@ Expected<const Scene*> ArmWorld::reset(SceneKind kind, uint32_t seed, int num_ob
     return Failure::invalid_argument("num_objects must be in 1..30, got " + std::to_string(num_objects));
   SceneOptions opts;
   opts.object_count = kind == SceneKind::kSingle ? 1 : num_objects;
+  opts.cancelled = config_.cancelled;
   auto kept = std::find_if(settled_.begin(), settled_.end(), [&](const SettledScene& c) {
     return c.kind == kind && c.seed == seed && c.object_count == opts.object_count;
   });
@@ -47,7 +48,11 @@ Expected<const Scene*> ArmWorld::reset(SceneKind kind, uint32_t seed, int num_ob
   if (kept != settled_.end()) {
     s = kept->scene;
   } else {
-    s = kind == SceneKind::kPile ? generate_pile_scene(seed, opts) : generate_packed_scene(seed, opts);
+    try {
+      s = kind == SceneKind::kPile ? generate_pile_scene(seed, opts) : generate_packed_scene(seed, opts);
+    } catch (const SceneCancelled&) {
+      return Failure{msg::STATUS_INTERNAL, "scene reset cancelled: arm_sim is stopping"};
+    }
     if (kind == SceneKind::kSingle) s.kind = "single";
     if (config_.scene_cache_size > 0) {
       settled_.push_front({kind, seed, opts.object_count, s});

@@ -90,6 +90,7 @@ Scene generate_pile_scene(std::uint64_t seed, const SceneOptions& opt, SettleRep
   }
 
   SettleOptions s;
+  s.cancelled = opt.cancelled;
   s.walls = true;
   s.wall_min_xy = c - Eigen::Vector2d::Constant(half);
   s.wall_max_xy = c + Eigen::Vector2d::Constant(half);
@@ -132,6 +133,7 @@ Scene generate_packed_scene(std::uint64_t seed, const SceneOptions& opt, SettleR
   }
   const int unplaced = opt.object_count - static_cast<int>(scene.objects.size());
   SettleOptions s;
+  s.cancelled = opt.cancelled;
   s.max_time_s = opt.settle_without_box_s * 0.5;
   const double simulated = settle_objects(scene.objects, scene.table, s);
   const int removed = remove_strays(scene, opt.keep_radius_m);

@@ -1,5 +1,6 @@
 #include "scene_settling.hpp"
 
+#include "agdds/arm_sim/scene_generation.hpp"
 #include "contact_model.hpp"
 
 namespace agdds::arm_sim {
@@ -52,6 +53,7 @@ double settle_objects(std::vector<SceneObject>& objects, const Table& table, con
   constexpr double kCheckS = 0.05;
   double t = 0.0;
   while (t < o.max_time_s - 1e-12) {
+    if (o.cancelled && o.cancelled()) throw SceneCancelled();
     t = std::min(o.max_time_s, t + kCheckS);
     ts.stepTo(t);
     if (t < o.min_time_s) continue;

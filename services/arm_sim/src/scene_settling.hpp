@@ -2,6 +2,7 @@
 // Internal: lets objects come to rest on the table in Simbody (mesh contact, CPodes).
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "agdds/arm_sim/scene.hpp"
@@ -14,10 +15,11 @@ struct SettleOptions {
   double max_time_s = 1.0;
   double min_time_s = 0.2;
   double rest_speed_mps = 0.02;  ///< every surface point slower than this: at rest
+  std::function<bool()> cancelled;  ///< polled every 0.05 s simulated: true throws SceneCancelled
 };
 
 /// Simulates the objects from their current poses (at rest velocity) and writes the settled poses
-/// back. Returns the simulated time.
+/// back. Returns the simulated time. Throws SceneCancelled when options.cancelled says so.
 double settle_objects(std::vector<SceneObject>& objects, const Table& table, const SettleOptions& options);
 
 }  // namespace agdds::arm_sim

@@ -57,7 +57,7 @@ class ArmSimAdapterTest : public ::testing::Test {
   }
 
   testing::DomainLease domain_;  // a domain of its own: no other test's services on it
-  dds::ServiceRuntime runtime_{"arm_sim", options()};
+  dds::ServiceRuntime runtime_{"arm_sim", options(), 0, dds::Millis(1000), dds::Millis(0)};  // no duplicate check in-process
   ArmSimAdapter adapter_{runtime_, config()};
   dds::Node node_{"arm_sim_adapter_test", options()};
   dds::Client<msg::SceneResetRequest, msg::SceneDescription> scene_{node_, dds::topics::scene_reset_request(),

@@ -19,7 +19,7 @@ using Rep = msg::SceneDescription;
 
 class ServiceKit : public ::testing::Test {
  protected:
-  ServiceRuntime runtime_{"kit_test", DdsOptions{}};
+  ServiceRuntime runtime_{"kit_test", DdsOptions{}, 0, Millis(1000), Millis(0)};  // no duplicate check in-process
   Node client_node_{"kit_client"};
   Client<Req, Rep> client_{client_node_, topics::scene_reset_request(), topics::scene_reset_reply()};
 

@@ -36,6 +36,38 @@ job:
   EXPECT_EQ(spec.job.executable, "orchestrator");
 }
 
+TEST(LaunchSpec, RestartPolicyPerServiceWithItsLimits) {
+  const auto spec = load_launch_spec(write_spec("restart.yaml", R"(
+services:
+  - name: a
+    executable: x
+    restart: on-failure
+    max_restarts: 5
+    restart_delay_s: 0.25
+  - name: b
+    executable: y
+)"));
+  EXPECT_EQ(spec.services[0].restart, ProcessSpec::Restart::kOnFailure);
+  EXPECT_EQ(spec.services[0].max_restarts, 5);
+  EXPECT_DOUBLE_EQ(spec.services[0].restart_delay_s, 0.25);
+  EXPECT_EQ(spec.services[1].restart, ProcessSpec::Restart::kNever) << "never by default";
+  auto error_of = [](const std::string& text) {
+    try {
+      load_launch_spec(write_spec("bad_restart.yaml", text));
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(error_of("services:\n  - {name: a, executable: x, restart: always}\n").find("'never' or 'on-failure'"),
+            std::string::npos);
+  EXPECT_NE(error_of("services:\n  - {name: a, executable: x, max_restarts: -1}\n").find("max_restarts must be in 0..1000"),
+            std::string::npos);
+  EXPECT_NE(error_of("services:\n  - {name: a, executable: x, restart_delay_s: -2}\n").find("restart_delay_s"),
+            std::string::npos);
+  EXPECT_NE(error_of("job: {executable: o, restart: on-failure}\n").find("are for services"), std::string::npos);
+}
+
 TEST(LaunchSpec, ErrorsNameTheFileAndTheProblem) {
   const auto no_exe = write_spec("no_exe.yaml", "services:\n  - name: a\n");
   try {

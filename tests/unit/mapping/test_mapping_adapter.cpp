@@ -76,7 +76,7 @@ class MappingAdapterTest : public ::testing::Test {
   }
 
   testing::DomainLease domain_;  // a domain of its own: no other test's services on it
-  dds::ServiceRuntime runtime_{"mapping", options()};
+  dds::ServiceRuntime runtime_{"mapping", options(), 0, dds::Millis(1000), dds::Millis(0)};  // no duplicate check in-process
   MappingAdapter adapter_{runtime_, config()};
   dds::Node node_{"mapping_adapter_test", options()};
   dds::Writer<msg::SceneDescription> scenes_{node_, dds::topics::episode_scene()};
@@ -126,7 +126,7 @@ TEST(MappingAdapterCancel, TheLogSaysWhetherANewSceneOrTheShutdownCancelledTheRu
   c.session.min_views = 2;
   c.session.steps_per_view = 100000000;  // runs until cancelled
   c.session.trainer.thread_count = 1;
-  auto runtime = std::make_unique<dds::ServiceRuntime>("mapping", o);
+  auto runtime = std::make_unique<dds::ServiceRuntime>("mapping", o, 0, dds::Millis(1000), dds::Millis(0));
   auto adapter = std::make_unique<MappingAdapter>(*runtime, c);
   std::thread service([&] { runtime->run(); });
   dds::Node node("mapping_adapter_cancel_test", o);

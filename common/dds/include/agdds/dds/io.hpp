@@ -176,6 +176,13 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   bool wait_for_writers(int n, Millis timeout) const {
     return poll_until([&] { return matched_writers() >= n; }, timeout);
   }
+  /// How many matched writers have gone away since the reader was made (closed, or their
+  /// participant's lease ran out): a request/reply client sees its server leave by it.
+  int writers_gone() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus s;
+    reader_->get_subscription_matched_status(s);
+    return s.total_count - s.current_count;
+  }
   const std::string& topic_name() const { return name_; }
 
  private:
@@ -195,7 +202,12 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       }
       std::lock_guard<std::mutex> lock(mutex_);
       if (queue_.size() >= max_queue_) {
-        spdlog::warn("dds: reader queue of {} full ({}), dropping the oldest sample", name_, max_queue_);
+        // Logged at the 1st, 10th, 100th, ... drop: a reader nobody drains must not flood the log.
+        if (++dropped_ == next_drop_warning_) {
+          spdlog::warn("dds: reader queue of {} full ({}), dropping the oldest sample ({} dropped so far)", name_,
+                       max_queue_, dropped_);
+          next_drop_warning_ *= 10;
+        }
         queue_.pop_front();
       }
       queue_.push_back(std::move(sample));
@@ -207,6 +219,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   std::string name_;
   Callback callback_;
   size_t max_queue_;
+  uint64_t dropped_ = 0, next_drop_warning_ = 1;  // guarded by mutex_
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -5,6 +5,7 @@
 // survives recording and replay.
 
 #include <atomic>
+#include <functional>
 #include <future>
 #include <map>
 #include <memory>
@@ -39,6 +40,7 @@ template <class Rep>
 struct CallResult {
   std::optional<Rep> reply;
   std::string error;
+  bool stopped = false;  ///< the caller's stop() turned true before a reply came
   explicit operator bool() const { return reply.has_value(); }
   /// True when a reply came and its status is STATUS_OK.
   bool ok() const { return reply && reply->reply().status() == msg::STATUS_OK; }
@@ -52,14 +54,19 @@ class Client {
         writer_(node, request_topic),
         reader_(node, reply_topic, [this](const Rep& r) { on_reply(r); }) {}
 
-  /// Waits until a server's request reader and reply writer are both matched.
-  bool wait_for_server(Millis timeout) {
-    return poll_until([&] { return writer_.matched_readers() > 0 && reader_.matched_writers() > 0; }, timeout);
+  /// Waits until a server's request reader and reply writer are both matched (or `stop`, polled
+  /// every few ms, turns true).
+  bool wait_for_server(Millis timeout, const std::function<bool()>& stop = nullptr) {
+    return poll_until([&] { return (writer_.matched_readers() > 0 && reader_.matched_writers() > 0) || (stop && stop()); },
+                      timeout) &&
+           !(stop && stop());
   }
 
   /// Fills the request header (client_id, a fresh request_id, stamp), sends, and waits for the
-  /// reply with the same ids. Safe to call from several threads.
-  CallResult<Rep> call(Req request, Millis timeout) {
+  /// reply with the same ids. `stop`, polled every 100 ms, ends the wait early (Ctrl-C: a caller
+  /// does not sit out a 10-minute timeout), and so does the server's going away; a reply arriving
+  /// later is logged as late. Safe to call from several threads.
+  CallResult<Rep> call(Req request, Millis timeout, const std::function<bool()>& stop = nullptr) {
     const uint64_t id = next_id_++;
     request.request().client_id(node_.client_id());
     request.request().request_id(id);
@@ -71,10 +78,21 @@ class Client {
       pending_[id] = promise;
     }
     CallResult<Rep> result;
+    // A server that goes away while the request runs (its reply writer unmatched: stopped, or
+    // crashed and its lease ran out) will not reply, even when a restarted one has matched
+    // meanwhile. Only servers write replies (a recorder coming and going reads requests).
+    const bool had_server = writer_.matched_readers() > 0;
+    const int gone_before = reader_.writers_gone();
     if (!writer_.write(request)) {
       result.error = "could not write the request on " + writer_.topic_name();
-    } else if (future.wait_for(timeout) == std::future_status::ready) {
+    } else if (wait_ready(future, timeout, stop, had_server ? gone_before : -1)) {
       result.reply = future.get();
+    } else if (stop && stop()) {
+      result.stopped = true;
+      result.error = "stopped while waiting for the reply on " + reader_.topic_name();
+    } else if (had_server && reader_.writers_gone() > gone_before) {
+      result.error = "the server went away while the request ran (its writer of " + reader_.topic_name() +
+                     " unmatched: it stopped or crashed)";
     } else {
       result.error = "no reply on " + reader_.topic_name() + " within " + std::to_string(timeout.count()) + " ms" +
                      (writer_.matched_readers() == 0 ? " (no server matched)" : "");
@@ -82,6 +100,20 @@ class Client {
     std::lock_guard<std::mutex> lock(mutex_);
     pending_.erase(id);
     return result;
+  }
+
+  // Waits in 100 ms slices: ends early when `stop` says so or when a server's writer has gone since
+  // the send (`gone_before` >= 0: a crashed server is noticed when its DDS lease ends, 10 s in
+  // our profile, instead of after a timeout of minutes).
+  bool wait_ready(std::future<Rep>& f, Millis timeout, const std::function<bool()>& stop, int gone_before) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<Millis>(deadline - std::chrono::steady_clock::now());
+      if (f.wait_for(std::max(Millis(0), std::min(left, Millis(100)))) == std::future_status::ready) return true;
+      if ((stop && stop()) || (gone_before >= 0 && reader_.writers_gone() > gone_before) ||
+          std::chrono::steady_clock::now() >= deadline)
+        return false;
+    }
   }
 
   /// Request ids are per client; the next one this client will use.

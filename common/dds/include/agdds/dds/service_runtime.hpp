@@ -28,6 +28,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -43,9 +44,12 @@ namespace agdds::dds {
 
 class ServiceRuntime {
  public:
-  /// `max_pending`: requests that may queue behind a running one before BUSY replies.
+  /// `max_pending`: requests that may queue behind a running one before BUSY replies. Throws
+  /// std::runtime_error, naming the other instance, when another instance of `service_name` is
+  /// already on the domain (heard within `duplicate_check` of joining; an instance on this host
+  /// whose pid is gone does not count, so a restart after a crash is not refused).
   ServiceRuntime(const std::string& service_name, const DdsOptions& options, size_t max_pending = 0,
-                 Millis heartbeat_period = Millis(1000));
+                 Millis heartbeat_period = Millis(1000), Millis duplicate_check = Millis(700));
   ~ServiceRuntime();
   ServiceRuntime(const ServiceRuntime&) = delete;
   ServiceRuntime& operator=(const ServiceRuntime&) = delete;
@@ -116,6 +120,11 @@ class ServiceRuntime {
  private:
   std::optional<msg::ServiceCommandReply> on_command(const msg::ServiceCommandRequest& req);
   void on_worker_failed(const std::string& what);
+  /// A status of another instance of this service that is alive (not STOPPING, its pid alive
+  /// when it is on this host): its instance id, else "".
+  std::string other_live_instance(const msg::ServiceStatus& s) const;
+  /// Later arrivals (two instances started at once): logged once per instance and shown as last_error.
+  void on_status_heard(const msg::ServiceStatus& s);
   /// Subscriptions, then workers, then the request thread, then the servers. Idempotent.
   void stop_serving();
 
@@ -130,7 +139,9 @@ class ServiceRuntime {
   std::unique_ptr<StatusPublisher> status_;
   std::unique_ptr<SerialExecutor> executor_;
   std::unique_ptr<Server<msg::ServiceCommandRequest, msg::ServiceCommandReply>> control_;
+  std::unique_ptr<Reader<msg::ServiceStatus>> others_;  ///< the status topic, for other instances of this service
   std::mutex mutex_;
+  std::set<std::string> conflicts_reported_;  ///< guarded by mutex_
   std::vector<std::shared_ptr<void>> servers_;
   std::vector<std::shared_ptr<void>> subscriptions_;
   std::vector<WorkerEntry> workers_;

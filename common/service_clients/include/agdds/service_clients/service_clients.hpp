@@ -14,6 +14,7 @@
 
 #include "agdds/dds/io.hpp"
 #include "agdds/dds/request_reply.hpp"
+#include "agdds/dds/shutdown.hpp"
 #include "agdds/expected/expected.hpp"
 #include "agdds/msg_convert/map_versions.hpp"
 
@@ -31,17 +32,27 @@ struct ServiceTimeouts {
   double grasp_execution_s = 300;
 };
 
+/// The Failure of a call cut short by SIGINT/SIGTERM (dds::shutdown_requested()): every wait of
+/// these clients ends within about 100 ms of the signal, so the caller can report and exit.
+Failure interrupted_failure(const std::string& service);
+/// True when a Failure is interrupted_failure's.
+bool is_interrupted(const Failure& failure);
+
 /// One request and its reply: waits up to `discovery_s` for the server, then `timeout_s` for the
-/// reply. An error reply becomes a Failure with the reply's status and
-/// "<service> refused (<STATUS>): <reason>".
+/// reply, either ended early by a shutdown signal. An error reply becomes a Failure with the
+/// reply's status and "<service> refused (<STATUS>): <reason>".
 template <class Req, class Rep>
 Expected<Rep> call_service(dds::Client<Req, Rep>& client, const Req& request, const std::string& service,
                            double discovery_s, double timeout_s) {
   auto ms = [](double s) { return dds::Millis(static_cast<long long>(s * 1000)); };
-  if (!client.wait_for_server(ms(discovery_s)))
+  const std::function<bool()> stop = [] { return dds::shutdown_requested(); };
+  if (!client.wait_for_server(ms(discovery_s), stop)) {
+    if (stop()) return interrupted_failure(service);
     return Failure{msg::STATUS_INTERNAL, service + " is not running (no server matched within " +
                                              std::to_string(static_cast<int>(discovery_s)) + " s)"};
-  auto r = client.call(request, ms(timeout_s));
+  }
+  auto r = client.call(request, ms(timeout_s), stop);
+  if (r.stopped) return interrupted_failure(service);
   if (!r) return Failure{msg::STATUS_INTERNAL, service + ": " + r.error};
   if (!r.ok())
     return Failure{r.reply->reply().status(),

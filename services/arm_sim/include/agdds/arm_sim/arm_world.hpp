@@ -5,6 +5,7 @@
 // reply status; broken preconditions of tools (an empty scene given to set_scene) throw.
 
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -37,6 +38,9 @@ struct WorldConfig {
   /// Settled scenes kept by reset(), newest first: a benchmark that runs every policy on the same
   /// seed settles each scene once (settling is deterministic, so a kept scene is the same scene).
   std::size_t scene_cache_size = 16;
+  /// Polled during long work (settling a scene): true ends it with a Failure (the service passes
+  /// its shutdown flag, so SIGTERM during settling stops within a fraction of a second).
+  std::function<bool()> cancelled;
 };
 
 enum class SceneKind { kPile, kPacked, kSingle };

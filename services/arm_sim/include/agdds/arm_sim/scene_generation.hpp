@@ -4,6 +4,8 @@
 // seed and options give bit-identical poses.
 
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 
 #include "agdds/arm_sim/scene.hpp"
 
@@ -16,6 +18,13 @@ struct SceneOptions {
   double settle_without_box_s = 0.5;
   /// Objects that end farther than this from the workspace centre (rolled away) are removed.
   double keep_radius_m = 0.3;
+  /// Polled after every 0.05 s of simulated settling: true stops the generation by throwing
+  /// SceneCancelled (a service that is stopping does not finish a pile first).
+  std::function<bool()> cancelled;
+};
+
+struct SceneCancelled : std::runtime_error {
+  SceneCancelled() : std::runtime_error("scene generation cancelled") {}
 };
 
 /// What settling took; filled by the generators when asked.

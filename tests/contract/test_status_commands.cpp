@@ -1,0 +1,139 @@
+// agdds_status as a user runs it: fresh processes, one per command, against the four services as
+// real processes. Every call addressed to a running service is answered ('*' by every service
+// heard, one line each), one service is restarted part-way (while it is down it is not addressed,
+// and naming it says it is not there), an unknown name exits 2 naming the services heard, and
+// `shutdown '*'` stops every service.
+#include <gtest/gtest.h>
+
+#include <future>
+#include <regex>
+
+#include "agdds/testing/contract_harness.hpp"
+
+namespace agdds {
+namespace {
+
+using dds::Millis;
+
+struct StatusRun {
+  int code = -1;
+  std::string out;
+};
+
+StatusRun agdds_status(int domain, const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> a{"--domain", std::to_string(domain)};
+  a.insert(a.end(), args.begin(), args.end());
+  process::ChildProcess p({AGDDS_BIN_AGDDS_STATUS, a, {}, log});
+  const auto code = p.wait(Millis(30000));
+  return {code ? *code : p.stop(), p.log_tail(20000)};
+}
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(StatusCommands, FreshProcessesReachEveryServiceWhileOneRestartsAndShutdownStopsAll) {
+  testing::DomainLease domain;
+  const std::string dir = testing::make_temp_dir("status_commands");
+  dds::DdsOptions o;
+  o.domain_id = domain.id();
+  dds::Node node("status_commands", o);
+  dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
+  std::vector<std::unique_ptr<testing::ServiceProcess>> services;
+  const std::vector<std::pair<std::string, std::string>> binaries = {
+      {AGDDS_BIN_ARM_SIM_SERVICE, "arm_sim"}, {AGDDS_BIN_MAPPING_SERVICE, "mapping"},
+      {AGDDS_BIN_INFERENCE_SERVICE, "inference"}, {AGDDS_BIN_VIEW_SELECTION_SERVICE, "view_selection"}};
+  for (const auto& [bin, name] : binaries) services.push_back(std::make_unique<testing::ServiceProcess>(bin, name, domain.id()));
+  std::string why;
+  for (auto& s : services) {
+    ASSERT_TRUE(s->wait_ready(status, Millis(60000), &why)) << why;
+  }
+
+  // 50 rounds; each runs `ping '*'` and `describe <name>` as two fresh processes side by side.
+  // Rounds 20-24: view_selection is stopped; round 25 starts it again.
+  int star_calls = 0, named_calls = 0;
+  for (int round = 0; round < 50; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    if (round == 20) {
+      EXPECT_EQ(services[3]->stop(), 0);
+    }
+    if (round == 25) {
+      services[3] = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_VIEW_SELECTION_SERVICE, "view_selection", domain.id());
+      ASSERT_TRUE(services[3]->wait_ready(status, Millis(60000), &why)) << why;
+    }
+    const bool down = round >= 20 && round < 25;
+    const std::string named = binaries[round % 4].second;
+    auto star = std::async(std::launch::async, [&] {
+      return agdds_status(domain.id(), {"--command", "ping", "--service", "*"}, dir + "/star" + std::to_string(round) + ".log");
+    });
+    const StatusRun one = agdds_status(domain.id(), {"--command", "describe", "--service", named},
+                                 dir + "/named" + std::to_string(round) + ".log");
+    const StatusRun all = star.get();
+    ++star_calls, ++named_calls;
+    EXPECT_EQ(all.code, 0) << all.out;
+    EXPECT_EQ(count(all.out, ": READY OK"), down ? 3 : 4) << all.out;
+    for (const auto& [bin, name] : binaries) {
+      if (!(down && name == "view_selection")) {
+        EXPECT_NE(all.out.find(name + " ("), std::string::npos) << name << "\n" << all.out;
+      }
+    }
+    if (down && named == "view_selection") {
+      EXPECT_EQ(one.code, 2) << one.out;
+      EXPECT_NE(one.out.find("no service 'view_selection'"), std::string::npos) << one.out;
+    } else {
+      EXPECT_EQ(one.code, 0) << one.out;
+      EXPECT_EQ(count(one.out, ": READY OK"), 1) << one.out;
+      // DESCRIBE carries the base fields and the service's own.
+      EXPECT_TRUE(std::regex_search(one.out, std::regex("\"pid\": ?[0-9]+"))) << one.out;
+      EXPECT_NE(one.out.find("\"domain_id\":" + std::to_string(domain.id())), std::string::npos) << one.out;
+    }
+  }
+  std::printf("[ figures  ] %d 'ping *' and %d named 'describe' processes, each answered by every running service\n",
+              star_calls, named_calls);
+
+  const StatusRun unknown = agdds_status(domain.id(), {"--command", "ping", "--service", "nosuch"}, dir + "/unknown.log");
+  EXPECT_EQ(unknown.code, 2) << unknown.out;
+  EXPECT_NE(unknown.out.find("no service 'nosuch'"), std::string::npos) << unknown.out;
+  EXPECT_NE(unknown.out.find("arm_sim"), std::string::npos) << "names the services heard: " << unknown.out;
+
+  const StatusRun shutdown = agdds_status(domain.id(), {"--command", "shutdown", "--service", "*"}, dir + "/shutdown.log");
+  EXPECT_EQ(shutdown.code, 0) << shutdown.out;
+  EXPECT_EQ(count(shutdown.out, " OK"), 4) << shutdown.out;
+  for (auto& s : services) {
+    const auto code = s->child().wait(Millis(15000));
+    EXPECT_TRUE(code.has_value()) << s->service_name() << " still running after shutdown '*'";
+    EXPECT_EQ(code.value_or(-1), 0) << s->service_name() << "\n" << s->log_tail();
+  }
+}
+
+TEST(StatusCommands, ASecondInstanceOfAServiceRefusesToStartNamingTheFirst) {
+  testing::DomainLease domain;
+  dds::DdsOptions o;
+  o.domain_id = domain.id();
+  dds::Node node("duplicate_service", o);
+  dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
+  testing::ServiceProcess first(AGDDS_BIN_VIEW_SELECTION_SERVICE, "view_selection", domain.id());
+  std::string why;
+  const auto ready = first.wait_ready(status, Millis(60000), &why);
+  ASSERT_TRUE(ready) << why;
+  testing::ServiceProcess second(AGDDS_BIN_VIEW_SELECTION_SERVICE, "view_selection", domain.id());
+  const auto code = second.child().wait(Millis(20000));
+  ASSERT_TRUE(code.has_value()) << "the second instance is still running\n" << second.log_tail();
+  EXPECT_EQ(*code, 1) << second.log_tail();
+  EXPECT_NE(second.log_tail().find("another view_selection is already running on domain " + std::to_string(domain.id()) +
+                                   " (instance " + ready->instance_id().to_string()),
+            std::string::npos)
+      << second.log_tail();
+  // The first one goes on serving.
+  EXPECT_TRUE(first.child().running());
+  const StatusRun ping = agdds_status(domain.id(), {"--command", "ping", "--service", "view_selection"},
+                                      testing::make_temp_dir("duplicate") + "/ping.log");
+  EXPECT_EQ(ping.code, 0) << ping.out;
+  EXPECT_EQ(count(ping.out, ": READY OK"), 1) << ping.out;
+  EXPECT_EQ(first.stop(), 0);
+}
+
+}  // namespace
+}  // namespace agdds
