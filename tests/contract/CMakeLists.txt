@@ -78,6 +78,11 @@ agdds_contract_test(NAME contract_launcher_signals SOURCES test_launcher_signals
                     LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service inference_service view_selection_service orchestrator
                     SERIAL TIMEOUT 400)
 
+# restart: on-failure: a killed service restarted, the job going on, past max_restarts the job stopped.
+agdds_contract_test(NAME contract_launcher_restart SOURCES test_launcher_restart.cpp
+                    LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service inference_service view_selection_service orchestrator
+                    TIMEOUT 400)
+
 # mapping_service fed with frames rendered by the arm_sim library (tests/contract/mapping).
 add_subdirectory(mapping)
 

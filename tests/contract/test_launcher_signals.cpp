@@ -1,11 +1,8 @@
-// The launcher's process management on the main job:
-//  - Ctrl-C: SIGINT to agdds_launch while arm_sim settles a pile, and while mapping trains, stops
-//    every process within seconds; the orchestrator writes the interrupted episode's report
-//    (marked interrupted, with the phase) and the launcher exits 130; no Fast DDS shared-memory
-//    file created by the run is left in /dev/shm. Serial: the /dev/shm check must not see another
-//    test's segments come and go.
-//  - restart: on-failure: a killed service is restarted and the job goes on; past max_restarts
-//    the launcher stops the job and exits non-zero with the summary.
+// Ctrl-C on the main job: SIGINT to agdds_launch while arm_sim settles a pile, and while mapping trains, stops
+// every process within seconds; the orchestrator writes the interrupted episode's report (marked
+// interrupted, with the phase) and the launcher exits 130; no Fast DDS shared-memory file created
+// by the run is left in /dev/shm. Serial: the /dev/shm check must not see another test's
+// segments come and go.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -115,75 +112,6 @@ TEST(LauncherSignals, CtrlCWhileMappingTrainsStopsEverythingAndReportsTheEpisode
   const Interrupted r = interrupt_when("mapping: map v1 step 250/", R"(["--steps-per-view", "3000", "--downsample", "1"])",
                                        "--scene packed --seed 3 --objects 4");
   expect_clean_interrupt(r, "fixed");
-}
-
-int pid_in_log(const std::string& log, const std::string& service) {
-  std::smatch m;
-  const std::regex ready("\\[launch\\] " + service + " +(?:READY|restarted) +pid +([0-9]+)");
-  int pid = -1;
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), ready); it != std::sregex_iterator(); ++it)
-    pid = std::stoi((*it)[1]);  // the latest start
-  return pid;
-}
-
-TEST(LauncherRestart, AKilledServiceIsRestartedAndTheJobGoesOnUntilItsRestartsAreUsedUp) {
-  testing::DomainLease domain;
-  const std::string dir = testing::make_temp_dir("launch_restart");
-  std::ofstream(dir + "/spec.yaml") << R"(
-name: contract_restart
-services:
-  - name: arm_sim
-    executable: arm_sim_service
-    args: ["--width", "160", "--height", "120"]
-  - name: mapping
-    executable: mapping_service
-    args: ["--steps-per-view", "300", "--downsample", "1"]
-  - name: inference
-    executable: inference_service
-    restart: on-failure
-    max_restarts: 1
-    restart_delay_s: 0.5
-  - name: view_selection
-    executable: view_selection_service
-job:
-  executable: orchestrator
-  args: ["--scene", "packed", "--seed", "3", "--objects", "4", "--episodes", "3", "--method", "activegrasp",
-         "--candidates", "24", "--ig-grasps", "32", "--ig-steps", "10", "--ig-fit-steps", "5",
-         "--exec-grasps", "64", "--exec-steps", "20", "--exec-fit-steps", "5", "--execute-top", "16",
-         "--out", "${RUN_DIR}/episodes", "--results", "${RUN_DIR}/episodes.jsonl"]
-)";
-  const std::string bin_dir = fs::path(AGDDS_BIN_ARM_SIM_SERVICE).parent_path().string();
-  process::ChildProcess launcher({AGDDS_BIN_AGDDS_LAUNCH,
-                                  {dir + "/spec.yaml", "--bin-dir", bin_dir, "--run-dir", dir, "--domain", std::to_string(domain.id())},
-                                  {},
-                                  dir + "/launch.log"});
-  // First kill: while the first episode's map trains.
-  ASSERT_TRUE(testing::wait_for_log(launcher, "mapping: map v1 step", Millis(180000))) << launcher.log_tail(20000);
-  const int first = pid_in_log(launcher.log_tail(100000), "inference");
-  ASSERT_GT(first, 0) << launcher.log_tail(20000);
-  ASSERT_EQ(::kill(first, SIGKILL), 0);
-  ASSERT_TRUE(testing::wait_for_log(launcher, "restarting it (1 of 1)", Millis(30000))) << launcher.log_tail(20000);
-  ASSERT_TRUE(testing::wait_for_log(launcher, "inference        READY again", Millis(60000))) << launcher.log_tail(20000);
-  // The job went on: the second episode ends in an outcome with the restarted inference.
-  ASSERT_TRUE(testing::wait_for_log(launcher, "== episode 3 of 3", Millis(240000))) << launcher.log_tail(20000);
-  const int second = pid_in_log(launcher.log_tail(100000), "inference");
-  ASSERT_GT(second, 0);
-  EXPECT_NE(second, first);
-  // Second kill: no restart left, the launcher stops the job and says why.
-  ASSERT_EQ(::kill(second, SIGKILL), 0);
-  const auto code = launcher.wait(Millis(60000));
-  const std::string log = launcher.log_tail(100000);
-  ASSERT_TRUE(code.has_value()) << log;
-  EXPECT_NE(*code, 0) << log;
-  EXPECT_NE(log.find("1 restart(s) used of 1: stopping the job"), std::string::npos) << log;
-  EXPECT_TRUE(std::regex_search(log, std::regex("\\| inference \\| [0-9]+ \\| -?[0-9]+ \\| 1 \\|"))) << "summary: 1 restart\n" << log;
-  std::ifstream lines(dir + "/episodes.jsonl");
-  std::vector<nlohmann::json> results;
-  for (std::string line; std::getline(lines, line);) results.push_back(nlohmann::json::parse(line));
-  ASSERT_GE(results.size(), 2u) << log;
-  EXPECT_TRUE(results[1].at("completed").get<bool>()) << "the episode after the restart ran: " << results[1].dump();
-  if (!results[0].at("completed").get<bool>())  // the killed call fails naming the service
-    EXPECT_NE(results[0].at("failure").at("reason").get<std::string>().find("inference"), std::string::npos) << results[0].dump();
 }
 
 }  // namespace
