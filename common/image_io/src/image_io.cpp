@@ -31,6 +31,24 @@ void write_png(const std::string& path, const RgbImage& image) {
   if (!cv::imwrite(path, bgr)) throw std::runtime_error("cannot write " + path);
 }
 
+void write_png16(const std::string& path, int width, int height, const std::vector<std::uint16_t>& values) {
+  if (width <= 0 || height <= 0 || values.size() != size_t(width) * height)
+    throw std::runtime_error("write_png16 " + path + ": buffer does not match its size");
+  const cv::Mat m(height, width, CV_16UC1, const_cast<std::uint16_t*>(values.data()));
+  if (!cv::imwrite(path, m)) throw std::runtime_error("cannot write " + path);
+}
+
+std::vector<std::uint16_t> depth_to_mm(int width, int height, const float* depth_m) {
+  const size_t n = size_t(width) * height;
+  std::vector<std::uint16_t> mm(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const double d = depth_m[i];
+    if (!(d > 0)) continue;  // no return (NaN too) stays 0
+    mm[i] = static_cast<std::uint16_t>(std::clamp(std::llround(std::min(d * 1000.0, 1e6)), 1ll, 65535ll));
+  }
+  return mm;
+}
+
 RgbImage from_unit_floats(int width, int height, const float* values, int channels) {
   if (channels != 1 && channels != 3) throw std::invalid_argument("from_unit_floats: channels must be 1 or 3");
   const size_t n = size_t(width) * height;

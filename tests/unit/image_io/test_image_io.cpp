@@ -1,9 +1,14 @@
-// image_io's pixel conversions: unit floats to 8-bit (clamped, grey replicated) and the default
-// depth display range shared by colorize_depth.
+// image_io's pixel conversions: unit floats to 8-bit (clamped, grey replicated), the default
+// depth display range shared by colorize_depth, and metric depth as a 16-bit PNG in millimetres
+// (read back with OpenCV as another tool would).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
 #include <vector>
 
 #include "agdds/image_io/image_io.hpp"
@@ -62,6 +67,35 @@ TEST(ColorizeDepth, NearIsWarmAndTheLegendRunsTheSameWay) {
   EXPECT_EQ(std::vector<std::uint8_t>(legend.rgb.begin(), legend.rgb.begin() + 3 * w * h), img.rgb) << "picture unchanged";
   EXPECT_LT(hue(legend, 0, h), 20.0) << "the bar starts near (warm) on the left";
   EXPECT_GT(hue(legend, w - 1, h), 220.0) << "and ends far (cold) on the right";
+}
+
+TEST(DepthToMm, RoundsToMillimetresKeepsNoReturnAndClamps) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> d = {0.f, 0.0004f, 0.5004f, 0.5006f, 1.2345f, 65.535f, 70.f, -1.f, nan};
+  EXPECT_EQ(depth_to_mm(9, 1, d.data()),
+            (std::vector<std::uint16_t>{0, 1, 500, 501, 1235, 65535, 65535, 0, 0}))
+      << "0 / negative / NaN are no depth; a return is at least 1 mm; above 65.535 m clamps";
+}
+
+TEST(WritePng16, OpenCvReadsBackTheSameSixteenBitValues) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("agdds_image_io_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const int w = 5, h = 3;
+  std::vector<std::uint16_t> v(static_cast<size_t>(w * h));
+  for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<std::uint16_t>(i * 4681);  // up to 65534
+  v[1] = 65535;
+  const std::string path = (dir / "depth_mm.png").string();
+  write_png16(path, w, h, v);
+  const cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(m.empty());
+  EXPECT_EQ(m.type(), CV_16UC1) << "one 16-bit channel";
+  ASSERT_EQ(m.cols, w);
+  ASSERT_EQ(m.rows, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) EXPECT_EQ(m.at<std::uint16_t>(y, x), v[static_cast<size_t>(y * w + x)]) << x << "," << y;
+  EXPECT_THROW(write_png16(path, w, h, std::vector<std::uint16_t>(3)), std::runtime_error);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

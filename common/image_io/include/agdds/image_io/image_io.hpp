@@ -1,6 +1,7 @@
 #pragma once
 // PNG output for people to look at: colour images, depth as a colour map (black = no return),
-// the target mask as a tint over the colour image, and several images side by side.
+// the target mask as a tint over the colour image, and several images side by side. Also metric
+// depth for other tools: millimetres in a 16-bit single-channel PNG.
 // All buffers are row-major; functions throw std::runtime_error when a file cannot be written.
 
 #include <cstdint>
@@ -17,6 +18,14 @@ struct RgbImage {
 };
 
 void write_png(const std::string& path, const RgbImage& image);
+
+/// A 16-bit single-channel (grey) PNG of `values` (row-major, width * height), e.g. depth in mm:
+/// OpenCV reads it back with IMREAD_UNCHANGED as CV_16UC1 with the same values.
+void write_png16(const std::string& path, int width, int height, const std::vector<std::uint16_t>& values);
+/// Depth in metres as whole millimetres for write_png16: 0 (no return, or not > 0) stays 0, any
+/// return is at least 1 mm (so it never reads as "no depth"), rounded to the nearest mm, and
+/// clamped at 65535 (65.535 m).
+std::vector<std::uint16_t> depth_to_mm(int width, int height, const float* depth_m);
 
 /// Float values in [0, 1] (clamped) as 8-bit: `channels` 3 is interleaved rgb, 1 is grey.
 RgbImage from_unit_floats(int width, int height, const float* values, int channels);
