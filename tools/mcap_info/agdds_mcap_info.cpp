@@ -6,7 +6,8 @@
 //   agdds_mcap_info run_0000.mcap run_0001.mcap     one summary over both parts
 //   agdds_mcap_info --separate a.mcap b.mcap         one summary per file
 //   agdds_mcap_info run/ --export out/ [--include 'ag/camera/*']
-//       RgbdFrame messages to PNG (colour, depth colour map, mask), GaussianMap messages to .ply
+//       RgbdFrame messages to PNG (colour, depth colour map, depth in mm as 16-bit PNG, mask) and
+//       one nerfstudio transforms.json over them, GaussianMap messages to .ply
 //
 // Exit code 1 on unreadable files or a failed export, 2 on bad arguments.
 
@@ -24,14 +25,18 @@ namespace agdds {
 namespace {
 
 int run(int argc, char** argv) {
-  CLI::App app("Summarise an MCAP recording and export its images (PNG) and maps (3DGS .ply)");
+  CLI::App app("Summarise an MCAP recording and export its images (PNG), depth (16-bit PNG in mm), cameras "
+               "(nerfstudio transforms.json) and maps (3DGS .ply)");
   std::vector<std::string> inputs, include, exclude;
   std::string export_dir;
   bool separate = false;
   app.add_option("files", inputs, "MCAP files or directories of one recording")->required();
   app.add_flag("--separate", separate, "summarise each file on its own instead of as one recording");
   CLI::Option* export_option = app.add_option(
-      "--export", export_dir, "write RgbdFrame messages as PNG and GaussianMap messages as .ply into DIR (created if missing)");
+      "--export", export_dir,
+      "write into DIR (created if missing): per RgbdFrame the colour, a depth colour map, the depth in mm "
+      "(16-bit PNG, 0 = none) and the mask as PNG, one transforms.json (nerfstudio) over the frames, and "
+      "GaussianMap messages as .ply");
   // A filter without --export would silently do nothing: CLI11 refuses it (exit 2).
   app.add_option("--include", include, "with --export: glob of topics to export (repeatable; default: all)")
       ->needs(export_option);
@@ -81,9 +86,15 @@ int run(int argc, char** argv) {
     try {
       const mcap_info::ExportResult r = mcap_info::export_recording(files, {export_dir, include, exclude});
       for (const std::string& why : r.skipped) std::fprintf(stderr, "agdds_mcap_info: skipped %s\n", why.c_str());
-      std::printf("Export:            %llu frames (3 PNGs each), %llu maps (.ply), %zu skipped, into %s\n",
+      std::printf("Export:            %llu frames (4 PNGs each), %llu maps (.ply), %zu skipped, into %s\n",
                   static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.maps), r.skipped.size(),
                   export_dir.c_str());
+      if (!r.transforms_file.empty())
+        std::printf("Cameras:           %s (nerfstudio layout, %llu frames of %zu episode%s)\n", r.transforms_file.c_str(),
+                    static_cast<unsigned long long>(r.frames), r.episodes.size(), r.episodes.size() == 1 ? "" : "s");
+      if (r.episodes.size() > 1)
+        std::fprintf(stderr, "agdds_mcap_info: note: transforms.json holds frames of %zu episodes (different scenes); "
+                     "each frame names its episode_id\n", r.episodes.size());
       if (!r.skipped.empty()) rc = 1;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "agdds_mcap_info: export failed: %s\n", e.what());

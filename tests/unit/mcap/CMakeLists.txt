@@ -4,11 +4,12 @@ agdds_unit_test(NAME test_mcap
   LABELS mcap)
 
 # agdds_mcap_info as a process: summaries over several files, PNG and .ply export (PNGs read back
-# with OpenCV, which is found here because its targets are local to common/image_io).
+# with OpenCV, which is found here because its targets are local to common/image_io; the
+# nerfstudio transforms.json with nlohmann json).
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 agdds_unit_test(NAME test_mcap_export
   SOURCES test_export.cpp
-  LIBS agdds_mcap agdds_msgs agdds_splat opencv_core opencv_imgcodecs
+  LIBS agdds_mcap agdds_msgs agdds_splat agdds_geometry nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs
   LABELS mcap)
 target_include_directories(test_mcap_export PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(test_mcap_export PRIVATE AGDDS_BIN_AGDDS_MCAP_INFO="$<TARGET_FILE:agdds_mcap_info>")

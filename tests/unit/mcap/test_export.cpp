@@ -1,7 +1,9 @@
 // agdds_mcap_info as a process on files of our MCAP writer: one summary over the parts of a
 // recording (several files or their directory), and --export of RgbdFrame messages to PNG
-// (pixels read back with OpenCV) and of GaussianMap messages to a 3DGS .ply (read back with
-// splat::read_3dgs_ply). A frame that fails validation is skipped with its reason.
+// (pixels read back with OpenCV), metric depth (16-bit PNG in mm, read back with OpenCV's
+// IMREAD_UNCHANGED) and a nerfstudio transforms.json (read back with nlohmann json, poses
+// converted back from the OpenGL camera), and of GaussianMap messages to a 3DGS .ply (read back
+// with splat::read_3dgs_ply). A frame that fails validation is skipped with its reason.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,9 +12,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "agdds/geometry/se3.hpp"
 #include "agdds/mcap/writer.hpp"
 #include "agdds/msg/cameraPubSubTypes.h"
 #include "agdds/msg/mapPubSubTypes.h"
@@ -148,7 +152,8 @@ TEST(McapExport, FramesToPngAndMapsToPlyAcrossParts) {
   std::string out;
   EXPECT_EQ(run_info("'" + rec.string() + "' --export '" + out_dir.string() + "'", dir, &out), 1)
       << "a skipped message makes the exit code 1; output:\n" << out;
-  EXPECT_NE(out.find("3 frames (3 PNGs each), 1 maps (.ply), 1 skipped"), std::string::npos) << out;
+  EXPECT_NE(out.find("3 frames (4 PNGs each), 1 maps (.ply), 1 skipped"), std::string::npos) << out;
+  EXPECT_NE(out.find("transforms.json (nerfstudio layout, 3 frames of 1 episode)"), std::string::npos) << out;
   EXPECT_NE(out.find("ag/camera/frames message 2"), std::string::npos) << out;
   EXPECT_NE(out.find("depth_m has 3 values"), std::string::npos) << out;
   EXPECT_NE(out.find("Messages:          6"), std::string::npos) << "one summary over both parts:\n" << out;
@@ -177,6 +182,11 @@ TEST(McapExport, FramesToPngAndMapsToPlyAcrossParts) {
     auto warmth = [&](int x) { const cv::Vec3b p = depth.at<cv::Vec3b>(1, x); return int(p[2]) - int(p[0]); };
     EXPECT_GT(warmth(1), warmth(7)) << "near (x = 1, 0.6 m) must be redder than far (x = 7, 1.2 m)";
 
+    const cv::Mat mm = cv::imread((frames / (stem + "_depth_mm.png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(mm.type(), CV_16UC1) << stem << ": one 16-bit channel";
+    EXPECT_EQ(mm.at<uint16_t>(0, 0), 0) << "no return is 0";
+    EXPECT_EQ(mm.at<uint16_t>(3, 7), 1200) << "1.2 m";
+
     const cv::Mat mask = cv::imread((frames / (stem + "_mask.png")).string(), cv::IMREAD_UNCHANGED);
     ASSERT_EQ(mask.cols, kW);
     ASSERT_EQ(mask.rows, kH);
@@ -184,6 +194,10 @@ TEST(McapExport, FramesToPngAndMapsToPlyAcrossParts) {
       EXPECT_EQ(mask.at<cv::Vec3b>(2, x), x >= 4 ? cv::Vec3b(255, 255, 255) : cv::Vec3b(0, 0, 0)) << x;
   }
   EXPECT_FALSE(fs::exists(frames / "frame_00002_view9_rgb.png")) << "the invalid frame is not exported";
+  const nlohmann::json transforms = nlohmann::json::parse(read_text(out_dir / "transforms.json"));
+  ASSERT_EQ(transforms["frames"].size(), 3u) << "the invalid frame is not listed";
+  EXPECT_EQ(transforms["frames"][2]["file_path"], "ag_camera_frames/frame_00003_view2_rgb.png");
+  EXPECT_EQ(transforms["frames"][2]["message_index"], 3);
 
   const fs::path ply = out_dir / "ag_mapping_map" / "map_00000_v7.ply";
   const std::string text = read_text(ply);
@@ -205,6 +219,127 @@ TEST(McapExport, FramesToPngAndMapsToPlyAcrossParts) {
       << out;
   EXPECT_TRUE(fs::exists(only_maps / "ag_mapping_map" / "map_00000_v7.ply"));
   EXPECT_FALSE(fs::exists(only_maps / "ag_camera_frames"));
+  EXPECT_FALSE(fs::exists(only_maps / "transforms.json")) << "no frame exported, no transforms.json";
+}
+
+// A frame that looks at `target` from `eye` (our optical camera: z forward, y down), with depth
+// values to round (fractions of a mm), no return, and one beyond the 16-bit range.
+msg::RgbdFrame posed_frame(uint32_t view_id, const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double fx,
+                           double cx) {
+  msg::RgbdFrame f = make_frame(view_id);
+  f.episode_id("ep-metric");
+  f.intrinsics().fx(fx);
+  f.intrinsics().fy(fx * 1.01);
+  f.intrinsics().cx(cx);
+  f.intrinsics().cy(2.75);
+  f.intrinsics().far_m(100);
+  const Eigen::Isometry3d T = geometry::look_at(eye, target);
+  const Eigen::Quaterniond q(T.linear());
+  f.camera_pose().position().x(eye.x());
+  f.camera_pose().position().y(eye.y());
+  f.camera_pose().position().z(eye.z());
+  f.camera_pose().orientation().w(q.w());
+  f.camera_pose().orientation().x(q.x());
+  f.camera_pose().orientation().y(q.y());
+  f.camera_pose().orientation().z(q.z());
+  for (int i = 0; i < kW * kH; ++i) f.depth_m()[i] = 0.3f + 0.0123457f * static_cast<float>(i) + 0.0001f * view_id;
+  f.depth_m()[5] = 0.f;   // no return
+  f.depth_m()[6] = 70.f;  // beyond 65.535 m: clamped
+  return f;
+}
+
+// The metric exports as another tool would load them: the 16-bit depth PNG with OpenCV
+// (IMREAD_UNCHANGED) in mm against the recorded depth, and transforms.json with nlohmann json:
+// the intrinsics against the recorded ones, each transform_matrix (nerfstudio: camera-to-world,
+// OpenGL camera looking down -z) converted back to our optical world_T_camera against the
+// recorded pose, and the files it names exist.
+TEST(McapExport, MetricDepthAndNerfstudioTransformsReadBackLikeAnotherTool) {
+  const fs::path dir = temp_dir("metric");
+  const fs::path rec = dir / "metric.mcap";
+  const Eigen::Vector3d target(0.5, 0.05, 0.02);
+  std::vector<msg::RgbdFrame> frames = {posed_frame(0, {0.9, 0.3, 0.45}, target, 10, 4),
+                                        posed_frame(1, {0.2, -0.35, 0.6}, target, 10, 4),
+                                        posed_frame(2, {0.5, 0.4, 0.5}, target, 12, 4.25)};  // other intrinsics
+  {
+    mcap::Writer w(rec.string());
+    const Recording ch = add_channels(w);
+    uint64_t t = 1'700'000'000'000'000'000ull;
+    for (uint32_t i = 0; i < frames.size(); ++i) {
+      const auto bytes = serialize<msg::RgbdFramePubSubType>(frames[i]);
+      t += 1000;
+      w.write(ch.frames, i, t, t, bytes.data(), bytes.size());
+    }
+    w.close();
+  }
+  const fs::path out_dir = dir / "out";
+  std::string out;
+  ASSERT_EQ(run_info("'" + rec.string() + "' --export '" + out_dir.string() + "'", dir, &out), 0) << out;
+
+  const nlohmann::json doc = nlohmann::json::parse(read_text(out_dir / "transforms.json"));
+  EXPECT_EQ(doc["camera_model"], "OPENCV");
+  EXPECT_EQ(doc["fl_x"].get<double>(), 10.0);
+  EXPECT_EQ(doc["fl_y"].get<double>(), 10.0 * 1.01);
+  EXPECT_EQ(doc["cx"].get<double>(), 4.0) << "our pixel centres are at +0.5 like nerfstudio's: cx unchanged";
+  EXPECT_EQ(doc["cy"].get<double>(), 2.75);
+  EXPECT_EQ(doc["w"].get<int>(), kW);
+  EXPECT_EQ(doc["h"].get<int>(), kH);
+  for (const char* d : {"k1", "k2", "p1", "p2"}) EXPECT_EQ(doc[d].get<double>(), 0.0) << d;
+  ASSERT_EQ(doc["frames"].size(), frames.size());
+
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const msg::RgbdFrame& f = frames[i];
+    const nlohmann::json& e = doc["frames"][i];
+    SCOPED_TRACE("frame " + std::to_string(i));
+    EXPECT_EQ(e["view_id"].get<uint32_t>(), f.view_id());
+    EXPECT_EQ(e["episode_id"], "ep-metric");
+    // Intrinsics of this frame: its own keys where they differ from the top level, else the top.
+    auto intrinsic = [&](const char* key) { return (e.contains(key) ? e[key] : doc[key]).get<double>(); };
+    EXPECT_EQ(intrinsic("fl_x"), f.intrinsics().fx());
+    EXPECT_EQ(intrinsic("fl_y"), f.intrinsics().fy());
+    EXPECT_EQ(intrinsic("cx"), f.intrinsics().cx());
+    EXPECT_EQ(intrinsic("cy"), f.intrinsics().cy());
+    EXPECT_EQ(intrinsic("w"), f.intrinsics().width());
+    EXPECT_EQ(intrinsic("h"), f.intrinsics().height());
+    EXPECT_EQ(e.contains("fl_x"), i == 2) << "only the frame with other intrinsics carries its own";
+
+    // transform_matrix back to our convention: negate the OpenGL camera's y and z axes.
+    const nlohmann::json& tm = e["transform_matrix"];
+    ASSERT_EQ(tm.size(), 4u);
+    Eigen::Matrix4d gl;
+    for (int r = 0; r < 4; ++r) {
+      ASSERT_EQ(tm[r].size(), 4u);
+      for (int c = 0; c < 4; ++c) gl(r, c) = tm[r][c].get<double>();
+    }
+    EXPECT_EQ(gl.row(3), Eigen::RowVector4d(0, 0, 0, 1));
+    const Eigen::Matrix4d ours = gl * Eigen::Vector4d(1, -1, -1, 1).asDiagonal();
+    const Eigen::Quaterniond q(f.camera_pose().orientation().w(), f.camera_pose().orientation().x(),
+                               f.camera_pose().orientation().y(), f.camera_pose().orientation().z());
+    const Eigen::Vector3d eye(f.camera_pose().position().x(), f.camera_pose().position().y(), f.camera_pose().position().z());
+    EXPECT_LT((ours.topLeftCorner<3, 3>() - q.normalized().toRotationMatrix()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((ours.topRightCorner<3, 1>() - eye).norm(), 1e-12);
+    // And what a nerfstudio user sees: the camera looks down its -z at the target, its +y is up.
+    const Eigen::Vector3d look = -gl.block<3, 1>(0, 2);
+    EXPECT_LT((look - (target - eye).normalized()).norm(), 1e-9);
+    EXPECT_GT(gl(2, 1), 0.0) << "the OpenGL camera's y (image up) has a positive world z";
+
+    ASSERT_TRUE(fs::exists(out_dir / e["file_path"].get<std::string>())) << e["file_path"];
+    const cv::Mat mm = cv::imread((out_dir / e["depth_file_path"].get<std::string>()).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(mm.empty()) << e["depth_file_path"];
+    ASSERT_EQ(mm.type(), CV_16UC1);
+    ASSERT_EQ(mm.cols, kW);
+    ASSERT_EQ(mm.rows, kH);
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        const float d = f.depth_m()[y * kW + x];
+        const uint16_t v = mm.at<uint16_t>(y, x);
+        if (d == 0.f)
+          EXPECT_EQ(v, 0) << "no depth stays 0 at " << x << "," << y;
+        else if (d > 65.535f)
+          EXPECT_EQ(v, 65535) << "clamped at " << x << "," << y;
+        else
+          EXPECT_LE(std::abs(v * 1e-3 - d), 1e-3) << "within 1 mm at " << x << "," << y << ": " << v << " mm vs " << d << " m";
+      }
+  }
 }
 
 TEST(McapInfo, SeveralFilesAreOneRecordingAndBadArgumentsAreReported) {
