@@ -5,7 +5,6 @@
 //   agdds_status --command describe --service arm_sim  (ping | describe | shutdown; service "*" = all)
 
 #include <cstdio>
-#include <map>
 
 #include "agdds/dds/cli.hpp"
 #include "agdds/dds/io.hpp"
@@ -54,14 +53,11 @@ int status_main(int argc, char** argv) {
     return r.ok() ? 0 : 1;
   }
 
-  dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
-  std::map<std::string, msg::ServiceStatus> latest;  // by instance id
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(listen_s * 1000));
-  while (std::chrono::steady_clock::now() < deadline && !dds::shutdown_requested())
-    if (auto s = status.take(dds::Millis(100))) latest[s->instance_id().to_string()] = *s;
+  const std::vector<msg::ServiceStatus> latest =
+      dds::heard_services(node, dds::Millis(static_cast<int64_t>(listen_s * 1000)));  // by service, then instance
   std::printf("| service | instance | state | uptime (s) | served | rejected | last error |\n|---|---|---|---:|---:|---:|---|\n");
-  for (const auto& [id, s] : latest)
-    std::printf("| %s | %s | %s | %.1f | %lu | %lu | %s |\n", s.service_name().c_str(), id.c_str(),
+  for (const msg::ServiceStatus& s : latest)
+    std::printf("| %s | %s | %s | %.1f | %lu | %lu | %s |\n", s.service_name().c_str(), s.instance_id().c_str(),
                 dds::to_string(s.state()), s.uptime_s(), (unsigned long)s.requests_served(),
                 (unsigned long)s.requests_rejected(), s.last_error().c_str());
   if (latest.empty()) std::printf("(no service heard on domain %d within %.1f s)\n", node.domain_id(), listen_s);

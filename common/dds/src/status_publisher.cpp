@@ -2,6 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <map>
+
+#include "agdds/dds/shutdown.hpp"
+
 namespace agdds::dds {
 
 const char* to_string(msg::ServiceState state) {
@@ -26,6 +31,28 @@ const char* to_string(msg::ReplyStatus status) {
     case msg::STATUS_INTERNAL: return "INTERNAL";
   }
   return "UNKNOWN";
+}
+
+std::vector<msg::ServiceStatus> heard_services(Node& node, Millis listen, Millis grace) {
+  Reader<msg::ServiceStatus> reader(node, topics::service_status(), nullptr, 4096);
+  std::map<std::string, msg::ServiceStatus> latest;  // by instance id
+  auto listen_until = [&](std::chrono::steady_clock::time_point end, bool until_all_matched_heard) {
+    while (std::chrono::steady_clock::now() < end && !shutdown_requested()) {
+      if (until_all_matched_heard && static_cast<int>(latest.size()) >= reader.matched_writers()) return;
+      if (auto s = reader.take(Millis(50))) latest[s->instance_id().to_string()] = *s;
+    }
+  };
+  const auto start = std::chrono::steady_clock::now();
+  listen_until(start + listen, false);
+  // A writer matched late in the window: its transient-local heartbeats are on their way.
+  listen_until(std::chrono::steady_clock::now() + grace, true);
+  for (auto& s : reader.take_all()) latest[s.instance_id().to_string()] = s;
+  std::vector<msg::ServiceStatus> out;
+  for (auto& [id, s] : latest) out.push_back(std::move(s));
+  std::stable_sort(out.begin(), out.end(), [](const msg::ServiceStatus& a, const msg::ServiceStatus& b) {
+    return a.service_name() < b.service_name();
+  });
+  return out;
 }
 
 namespace {

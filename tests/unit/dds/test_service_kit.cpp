@@ -1,6 +1,7 @@
 // The service kit (ServiceRuntime) in one process: serve() turns a Failure into a reply with its
 // status and reason and an exception into one INTERNAL reply; DESCRIBE merges the service's fields
-// into the base ones; a worker job makes the service BUSY; STOPPING is final.
+// into the base ones; a worker job makes the service BUSY; STOPPING is final; heard_services
+// lists a live status publisher once, and no longer once it is gone.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -115,6 +116,23 @@ TEST(StatusPublisher, GivenStoppingThenWorkEndingAfterwardsDoesNotMakeTheService
   EXPECT_EQ(status.state(), msg::SERVICE_STOPPING);
   status.set_state(msg::SERVICE_READY);
   EXPECT_EQ(status.state(), msg::SERVICE_STOPPING);
+}
+
+TEST(HeardServices, GivenALiveStatusPublisherThenItIsHeardOnceAndNotAfterItIsGone) {
+  Node listener("heard_listener");
+  {
+    Node node("heard_service");
+    StatusPublisher status(node, "heard_svc", Millis(1000));
+    status.set_state(msg::SERVICE_READY);
+    const auto heard = heard_services(listener, Millis(1500));
+    ASSERT_EQ(heard.size(), 1u);
+    EXPECT_EQ(heard[0].service_name(), "heard_svc");
+    EXPECT_EQ(heard[0].instance_id(), status.instance_id());
+    EXPECT_EQ(heard[0].state(), msg::SERVICE_READY) << "the latest state, not the first heartbeat's STARTING";
+    EXPECT_EQ(heard[0].pid(), static_cast<uint32_t>(::getpid()));
+  }
+  // Its writer is gone, so a new reader gets no history of it (transient local needs a live writer).
+  EXPECT_TRUE(heard_services(listener, Millis(1000)).empty());
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "agdds/dds/io.hpp"
 #include "agdds/dds/request_reply.hpp"
@@ -16,6 +17,14 @@
 namespace agdds::dds {
 
 const char* to_string(msg::ServiceState state);
+
+/// The services heard on `node`'s domain: the latest ServiceStatus of each instance (by
+/// instance_id) received within `listen`, sorted by service name, then instance id. Services
+/// publish a heartbeat every second, and the status QoS (transient local) hands a new reader each
+/// live writer's last heartbeats as soon as it matches. When, at the end of `listen`, more status
+/// writers are matched than instances heard, it waits up to `grace` longer for their heartbeats.
+/// The latest state may be STOPPING (a service on its way out). Returns early on shutdown.
+std::vector<msg::ServiceStatus> heard_services(Node& node, Millis listen, Millis grace = Millis(2000));
 
 class StatusPublisher : public ServerObserver {
  public:
