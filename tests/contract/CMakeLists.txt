@@ -50,8 +50,9 @@ agdds_contract_test(NAME contract_recorder_files SOURCES test_recorder_files.cpp
 # Two agdds_record on one -o: the second refuses (the output lock), the first one's file stays valid.
 agdds_contract_test(NAME contract_recorder_lock SOURCES test_recorder_lock.cpp LIBS agdds_mcap SERVICES agdds_record
                     TIMEOUT 120)
-# The player (tools/player) replaying files of our MCAP writer and of a live agdds_record run.
-agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap SERVICES agdds_play agdds_record
+# The player (tools/player) replaying files of our MCAP writer and of a live agdds_record run, and
+# its guard against a live service (dds_bench echo) on the domain.
+agdds_contract_test(NAME contract_player SOURCES test_player.cpp LIBS agdds_mcap SERVICES agdds_play agdds_record dds_bench
                     SERIAL TIMEOUT 300)
 
 # inference_service: maps in, grasp sets and entropy gradients out, bad input refused.

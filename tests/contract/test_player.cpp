@@ -2,6 +2,9 @@
 // stores it, encapsulation included, at known log times) is replayed by agdds_play running as its
 // own process; the test receives with typed readers and checks order, content, timing (--rate),
 // topic filters, --start-offset, stepping from stdin, and a live recorder -> player round trip.
+// The guard: with a real service (dds_bench echo, built on the service kit) live on the domain
+// the player names it and refuses unless --force; recorded heartbeats and lifecycle commands are
+// replayed only with --include-status.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -69,6 +72,58 @@ std::string write_recording(const std::string& dir) {
   uint32_t seq[2] = {0, 0};
   for (const auto& [t, cm] : msgs)
     w.write(cm.first, seq[cm.first]++, t, t, cm.second.data(), cm.second.size());
+  w.close();
+  return path;
+}
+
+// A recording of the lifecycle topics as agdds_record writes them: 3 heartbeats of a recorded
+// service "recorded_svc" on ag/service/status, a PING to it and its reply on the command topics,
+// and 5 pings on ag/bench/ping (played in any case: they show the player did play).
+std::string write_lifecycle_recording(const std::string& dir) {
+  const std::string path = dir + "/lifecycle.mcap";
+  mcap::Writer w(path);
+  const std::string idl = "struct X {};";
+  const std::vector<uint8_t> schema(idl.begin(), idl.end());
+  auto channel = [&](const std::string& topic, const std::string& type, const std::string& qos) {
+    return w.add_channel(w.add_schema(type, "omgidl", schema), topic, "cdr", {{"qos_class", qos}, {"type_name", type}});
+  };
+  const uint16_t status = channel(dds::topics::service_status().name, "agdds::msg::ServiceStatus", "status");
+  const uint16_t request =
+      channel(dds::topics::service_command_request().name, "agdds::msg::ServiceCommandRequest", "request");
+  const uint16_t reply = channel(dds::topics::service_command_reply().name, "agdds::msg::ServiceCommandReply", "reply");
+  const uint16_t ping = channel(dds::topics::bench_ping().name, "agdds::msg::BenchSample", "large");
+  uint64_t t = kBaseNs;
+  auto put = [&](uint16_t ch, uint32_t seq, const std::vector<uint8_t>& bytes) {
+    t += 20'000'000;
+    w.write(ch, seq, t, t, bytes.data(), bytes.size());
+  };
+  for (uint32_t i = 0; i < 3; ++i) {
+    msg::ServiceStatus st;
+    st.service_name("recorded_svc");
+    st.instance_id("recorded-host:4242");
+    st.state(msg::SERVICE_READY);
+    st.heartbeat_seq(i);
+    st.pid(4242);
+    put(status, i, serialize<msg::ServiceStatusPubSubType>(st));
+  }
+  msg::ServiceCommandRequest cmd;
+  cmd.request().client_id("recorded-client");
+  cmd.request().request_id(1);
+  cmd.service_name("recorded_svc");
+  cmd.command(msg::COMMAND_PING);
+  put(request, 0, serialize<msg::ServiceCommandRequestPubSubType>(cmd));
+  msg::ServiceCommandReply rep;
+  rep.reply().client_id("recorded-client");
+  rep.reply().request_id(1);
+  rep.service_name("recorded_svc");
+  put(reply, 0, serialize<msg::ServiceCommandReplyPubSubType>(rep));
+  for (uint32_t i = 1; i <= 5; ++i) {
+    msg::BenchSample b;
+    b.seq(i);
+    b.payload().resize(kPayloadBytes);
+    for (size_t k = 0; k < kPayloadBytes; ++k) b.payload()[k] = payload_byte(i, k);
+    put(ping, i - 1, serialize<msg::BenchSamplePubSubType>(b));
+  }
   w.close();
   return path;
 }
@@ -141,6 +196,7 @@ TEST_F(PlayerContract, EveryMessageArrivesInOrderWithItsPayloadAndOriginalTiming
   EXPECT_NEAR(span_s(r), kRecordedSpanS, 0.15) << log_;
   EXPECT_NE(log_.find("progress: 30/30 sent"), std::string::npos) << log_;
   EXPECT_NE(log_.find("timing error |actual - scheduled| p50"), std::string::npos) << log_;
+  EXPECT_EQ(log_.find("live on domain"), std::string::npos) << "no service is live here:\n" << log_;
   std::printf("%s", log_.c_str());
 }
 
@@ -241,6 +297,93 @@ TEST_F(PlayerContract, StartPausedWithStdinAtEndOfFilePlaysInsteadOfHanging) {
   EXPECT_NE(testing::read_text(p.child().log_file()).find("stdin closed (end of file) while paused"), std::string::npos)
       << p.log_tail();
   EXPECT_EQ(received(kSamples).size(), static_cast<size_t>(kSamples)) << p.log_tail();
+}
+
+// A real service of ours (dds_bench echo: the service kit's heartbeats) live on the domain: the
+// player names it and refuses with exit code 3, sending nothing; --force plays everything.
+TEST_F(PlayerContract, LiveServiceOnTheDomainMakesThePlayerRefuseUnlessForced) {
+  dds::Reader<msg::ServiceStatus> status(*node_, dds::topics::service_status());
+  testing::ServiceProcess echo(AGDDS_BIN_DDS_BENCH, "dds_bench_echo", domain_.id(), {"echo"});
+  std::string why;
+  ASSERT_TRUE(echo.wait_ready(status, Millis(20000), &why)) << why;
+  const std::string pid = std::to_string(echo.child().pid());
+
+  ASSERT_EQ(play(file_, {"--include", "ag/bench/ping", "--wait-readers-s", "10"}, "player_refused"), 3) << log_;
+  EXPECT_NE(log_.find("1 service of ours is live on domain " + std::to_string(domain_.id()) + ": dds_bench_echo ("),
+            std::string::npos) << log_;
+  EXPECT_NE(log_.find(":" + pid + ", READY)"), std::string::npos) << "names the instance (host:pid):\n" << log_;
+  EXPECT_NE(log_.find("refusing to play"), std::string::npos) << log_;
+  EXPECT_NE(log_.find("--force"), std::string::npos) << "says how to play anyway:\n" << log_;
+  EXPECT_EQ(log_.find("playing 30 messages"), std::string::npos) << "refused before playing:\n" << log_;
+  EXPECT_TRUE(received(1).empty()) << "a refused player sent a message";
+
+  EXPECT_FALSE(echoes_->take(Millis(200))) << "the live service got a ping from a refused player";
+
+  // Forced, it plays. The recorded echoes (payload_bytes 7) have one reader, this test's, which the
+  // player waits for: all 5 arrive. The pings reach the live service, which echoes them with its
+  // own payload_bytes (1000). Not every ping is asserted: the player waits for one matched reader
+  // per topic, and with two on ag/bench/ping the first pings after matching can be lost (the
+  // "large" class's early loss, docs/recording.md, Measured).
+  ASSERT_TRUE(echoes_->wait_for_writers(1, Millis(10000)));
+  ASSERT_EQ(play(file_, {"--wait-readers-s", "10", "--force"}, "player_forced"), 0) << log_;
+  EXPECT_NE(log_.find("--force: playing onto domain"), std::string::npos) << log_;
+  EXPECT_NE(log_.find("dds_bench_echo ("), std::string::npos) << "the warning names it too:\n" << log_;
+  EXPECT_NE(log_.find("progress: 35/35 sent"), std::string::npos) << log_;
+  std::vector<uint64_t> recorded_echoes;
+  size_t service_echoes = 0;
+  while (auto e = echoes_->take(Millis(2000))) {
+    if (e->payload_bytes() == 7)
+      recorded_echoes.push_back(e->seq());
+    else
+      ++service_echoes;
+  }
+  EXPECT_EQ(recorded_echoes, (std::vector<uint64_t>{1, 2, 3, 4, 5})) << log_;
+  EXPECT_GE(service_echoes, 1u) << "no replayed ping reached the live service:\n" << log_ << echo.log_tail();
+  EXPECT_EQ(echo.stop(), 0) << echo.log_tail();
+}
+
+// Recorded heartbeats and lifecycle commands stay off the domain by default (a reader of each
+// hears nothing while the pings of the same file arrive); --include-status replays them.
+TEST_F(PlayerContract, StatusAndLifecycleTopicsAreReplayedOnlyWithIncludeStatus) {
+  const std::string file = write_lifecycle_recording(dir_);
+  dds::Reader<msg::ServiceStatus> status(*node_, dds::topics::service_status(), nullptr, 64);
+  dds::Reader<msg::ServiceCommandRequest> commands(*node_, dds::topics::service_command_request(), nullptr, 64);
+  dds::Reader<msg::ServiceCommandReply> replies(*node_, dds::topics::service_command_reply(), nullptr, 64);
+
+  ASSERT_EQ(play(file, {"--wait-readers-s", "10"}, "player_no_status"), 0) << log_;
+  EXPECT_EQ(received(5).size(), 5u) << "the pings are played:\n" << log_;
+  EXPECT_FALSE(status.take(Millis(500))) << "a recorded heartbeat was replayed by default:\n" << log_;
+  EXPECT_FALSE(commands.take(Millis(100))) << "a recorded lifecycle command was replayed by default";
+  EXPECT_FALSE(replies.take(Millis(100))) << "a recorded command reply was replayed by default";
+  EXPECT_EQ(status.matched_writers(), 0) << "the player made no status writer";
+  for (const char* topic : {"ag/service/status", "ag/service/command/request", "ag/service/command/reply"})
+    EXPECT_NE(log_.find(std::string("not replaying ") + topic), std::string::npos) << topic << "\n" << log_;
+  EXPECT_NE(log_.find("--include-status replays them"), std::string::npos) << log_;
+  // An --include that names the status topic does not bypass the default either.
+  ASSERT_EQ(play(file, {"--include", "ag/service/*", "--wait-readers-s", "1"}, "player_include_glob"), 0) << log_;
+  EXPECT_FALSE(status.take(Millis(300))) << log_;
+  EXPECT_NE(log_.find("nothing to play"), std::string::npos) << log_;
+
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    received_.clear();
+  }
+  ASSERT_EQ(play(file, {"--include-status", "--wait-readers-s", "10"}, "player_with_status"), 0) << log_;
+  std::vector<uint64_t> beats;
+  while (auto st = status.take(Millis(2000))) {
+    EXPECT_EQ(st->service_name(), "recorded_svc");
+    EXPECT_EQ(st->instance_id(), "recorded-host:4242");
+    beats.push_back(st->heartbeat_seq());
+  }
+  EXPECT_EQ(beats, (std::vector<uint64_t>{0, 1, 2})) << log_;
+  const auto cmd = commands.take(Millis(2000));
+  ASSERT_TRUE(cmd) << log_;
+  EXPECT_EQ(cmd->service_name(), "recorded_svc");
+  EXPECT_EQ(cmd->command(), msg::COMMAND_PING);
+  const auto rep = replies.take(Millis(2000));
+  ASSERT_TRUE(rep) << log_;
+  EXPECT_EQ(rep->reply().request_id(), 1u);
+  EXPECT_EQ(received(5).size(), 5u) << log_;
 }
 
 // agdds_record records live BenchSamples; agdds_play replays that file; the same seqs arrive.

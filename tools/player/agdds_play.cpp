@@ -6,7 +6,14 @@
 // of a split recording, merged by log time, channels matched by topic.
 //
 //   agdds_play run.mcap [more.mcap ... | DIR] [--rate 2] [--include 'ag/bench/*'] [--exclude ...] [--start-offset 1.5]
-//                       [--loop] [--start-paused] [--wait-readers-s 5]
+//                       [--loop] [--start-paused] [--wait-readers-s 5] [--force] [--include-status] [--live-check-s 2]
+//
+// Guard: before playing it listens on the domain for ServiceStatus heartbeats (dds::heard_services).
+// When services of ours are live there it names them and refuses (exit code 3), because the
+// recorded requests, frames and maps would reach them and mix with their own; --force plays anyway
+// (with a warning), and at a terminal it asks first. Service heartbeats and lifecycle commands
+// (ag/service/status, ag/service/command/*) are not replayed unless --include-status: a replayed
+// heartbeat makes a service look alive, and a replayed SHUTDOWN would stop live services.
 //
 // Prints a progress line per second and a summary with the replay timing error: the p50/p99/max
 // of |actual - scheduled| time at which write() was called. SIGINT/SIGTERM stop cleanly.
@@ -17,6 +24,8 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <iostream>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -24,6 +33,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -36,6 +46,7 @@
 #include "agdds/dds/cli.hpp"
 #include "agdds/dds/node.hpp"
 #include "agdds/dds/shutdown.hpp"
+#include "agdds/dds/status_publisher.hpp"
 #include "agdds/dds/topics.hpp"
 #include "agdds/mcap/reader.hpp"
 #include "agdds/mcap/recording_files.hpp"
@@ -131,6 +142,46 @@ struct Control {
   }
 };
 
+// Topics of the lifecycle (heartbeats, commands and their replies): not replayed by default.
+bool is_lifecycle_topic(const std::string& topic) {
+  return topic == dds::topics::service_status().name || topic == dds::topics::service_command_request().name ||
+         topic == dds::topics::service_command_reply().name;
+}
+
+// Exit code when live services are found and the user did not --force (nor confirm at a terminal).
+constexpr int kExitLiveServices = 3;
+
+// "arm_sim (host:123, READY), mapping (host:456, BUSY)"
+std::string describe_services(const std::vector<msg::ServiceStatus>& services) {
+  std::string out;
+  for (const msg::ServiceStatus& s : services) {
+    if (!out.empty()) out += ", ";
+    out += s.service_name().to_string() + " (" + s.instance_id().to_string() + ", " + dds::to_string(s.state()) + ")";
+  }
+  return out;
+}
+
+// The services of ours live on the domain: heard within `listen`, their last word not STOPPING.
+// A participant of its own, gone before the player's Node makes its writers: its typed status
+// topic must not be the topic an opaque status writer (--include-status) is created on.
+std::vector<msg::ServiceStatus> live_services(const dds::DdsOptions& options, double listen_s) {
+  dds::Node probe("agdds_play_check", options);
+  std::vector<msg::ServiceStatus> live;
+  for (msg::ServiceStatus& s : dds::heard_services(probe, std::chrono::milliseconds(static_cast<int64_t>(listen_s * 1000))))
+    if (s.state() != msg::SERVICE_STOPPING) live.push_back(std::move(s));
+  return live;
+}
+
+// At a terminal (stdin and stderr): asks whether to play anyway. Anything but y/yes is no.
+bool confirm_at_terminal() {
+  if (!::isatty(STDIN_FILENO) || !::isatty(STDERR_FILENO)) return false;
+  std::fprintf(stderr, "agdds_play: play onto the live services anyway? [y/N] ");
+  std::fflush(stderr);
+  std::string answer;
+  if (!std::getline(std::cin, answer)) return false;
+  return answer == "y" || answer == "Y" || answer == "yes";
+}
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -163,8 +214,8 @@ int run(int argc, char** argv) {
   dds::add_dds_cli_options(app, dds_options);
   std::vector<std::string> paths;
   std::vector<std::string> include, exclude;
-  double rate = 1.0, start_offset_s = 0.0, wait_readers_s = 5.0;
-  bool loop = false, start_paused = false;
+  double rate = 1.0, start_offset_s = 0.0, wait_readers_s = 5.0, live_check_s = 2.0;
+  bool loop = false, start_paused = false, force = false, include_status = false;
   app.add_option("files", paths, "MCAP files or directories of one recording (the parts of a split recording)")
       ->required()
       ->check(CLI::ExistingPath);
@@ -177,6 +228,15 @@ int run(int argc, char** argv) {
                "start paused; read s/space (step), p (pause/resume), q from stdin (at its end: play the rest)");
   app.add_option("--wait-readers-s", wait_readers_s,
                  "wait up to this long for every played topic to have a matched reader")->check(CLI::NonNegativeNumber);
+  app.add_flag("--force", force,
+               "play even when services of ours are live on the domain (their heartbeats are heard); without it "
+               "the player names them and exits with code 3 (at a terminal it asks first)");
+  app.add_flag("--include-status", include_status,
+               "also replay service heartbeats and lifecycle commands (ag/service/status, ag/service/command/*), "
+               "which are not replayed by default");
+  app.add_option("--live-check-s", live_check_s,
+                 "listen this long for heartbeats of live services before playing (0: no check)")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   dds::setup_logging("agdds_play", dds_options.log_level);
 
@@ -185,6 +245,7 @@ int run(int argc, char** argv) {
   std::vector<PlayChannel> channels;
   std::map<std::string, size_t> channel_of_topic;
   std::vector<Item> items;
+  std::set<std::string> skipped_lifecycle;  // said once per topic, not once per file
   uint64_t file_start_ns = UINT64_MAX;
   for (const std::string& path : mcap::recording_files(paths)) {
     const mcap::Reader file(path);
@@ -192,6 +253,13 @@ int run(int argc, char** argv) {
     std::map<uint16_t, size_t> played;  // this file's channel id -> index in `channels`
     for (const auto& [id, ch] : file.channels()) {
       if (!recorder::topic_selected(ch.topic, include, exclude)) continue;
+      if (!include_status && is_lifecycle_topic(ch.topic)) {
+        if (skipped_lifecycle.insert(ch.topic).second)
+          spdlog::log(include.empty() ? spdlog::level::info : spdlog::level::warn,
+                      "player: not replaying {} (service heartbeats and lifecycle commands; --include-status replays them)",
+                      ch.topic);
+        continue;
+      }
       if (ch.message_encoding != "cdr") {
         spdlog::warn("player: skipping {} in {}: message encoding '{}' is not cdr", ch.topic, path, ch.message_encoding);
         continue;
@@ -238,6 +306,34 @@ int run(int argc, char** argv) {
   if (items.empty()) {
     std::printf("summary: nothing to play (no message of a selected topic after the start offset)\n");
     return 0;
+  }
+
+  // The guard: refuse to mix a recording into live services unless told to.
+  if (live_check_s > 0) {
+    const std::vector<msg::ServiceStatus> live = live_services(dds_options, live_check_s);
+    if (dds::shutdown_requested()) return 0;
+    if (!live.empty()) {
+      const std::string names = describe_services(live);
+      const int domain = dds::resolve_domain_id(dds_options);
+      if (force) {
+        spdlog::warn("player: --force: playing onto domain {} although {} service{} of ours {} live there: {}", domain,
+                     live.size(), live.size() == 1 ? "" : "s", live.size() == 1 ? "is" : "are", names);
+      } else {
+        std::fprintf(stderr,
+                     "agdds_play: %zu service%s of ours %s live on domain %d: %s. Replaying the recording would send "
+                     "its requests, frames and maps to %s, mixed with %s own.\n",
+                     live.size(), live.size() == 1 ? "" : "s", live.size() == 1 ? "is" : "are", domain, names.c_str(),
+                     live.size() == 1 ? "it" : "them", live.size() == 1 ? "its" : "their");
+        if (!confirm_at_terminal()) {
+          std::fprintf(stderr,
+                       "agdds_play: refusing to play: stop %s, replay onto another --domain, or pass --force to play "
+                       "anyway\n",
+                       live.size() == 1 ? "it" : "them");
+          return kExitLiveServices;
+        }
+        spdlog::warn("player: confirmed at the terminal: playing onto the live services");
+      }
+    }
   }
 
   dds::Node node("agdds_play", dds_options);

@@ -108,7 +108,7 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
   ASSERT_TRUE(fresh.wait_ready(status, Millis(30000), &why)) << why;
   testing::ServiceProcess player(AGDDS_BIN_AGDDS_PLAY, "player", replay_domain.id(),
                                  {file, "--include", "ag/episode/scene", "--include", "ag/arm_sim/rgbd",
-                                  "--wait-readers-s", "10"});
+                                  "--wait-readers-s", "10", "--force"});  // into the live fresh mapping service
   const Maps replayed = wait_maps(maps, fisher, "replay-ep");
   ASSERT_TRUE(replayed.map.has_value()) << fresh.log_tail() << player.log_tail();
   ASSERT_TRUE(replayed.fisher.has_value()) << fresh.log_tail();
