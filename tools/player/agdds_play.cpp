@@ -24,8 +24,6 @@
 #include <poll.h>
 #include <unistd.h>
 
-#include <iostream>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -177,8 +175,10 @@ bool confirm_at_terminal() {
   if (!::isatty(STDIN_FILENO) || !::isatty(STDERR_FILENO)) return false;
   std::fprintf(stderr, "agdds_play: play onto the live services anyway? [y/N] ");
   std::fflush(stderr);
+  // Byte by byte from the fd, so nothing after the answer is buffered away from --start-paused.
   std::string answer;
-  if (!std::getline(std::cin, answer)) return false;
+  char c;
+  while (::read(STDIN_FILENO, &c, 1) == 1 && c != '\n') answer += c;
   return answer == "y" || answer == "Y" || answer == "yes";
 }
 
