@@ -91,7 +91,7 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
   ASSERT_TRUE(fresh.wait_ready(status, Millis(30000), &why)) << why;
   testing::ServiceProcess player(AGDDS_BIN_AGDDS_PLAY, "player", replay_domain.id(),
                                  {file, "--include", "ag/episode/scene", "--include", "ag/arm_sim/rgbd",
-                                  "--wait-readers-s", "10"});
+                                  "--wait-readers-s", "10", "--force"});
   auto replayed = mapping_client.wait_for_map("replay-ep", {0, 1});
   ASSERT_TRUE(replayed.ok()) << replayed.failure().reason << "\n" << fresh.log_tail() << player.log_tail();
   const auto prc = player.child().wait(Millis(15000));
