@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "agdds/testing/contract_harness.hpp"
@@ -94,7 +96,7 @@ TEST(EpisodeFaults, ARunWithAnEpisodeIdUsedBeforeNeverTakesTheOldScenesMap) {
   dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
   testing::ServiceProcess arm(AGDDS_BIN_ARM_SIM_SERVICE, "arm_sim", domain.id(), {"--width", "160", "--height", "120"});
   testing::ServiceProcess mapping(AGDDS_BIN_MAPPING_SERVICE, "mapping", domain.id(),
-                                  {"--steps-per-view", "100", "--downsample", "1"});
+                                  {"--steps-per-view", "100", "--downsample", "1", "--export-dir", dir + "/maps"});
   testing::ServiceProcess inference(AGDDS_BIN_INFERENCE_SERVICE, "inference", domain.id());
   std::string why;
   for (auto* s : {&arm, &mapping, &inference}) ASSERT_TRUE(s->wait_ready(status, Millis(60000), &why)) << why;
@@ -112,15 +114,27 @@ TEST(EpisodeFaults, ARunWithAnEpisodeIdUsedBeforeNeverTakesTheOldScenesMap) {
     std::ifstream in(out + "/report.json");
     return in ? nlohmann::json::parse(in) : nlohmann::json();
   };
-  const auto first = run(3);
-  const auto second = run(4);
-  ASSERT_TRUE(first.contains("maps") && second.contains("maps")) << first.dump() << second.dump();
-  ASSERT_EQ(second.at("maps").size(), 1u);
-  EXPECT_NE(first.at("scene").at("hash"), second.at("scene").at("hash"));
-  // The map of the second run was fitted to the second scene: it renders its own views well.
-  for (const auto& p : second.at("maps").at(0).at("psnr_at_views_db")) EXPECT_GT(p.get<double>(), 20.0) << second.dump(2);
-  EXPECT_EQ(second.at("maps").at(0).at("training_steps"), 100);
-  EXPECT_NE(mapping.log_tail().find("new episode 'same-id' (scene seed 4"), std::string::npos) << mapping.log_tail();
+  // Three episodes back to back on the same services, all with the same id.
+  const std::vector<nlohmann::json> reports = {run(3), run(4), run(5)};
+  std::set<std::string> hashes;
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    const nlohmann::json& r = reports[k];
+    SCOPED_TRACE("episode " + std::to_string(k));
+    ASSERT_TRUE(r.contains("maps")) << r.dump();
+    ASSERT_EQ(r.at("maps").size(), 1u) << r.dump();
+    hashes.insert(r.at("scene").at("hash").get<std::string>());
+    // Each map was fitted to its own scene: it renders that episode's own views well.
+    for (const auto& p : r.at("maps").at(0).at("psnr_at_views_db")) EXPECT_GT(p.get<double>(), 20.0) << r.dump(2);
+    EXPECT_EQ(r.at("maps").at(0).at("training_steps"), 100);
+  }
+  EXPECT_EQ(hashes.size(), 3u) << "three different scenes";
+  // Mapping started afresh on each scene (reset by the episode topic, not by the id).
+  const std::string mapping_log = mapping.child().log_tail(1 << 20);
+  for (const char* seed : {"scene seed 4", "scene seed 5"})
+    EXPECT_NE(mapping_log.find(std::string("new episode 'same-id' (") + seed), std::string::npos) << mapping.log_tail();
+  // The exports of the reused id are all kept, none overwritten.
+  for (const char* f : {"/maps/same-id_map_v1.ply", "/maps/same-id_map_v1-2.ply", "/maps/same-id_map_v1-3.ply"})
+    EXPECT_TRUE(std::filesystem::exists(dir + f)) << f << "\n" << mapping.log_tail();
 }
 
 }  // namespace

@@ -107,7 +107,7 @@ TEST_F(NetworkIsolation, ServicesOnThisHostSendNothingOutOfExternalInterfaces) {
     dds::Node node("isolation_test", opts);
     dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status());
     testing::ServiceProcess a(AGDDS_BIN_DDS_BENCH, "dds_bench_echo", domain_.id(), {"echo"});
-    testing::ServiceProcess b(AGDDS_BIN_DDS_BENCH, "dds_bench_echo", domain_.id(), {"echo"});
+    testing::ServiceProcess b(AGDDS_BIN_DDS_BENCH, "dds_bench_echo_b", domain_.id(), {"echo", "--name", "dds_bench_echo_b"});
     std::string why;
     ASSERT_TRUE(a.wait_ready(status, Millis(20000), &why)) << why;
     ASSERT_TRUE(b.wait_ready(status, Millis(20000), &why)) << why;

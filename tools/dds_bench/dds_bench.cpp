@@ -34,8 +34,8 @@ void apply_delivery(const std::string& delivery, eprosima::fastdds::dds::DataSha
   if (delivery == "shm") ds.off();
 }
 
-int run_echo(const dds::DdsOptions& options, const std::string& delivery) {
-  dds::ServiceRuntime runtime("dds_bench_echo", options);
+int run_echo(const dds::DdsOptions& options, const std::string& delivery, const std::string& name) {
+  dds::ServiceRuntime runtime(name, options);
   dds::Writer<msg::BenchEcho> echo(runtime.node(), dds::topics::bench_echo());
   dds::Reader<msg::BenchSample> ping(
       runtime.node(), dds::topics::bench_ping(),
@@ -169,6 +169,9 @@ int dds_bench_main(int argc, char** argv) {
   app.add_option("--delivery", delivery, "auto: profile's data-sharing; shm: SHM transport only")
       ->check(CLI::IsMember({"auto", "shm"}));
   auto* echo_cmd = app.add_subcommand("echo", "the responder process");
+  // One instance per service name and domain: a second responder on the same domain needs its own name.
+  std::string echo_name = "dds_bench_echo";
+  echo_cmd->add_option("--name", echo_name, "service name of the responder (a second one on the domain needs another)");
   auto* run_cmd = app.add_subcommand("run", "start a responder and measure");
   std::string sizes = "0.1,1,2,4";
   double rate_hz = 10;
@@ -181,7 +184,7 @@ int dds_bench_main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   dds::setup_logging(echo_cmd->parsed() ? "dds_bench_echo" : "dds_bench", options.log_level);
   try {
-    if (echo_cmd->parsed()) return run_echo(options, delivery);
+    if (echo_cmd->parsed()) return run_echo(options, delivery, echo_name);
     const std::string self = std::filesystem::canonical("/proc/self/exe").string();
     return run_bench(options, parse_sizes(sizes), rate_hz, count, delivery, self);
   } catch (const std::exception& e) {

@@ -33,16 +33,36 @@ int send_command(dds::Node& node, const std::string& command,
   dds::Writer<msg::ServiceCommandRequest> requests(node, dds::topics::service_command_request());
   dds::Reader<msg::ServiceCommandReply> replies(node, dds::topics::service_command_reply(), nullptr, 1024);
   std::map<std::string, msg::ServiceStatus> live;  // instance id -> latest status, not STOPPING
-  auto addressed_heard = [&] {
-    for (const auto& [id, s] : live)
-      if (service == "*" || s.service_name().to_string() == service) return true;
-    return false;
-  };
-  // Discovery is usually done in well under a second, but now and then a participant is slow to
-  // match: when nothing addressed was heard, listen twice more before saying it is not there.
-  for (int attempt = 0; attempt < 3 && !addressed_heard() && !dds::shutdown_requested(); ++attempt)
-    for (auto& s : dds::heard_services(node, dds::Millis(static_cast<int>(listen_s * 1000))))
-      if (s.state() != msg::SERVICE_STOPPING) live.emplace(s.instance_id().to_string(), s);
+  {
+    // One reader for the whole discovery (a new reader would have to match every writer again).
+    // Listen at least `listen_s`; then on while instances keep appearing (none new for 1 s), while
+    // a matched status writer has not been heard yet, or while nothing addressed was heard; at
+    // most 4 x listen_s. On a loaded machine services are discovered over seconds, not at once.
+    dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
+    std::map<std::string, msg::ServiceStatus> latest;
+    const auto start = Clock::now(), min_end = start + dds::Millis(static_cast<int>(listen_s * 1000));
+    const auto max_end = start + dds::Millis(static_cast<int>(4 * listen_s * 1000));
+    auto last_new = start;
+    auto addressed_heard = [&] {
+      for (const auto& [id, st] : latest)
+        if (st.state() != msg::SERVICE_STOPPING && (service == "*" || st.service_name().to_string() == service)) return true;
+      return false;
+    };
+    while (!dds::shutdown_requested()) {
+      const auto now = Clock::now();
+      if (now >= max_end) break;
+      if (now >= min_end && now - last_new >= dds::Millis(1000) &&
+          static_cast<int>(latest.size()) >= status.matched_writers() && addressed_heard())
+        break;
+      if (auto st = status.take(dds::Millis(50))) {
+        if (!latest.count(st->instance_id().to_string())) last_new = Clock::now();
+        latest[st->instance_id().to_string()] = *st;
+      }
+    }
+    for (auto& st : status.take_all()) latest[st.instance_id().to_string()] = st;
+    for (auto& [id, st] : latest)
+      if (st.state() != msg::SERVICE_STOPPING) live.emplace(id, st);
+  }
   std::map<std::string, std::string> addressed;  // instance id -> service name
   std::set<std::string> names;
   for (const auto& [id, s] : live) {
@@ -53,7 +73,7 @@ int send_command(dds::Node& node, const std::string& command,
     std::string heard;
     for (const auto& n : names) heard += (heard.empty() ? "" : ", ") + n;
     if (service == "*")
-      std::fprintf(stderr, "agdds_status: no service heard on domain %d within 3 x %.1f s\n", node.domain_id(), listen_s);
+      std::fprintf(stderr, "agdds_status: no service heard on domain %d within %.1f s\n", node.domain_id(), 4 * listen_s);
     else
       std::fprintf(stderr, "agdds_status: no service '%s' on domain %d (heard: %s)\n", service.c_str(), node.domain_id(),
                    heard.empty() ? "none" : heard.c_str());

@@ -245,7 +245,13 @@ void MappingAdapter::export_version(const MapVersion& v, const MappingSession& s
       renderer.render(v.map, f.camera, f.world_T_camera, img);
       rows.push_back(frames::camera_vs_map_row(f, img, "view " + std::to_string(session.view_ids()[i])));
     }
-    const std::string base = config_.export_dir + "/" + session.episode_id() + "_map_v" + std::to_string(v.version);
+    // Named by episode and version; an id given again (--episode-id) never overwrites an earlier
+    // export: the next free "-2", "-3", ... suffix, said in the log.
+    const std::string first = config_.export_dir + "/" + session.episode_id() + "_map_v" + std::to_string(v.version);
+    std::string base = first;
+    for (int k = 2; std::filesystem::exists(base + ".ply") || std::filesystem::exists(base + ".png"); ++k)
+      base = first + "-" + std::to_string(k);
+    if (base != first) spdlog::warn("mapping: {}.ply exists (episode id used before): writing {}.ply", first, base);
     image_io::write_png(base + ".png", image_io::vstack(rows));
     splat::write_3dgs_ply(base + ".ply", v.map);
     spdlog::info("mapping: wrote {}.png and {}.ply", base, base);

@@ -15,12 +15,14 @@ namespace agdds::testing {
 
 DomainLease::DomainLease() {
   ::mkdir("/tmp/agdds-domains", 0777);
-  // Ids 1 .. kMaxDomainId - 1: 0 is left to interactive use, kMaxDomainId to test_dds (its CMake
+  // Ids 1 .. kMaxDomainId - 1: 0 is left to interactive use, 200 to the benchmark (its default
+  // domain, so a test run beside a benchmark never joins it), kMaxDomainId to test_dds (its CMake
   // sets AGDDS_DOMAIN_ID to it).
-  constexpr int kLeasable = dds::kMaxDomainId - 1;
+  constexpr int kLeasable = dds::kMaxDomainId - 1, kBenchmarkDomain = 200;
   const int start = static_cast<int>(getpid() % kLeasable);
   for (int k = 0; k < kLeasable; ++k) {
     const int id = 1 + (start + k) % kLeasable;
+    if (id == kBenchmarkDomain) continue;
     const std::string path = "/tmp/agdds-domains/" + std::to_string(id) + ".lock";
     const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
     if (fd < 0) continue;

@@ -16,7 +16,8 @@
 namespace agdds::testing {
 
 /// A DDS domain id no other running test holds (an flock'd file per id in /tmp/agdds-domains),
-/// released when the object dies. Ids are taken from 1..230; 0 is left to interactive use, 231 to test_dds.
+/// released when the object dies. Ids are taken from 1..230 but 200; 0 is left to interactive use,
+/// 200 to the benchmark (tools/benchmark/run-benchmark.sh's default), 231 to test_dds.
 class DomainLease {
  public:
   DomainLease();
