@@ -92,7 +92,7 @@ int launch_main(int argc, char** argv) {
         process::ChildSpec{resolve_executable(s.executable, bin_dir), child_args(s), {}, log});
   };
   for (const auto& s : spec.services) {
-    Running r{s, nullptr, std::nullopt};
+    Running r{s, nullptr, std::nullopt, 0, std::nullopt};
     const auto t0 = std::chrono::steady_clock::now();
     r.child = start_service(s, 0);
     const uint32_t pid = static_cast<uint32_t>(r.child->pid());

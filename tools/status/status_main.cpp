@@ -35,9 +35,10 @@ int send_command(dds::Node& node, const std::string& command,
   std::map<std::string, msg::ServiceStatus> live;  // instance id -> latest status, not STOPPING
   {
     // One reader for the whole discovery (a new reader would have to match every writer again).
-    // Listen at least `listen_s`; then on while instances keep appearing (none new for 1 s), while
-    // a matched status writer has not been heard yet, or while nothing addressed was heard; at
-    // most 4 x listen_s. On a loaded machine services are discovered over seconds, not at once.
+    // A named call ends once its service is heard (after at least 0.5 s). '*' listens at least
+    // `listen_s`, then on while instances keep appearing (until none new for `listen_s`) or a
+    // matched status writer is not heard yet. At most 4 x listen_s either way: on a loaded
+    // machine services are discovered over seconds, not at once.
     dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
     std::map<std::string, msg::ServiceStatus> latest;
     const auto start = Clock::now(), min_end = start + dds::Millis(static_cast<int>(listen_s * 1000));
@@ -51,8 +52,10 @@ int send_command(dds::Node& node, const std::string& command,
     while (!dds::shutdown_requested()) {
       const auto now = Clock::now();
       if (now >= max_end) break;
-      if (now >= min_end && now - last_new >= dds::Millis(1000) &&
-          static_cast<int>(latest.size()) >= status.matched_writers() && addressed_heard())
+      const bool all_matched_heard = static_cast<int>(latest.size()) >= status.matched_writers();
+      if (service != "*" && addressed_heard() && all_matched_heard && now - start >= dds::Millis(500)) break;
+      if (service == "*" && now >= min_end && now - last_new >= dds::Millis(static_cast<int>(listen_s * 1000)) &&
+          all_matched_heard && addressed_heard())
         break;
       if (auto st = status.take(dds::Millis(50))) {
         if (!latest.count(st->instance_id().to_string())) last_new = Clock::now();
@@ -135,7 +138,7 @@ int status_main(int argc, char** argv) {
   CLI::App app{"Services on a DDS domain: status table and lifecycle commands"};
   dds::DdsOptions options;
   dds::add_dds_cli_options(app, options);
-  double listen_s = 2.5, command_listen_s = 1.5, timeout_s = 5.0;
+  double listen_s = 2.5, command_listen_s = 2.0, timeout_s = 5.0;
   std::string command, service = "*";
   app.add_option("--listen-s", listen_s, "table: how long to listen for heartbeats");
   CLI::Option* command_option =

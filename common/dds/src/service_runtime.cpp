@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <stdexcept>
 
 #include "agdds/dds/shutdown.hpp"
@@ -18,12 +19,7 @@ ServiceRuntime::ServiceRuntime(const std::string& service_name, const DdsOptions
   // instance's latest status arrives once its writer has matched (~0.1-0.3 s on one host).
   if (duplicate_check.count() > 0)
     for (const auto& s : heard_services(*node_, duplicate_check))
-      if (!other_live_instance(s).empty())
-        throw std::runtime_error("another " + service_name_ + " is already running on domain " +
-                                 std::to_string(node_->domain_id()) + " (instance " + s.instance_id().to_string() + ", " +
-                                 to_string(s.state()) + "): stop it (agdds_status --domain " +
-                                 std::to_string(node_->domain_id()) + " --command shutdown --service " + service_name_ +
-                                 ") or use another --domain");
+      if (!other_live_instance(s).empty()) throw std::runtime_error(duplicate_message(s));
   status_ = std::make_unique<StatusPublisher>(*node_, service_name, heartbeat_period);
   executor_ = std::make_unique<SerialExecutor>(max_pending);
   // Inline (no executor): lifecycle commands are answered even while a request runs.
@@ -52,12 +48,30 @@ std::string ServiceRuntime::other_live_instance(const msg::ServiceStatus& s) con
   return id;
 }
 
+std::string ServiceRuntime::duplicate_message(const msg::ServiceStatus& other) const {
+  const std::string d = std::to_string(node_->domain_id());
+  return "another " + service_name_ + " is already running on domain " + d + " (instance " +
+         other.instance_id().to_string() + ", " + to_string(other.state()) + "): stop it (agdds_status --domain " + d +
+         " --command shutdown --service " + service_name_ + ") or use another --domain";
+}
+
 void ServiceRuntime::on_status_heard(const msg::ServiceStatus& s) {
   const std::string other = other_live_instance(s);
   if (other.empty()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!conflicts_reported_.insert(other).second) return;
+  }
+  // Heard after joining (discovery took longer than the check, or both started at once): the
+  // newer instance (shorter uptime; on a tie, the greater instance id) stops with the reason, the
+  // older one keeps serving and shows the conflict as last_error.
+  const double mine = status_->uptime_s(), theirs = s.uptime_s();
+  const bool newer = mine + 0.5 < theirs || (std::abs(mine - theirs) <= 0.5 && status_->instance_id() > other);
+  if (newer) {
+    spdlog::critical("{}: {}", service_name_, duplicate_message(s));
+    duplicate_ = true;
+    request_shutdown();
+    return;
   }
   spdlog::error("{}: another instance {} is on domain {}: requests and replies of the two will mix; stop one", service_name_,
                 other, node_->domain_id());
@@ -138,7 +152,7 @@ int ServiceRuntime::run() {
   status_->set_state(msg::SERVICE_STOPPING);  // final: nothing sets another state after it
   control_->reply_writer().wait_for_acknowledgments(Millis(500));
   stop_serving();
-  return 0;
+  return duplicate_ ? 1 : 0;  // a newer duplicate instance stopped: not a clean exit
 }
 
 }  // namespace agdds::dds

@@ -117,7 +117,7 @@ msg::ServiceStatus StatusPublisher::snapshot() const {
   s.last_error(fit_reason(last_error_));
   s.heartbeat_seq(heartbeat_seq_);
   s.pid(static_cast<uint32_t>(getpid()));
-  s.uptime_s(1e-9 * static_cast<double>(monotonic_ns() - start_ns_));
+  s.uptime_s(uptime_s());
   s.requests_served(served_);
   s.requests_rejected(rejected_);
   return s;
@@ -180,5 +180,7 @@ void StatusPublisher::on_request_refused_busy() {
   ++rejected_;
   last_error_ = "BUSY: a request arrived while another was running";
 }
+
+double StatusPublisher::uptime_s() const { return 1e-9 * static_cast<double>(monotonic_ns() - start_ns_); }
 
 }  // namespace agdds::dds

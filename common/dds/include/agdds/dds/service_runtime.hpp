@@ -27,6 +27,7 @@
 
 #include <functional>
 #include <memory>
+#include <atomic>
 #include <mutex>
 #include <set>
 #include <nlohmann/json.hpp>
@@ -114,7 +115,8 @@ class ServiceRuntime {
   void record_error(const std::string& reason) { status_->record_error(reason); }
 
   /// Publishes READY, waits for SIGINT/SIGTERM or a SHUTDOWN command, publishes STOPPING, stops
-  /// every subscription and worker and lets the running request finish. Returns the exit code (0).
+  /// every subscription and worker and lets the running request finish. Returns the exit code: 0,
+  /// or 1 when it stopped as the newer of two instances of the service on the domain.
   int run();
 
  private:
@@ -123,8 +125,10 @@ class ServiceRuntime {
   /// A status of another instance of this service that is alive (not STOPPING, its pid alive
   /// when it is on this host): its instance id, else "".
   std::string other_live_instance(const msg::ServiceStatus& s) const;
-  /// Later arrivals (two instances started at once): logged once per instance and shown as last_error.
+  /// Later arrivals (slow discovery, or two started at once): the newer instance stops (run()
+  /// returns 1), the older logs the conflict once and shows it as last_error.
   void on_status_heard(const msg::ServiceStatus& s);
+  std::string duplicate_message(const msg::ServiceStatus& other) const;
   /// Subscriptions, then workers, then the request thread, then the servers. Idempotent.
   void stop_serving();
 
@@ -142,6 +146,7 @@ class ServiceRuntime {
   std::unique_ptr<Reader<msg::ServiceStatus>> others_;  ///< the status topic, for other instances of this service
   std::mutex mutex_;
   std::set<std::string> conflicts_reported_;  ///< guarded by mutex_
+  std::atomic<bool> duplicate_{false};        ///< this is the newer of two instances: stopping
   std::vector<std::shared_ptr<void>> servers_;
   std::vector<std::shared_ptr<void>> subscriptions_;
   std::vector<WorkerEntry> workers_;

@@ -37,6 +37,8 @@ class StatusPublisher : public ServerObserver {
   /// Records an error reason (shown as last_error) without changing the state.
   void record_error(const std::string& reason);
   const std::string& instance_id() const { return instance_id_; }
+  /// Seconds since this publisher (the service) started, as its heartbeats report it.
+  double uptime_s() const;
   const std::string& service_name() const { return service_name_; }
   /// The sample that would be published now.
   msg::ServiceStatus snapshot() const;
