@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "agdds/testing/contract_harness.hpp"
@@ -66,6 +67,16 @@ job:
   EXPECT_TRUE(fs::exists(r.run_dir + "/logs/arm_sim.log"));
   EXPECT_NE(r.log.find("== episode 2 of 2"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("mapping: map v1 step 60/60"), std::string::npos) << "progress lines missing:\n" << r.log;
+  // A normal run says nothing alarming: no Fast DDS warning (the SHM start-up one included, see
+  // common/dds/src/node.cpp) and no ANSI colour codes in the terminal or any service's log.
+  for (const auto& entry : fs::directory_iterator(r.run_dir + "/logs")) {
+    std::ifstream in(entry.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text.find("Buffer is being invalidated"), std::string::npos) << entry.path() << "\n" << text;
+    EXPECT_EQ(text.find("fastdds RTPS"), std::string::npos) << entry.path() << "\n" << text;
+    EXPECT_EQ(text.find("\x1b[3"), std::string::npos) << "colour codes in " << entry.path();
+  }
+  EXPECT_EQ(r.log.find("Buffer is being invalidated"), std::string::npos) << r.log;
 
   std::ifstream lines(r.run_dir + "/episodes.jsonl");
   int episodes = 0;

@@ -323,9 +323,11 @@ TEST_F(PlayerContract, LiveServiceOnTheDomainMakesThePlayerRefuseUnlessForced) {
   // player waits for: all 5 arrive. The pings reach the live service, which echoes them with its
   // own payload_bytes (1000). Not every ping is asserted: the player waits for one matched reader
   // per topic, and with two on ag/bench/ping the first pings after matching can be lost (the
-  // "large" class's early loss, docs/recording.md, Measured).
+  // "large" class's early loss, docs/recording.md, Measured). At rate 0.25 the pings span 4.6 s
+  // rather than 1.2 s, so that the service's reader matches before the last ones even when the
+  // suite loads both cores (CI once saw none of them arrive at rate 1).
   ASSERT_TRUE(echoes_->wait_for_writers(1, Millis(10000)));
-  ASSERT_EQ(play(file_, {"--wait-readers-s", "10", "--force"}, "player_forced"), 0) << log_;
+  ASSERT_EQ(play(file_, {"--wait-readers-s", "10", "--force", "--rate", "0.25"}, "player_forced"), 0) << log_;
   EXPECT_NE(log_.find("--force: playing onto domain"), std::string::npos) << log_;
   EXPECT_NE(log_.find("dds_bench_echo ("), std::string::npos) << "the warning names it too:\n" << log_;
   EXPECT_NE(log_.find("progress: 35/35 sent"), std::string::npos) << log_;

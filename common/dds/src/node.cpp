@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -19,6 +21,62 @@ std::string hostname() {
   return buf;
 }
 
+// Fast DDS's log entries go through spdlog (our format and levels, no ANSI colour codes in the
+// user's terminal or the services' log files).
+//
+// One entry is expected and not a fault: each SHM transport, when it starts, allocates its whole
+// segment once to touch the pages and frees it; the first real send then recovers that buffer
+// through the "not being processed" path, which logs "Buffer is being invalidated, segment_size may
+// be insufficient" whether or not anything was lost (SharedMemManager::Segment::recover_buffers,
+// Fast DDS 2.9 and later). So each participant this process creates excuses one such entry (shown at
+// debug); any further one is a real overflow and stays a warning.
+//
+// "Automatically unmatching on ~WriterProxy" is teardown, not a fault either: a reader deleted while
+// a writer of the same process is still matched to it (a service hears its own status topic) tells
+// that it unmatches the pair itself (WriterProxy::~WriterProxy). Shown at debug.
+std::atomic<int> expected_shm_start_entries{0};
+
+class SpdlogConsumer : public fdds::LogConsumer {
+ public:
+  void Consume(const fdds::Log::Entry& e) override {
+    const char* category = e.context.category ? e.context.category : "fastdds";
+    if (e.message.find("Buffer is being invalidated") != std::string::npos &&
+        expected_shm_start_entries.fetch_sub(1) > 0) {
+      spdlog::debug("fastdds {}: {} (the SHM transport's start-up buffer, expected once per participant)", category,
+                    e.message);
+      return;
+    }
+    if (e.message.find("Buffer is being invalidated") != std::string::npos) expected_shm_start_entries.store(0);
+    if (e.message.find("Automatically unmatching on ~WriterProxy") != std::string::npos) {
+      spdlog::debug("fastdds {}: {} (a reader deleted before a writer of this process)", category, e.message);
+      return;
+    }
+    switch (e.kind) {
+      case fdds::Log::Kind::Error:
+        spdlog::error("fastdds {}: {}", category, e.message);
+        break;
+      case fdds::Log::Kind::Warning:
+        spdlog::warn("fastdds {}: {}", category, e.message);
+        break;
+      default:
+        spdlog::info("fastdds {}: {}", category, e.message);
+    }
+  }
+};
+
+void route_fastdds_log_to_spdlog() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // spdlog's registry first, so that it outlives Fast DDS's log thread at exit (function statics
+    // are destroyed in reverse order of construction).
+    spdlog::default_logger();
+    fdds::Log::ClearConsumers();
+    fdds::Log::RegisterConsumer(std::make_unique<SpdlogConsumer>());
+    // Warnings help when a profile is misread.
+    fdds::Log::SetVerbosity(fdds::Log::Warning);
+  });
+}
+
 template <class T>
 TopicInfo info(const TopicSpec<T>& spec) {
   typename PubSubTypeOf<T>::type type;
@@ -28,8 +86,8 @@ TopicInfo info(const TopicSpec<T>& spec) {
 
 Node::Node(const std::string& name, const DdsOptions& options) : name_(name) {
   static std::atomic<int> counter{0};
-  // Fast DDS logs to stdout by default at Error; warnings help when a profile is misread.
-  fdds::Log::SetVerbosity(fdds::Log::Warning);
+  route_fastdds_log_to_spdlog();
+  ++expected_shm_start_entries;
   domain_id_ = resolve_domain_id(options);
   profile_source_ = load_profiles(options);
   client_id_ = name + "@" + hostname() + ":" + std::to_string(getpid()) + "#" + std::to_string(counter++);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "agdds/dds/shutdown.hpp"
+#include "agdds/dds/time.hpp"
 
 namespace agdds::dds {
 
@@ -63,10 +64,14 @@ void ServiceRuntime::on_status_heard(const msg::ServiceStatus& s) {
     if (!conflicts_reported_.insert(other).second) return;
   }
   // Heard after joining (discovery took longer than the check, or both started at once): the
-  // newer instance (shorter uptime; on a tie, the greater instance id) stops with the reason, the
-  // older one keeps serving and shows the conflict as last_error.
-  const double mine = status_->uptime_s(), theirs = s.uptime_s();
-  const bool newer = mine + 0.5 < theirs || (std::abs(mine - theirs) <= 0.5 && status_->instance_id() > other);
+  // newer instance (later start; on a tie, the greater instance id) stops with the reason, the
+  // older one keeps serving and shows the conflict as last_error. A start time is the sample's
+  // stamp minus the uptime it reports: the uptime alone is as old as the sample (TRANSIENT_LOCAL
+  // hands over the last one, up to a heartbeat period old).
+  const double my_start = to_seconds(now_stamp()) - status_->uptime_s();
+  const double their_start = to_seconds(s.header().stamp()) - s.uptime_s();
+  const bool newer = my_start > their_start + 0.05 ||
+                     (std::abs(my_start - their_start) <= 0.05 && status_->instance_id() > other);
   if (newer) {
     spdlog::critical("{}: {}", service_name_, duplicate_message(s));
     duplicate_ = true;
