@@ -15,10 +15,11 @@ add_library(agdds_arm_sim
   src/grasp_sampling.cpp
   src/grasp_precheck.cpp
   src/scene_generation.cpp
+  src/settled_scene_cache.cpp
   src/rgbd_renderer.cpp
   src/scene_rendering.cpp)
 target_include_directories(agdds_arm_sim PUBLIC include PRIVATE src)
-target_link_libraries(agdds_arm_sim PUBLIC agdds_robot agdds_camera agdds_geometry agdds_frames)
+target_link_libraries(agdds_arm_sim PUBLIC agdds_robot agdds_camera agdds_geometry agdds_frames PRIVATE nlohmann_json::nlohmann_json)
 # Sources that include Simbody must not see NDEBUG (see common/robot/CMakeLists.txt).
 set_source_files_properties(src/contact_model.cpp src/scene_settling.cpp src/grasp_trial.cpp src/trial_system.cpp src/arm_control.cpp src/arm_motion.cpp PROPERTIES COMPILE_OPTIONS "${AGDDS_SIMBODY_COMPILE_OPTIONS}")
 # GCC 12 sees SimTK::Rotation's column writes (SimTKcommon Vec.h) as out of bounds in this file:

@@ -5,7 +5,10 @@
 #include <cstdio>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <future>
+#include <iterator>
 
 #include "agdds/geometry/se3.hpp"
 #include "agdds/msg_convert/convert.hpp"
@@ -31,7 +34,10 @@ class ArmSimContract : public ::testing::Test {
     timeouts.camera_move_s = 30;
     timeouts.grasp_execution_s = 120;
     arm_sim_ = std::make_unique<service_clients::ArmSimClient>(*node_, timeouts);
-    service_ = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_ARM_SIM_SERVICE, "arm_sim", domain_.id());
+    // No settled-scene cache: these tests need resets that settle (the BUSY gate below); the cache
+    // has its own test at the end.
+    service_ = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_ARM_SIM_SERVICE, "arm_sim", domain_.id(),
+                                                         std::vector<std::string>{"--scene-cache-dir", "off"});
     std::string why;
     ASSERT_TRUE(service_->wait_ready(*status_, Millis(30000), &why)) << why;
     ASSERT_TRUE(frames_->wait_for_writers(1, Millis(10000)));
@@ -307,6 +313,53 @@ TEST_F(ArmSimContract, RequestWhileBusyIsRefused) {
   ASSERT_FALSE(second) << "expected a refusal";
   EXPECT_EQ(second.failure().status, msg::STATUS_BUSY);
   EXPECT_TRUE(slow.get().ok());
+}
+
+// Settled scenes persist across processes: a second arm_sim resets the seed from the cache folder
+// (no settling, the same poses bit for bit), and a damaged entry is reported, settled again and
+// rewritten, never trusted.
+TEST_F(ArmSimContract, ASecondProcessTakesTheSettledSceneFromTheCacheAndADamagedEntryIsSettledAgain) {
+  const std::string cache = testing::make_temp_dir("scene_cache");
+  auto restart = [&] {
+    EXPECT_EQ(service_->stop(), 0) << service_->log_tail();
+    service_ = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_ARM_SIM_SERVICE, "arm_sim", domain_.id(),
+                                                         std::vector<std::string>{"--scene-cache-dir", cache});
+    std::string why;
+    ASSERT_TRUE(service_->wait_ready(*status_, Millis(30000), &why)) << why;
+  };
+  restart();
+  const auto settled = reset(21);
+  ASSERT_TRUE(settled) << settled.failure().reason;
+  EXPECT_NE(service_->log_tail().find("(settled)"), std::string::npos) << service_->log_tail();
+  std::vector<std::string> entries;
+  for (const auto& e : std::filesystem::directory_iterator(cache)) entries.push_back(e.path().string());
+  ASSERT_EQ(entries.size(), 1u) << "one file per settled scene";
+  EXPECT_NE(entries[0].find("pile-seed21-"), std::string::npos) << entries[0];
+
+  restart();
+  const auto cached = reset(21);
+  ASSERT_TRUE(cached) << cached.failure().reason;
+  EXPECT_NE(service_->log_tail().find("(settled-scene cache)"), std::string::npos) << service_->log_tail();
+  EXPECT_EQ(cached->scene_hash(), settled->scene_hash());
+  EXPECT_EQ(cached->target_object_id(), settled->target_object_id());
+  ASSERT_EQ(cached->objects().size(), settled->objects().size());
+  for (size_t i = 0; i < cached->objects().size(); ++i) {
+    EXPECT_EQ(cached->objects()[i].object_id(), settled->objects()[i].object_id());
+    EXPECT_EQ(msg_convert::to_pose(cached->objects()[i].pose()).matrix(),
+              msg_convert::to_pose(settled->objects()[i].pose()).matrix());
+  }
+
+  std::ofstream(entries[0]) << "{\"format\": \"agdds.settled_scene.v1\", \"objects\": [";
+  restart();
+  const auto resettled = reset(21);
+  ASSERT_TRUE(resettled) << resettled.failure().reason;
+  EXPECT_NE(service_->log_tail().find("settled-scene cache: ignored " + entries[0]), std::string::npos)
+      << service_->log_tail();
+  EXPECT_NE(service_->log_tail().find("(settled)"), std::string::npos) << service_->log_tail();
+  EXPECT_EQ(resettled->scene_hash(), settled->scene_hash());
+  std::ifstream rewritten(entries[0]);
+  const std::string text((std::istreambuf_iterator<char>(rewritten)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"pose_hash\""), std::string::npos) << "the entry is rewritten whole:\n" << text;
 }
 
 }  // namespace

@@ -45,7 +45,7 @@ name: contract_signals
 services:
   - name: arm_sim
     executable: arm_sim_service
-    args: ["--width", "160", "--height", "120", "--scene-cache", "0"]
+    args: ["--width", "160", "--height", "120", "--scene-cache", "0", "--scene-cache-dir", "off"]
   - name: mapping
     executable: mapping_service
     args: )" << mapping_args << R"(

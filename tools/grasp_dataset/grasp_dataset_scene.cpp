@@ -23,8 +23,12 @@ arm_sim::Scene generate_dataset_scene(std::uint64_t seed, arm_sim::SettleReport*
   const SceneChoice choice = scene_choice(seed);
   arm_sim::SceneOptions so;
   so.object_count = choice.objects;
+  so.cache_dir = arm_sim::default_scene_cache_dir();
+  arm_sim::SettleReport local;
+  if (!settle) settle = &local;
   arm_sim::Scene scene = choice.kind == "packed" ? arm_sim::generate_packed_scene(seed, so, settle)
                                                  : arm_sim::generate_pile_scene(seed, so, settle);
+  if (!settle->cache_problem.empty()) std::fprintf(stderr, "settled-scene cache: %s\n", settle->cache_problem.c_str());
   if (choice.kind == "single") scene.kind = "single";
   if (scene.objects.empty() || scene.target_id < 0) throw std::runtime_error("the generated scene is empty");
   return scene;

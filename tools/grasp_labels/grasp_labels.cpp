@@ -172,8 +172,10 @@ int run(int argc, char** argv) {
   const robot::RobotDescription robot = robot::parse_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
   arm_sim::SceneOptions so;
   so.object_count = kind == "single" ? 1 : objects;
+  so.cache_dir = arm_sim::default_scene_cache_dir();
   arm_sim::SettleReport rep;
   arm_sim::Scene scene = kind == "pile" ? arm_sim::generate_pile_scene(seed, so, &rep) : arm_sim::generate_packed_scene(seed, so, &rep);
+  if (!rep.cache_problem.empty()) std::fprintf(stderr, "settled-scene cache: %s\n", rep.cache_problem.c_str());
   if (kind == "single") scene.kind = "single";
   if (scene.objects.empty()) throw std::runtime_error("the generated scene is empty");
   if (target >= 0) {

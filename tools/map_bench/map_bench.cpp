@@ -101,7 +101,9 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   for (int s = first_seed; s < first_seed + seeds; ++s) {
-    const arm_sim::Scene scene = arm_sim::generate_pile_scene(static_cast<std::uint64_t>(s));
+    arm_sim::SceneOptions so;
+    so.cache_dir = arm_sim::default_scene_cache_dir();
+    const arm_sim::Scene scene = arm_sim::generate_pile_scene(static_cast<std::uint64_t>(s), so);
     const Eigen::Vector3d centre = scene.object(scene.target_id).world_T_object.translation();
     // The orchestrator's fixed views, two more from the other sides, and a held-out view between.
     std::vector<geometry::Pose> poses = views::fixed_views(centre, 0.40, 35 * M_PI / 180, {M_PI / 2, 3 * M_PI / 2});

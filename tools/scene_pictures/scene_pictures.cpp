@@ -61,10 +61,13 @@ int run(int argc, char** argv) {
   }
 
   arm_sim::SettleReport rep;
-  const arm_sim::Scene scene = kind == "pile" ? arm_sim::generate_pile_scene(seed, {}, &rep)
-                                              : arm_sim::generate_packed_scene(seed, {}, &rep);
-  std::printf("%s scene seed %llu: %zu objects, target %d, settling %.2f s CPU\n", kind.c_str(), (unsigned long long)seed,
-              scene.objects.size(), scene.target_id, rep.cpu_s);
+  arm_sim::SceneOptions so;
+  so.cache_dir = arm_sim::default_scene_cache_dir();
+  const arm_sim::Scene scene = kind == "pile" ? arm_sim::generate_pile_scene(seed, so, &rep)
+                                              : arm_sim::generate_packed_scene(seed, so, &rep);
+  if (!rep.cache_problem.empty()) std::fprintf(stderr, "settled-scene cache: %s\n", rep.cache_problem.c_str());
+  std::printf("%s scene seed %llu: %zu objects, target %d, settling %.2f s CPU%s\n", kind.c_str(), (unsigned long long)seed,
+              scene.objects.size(), scene.target_id, rep.cpu_s, rep.from_cache ? " (settled-scene cache)" : "");
   const auto model = robot::RobotModel::from_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
   const arm_sim::RobotAppearance looks(model);
   const auto cam = camera::PinholeCamera::from_horizontal_fov(width, height, M_PI / 2);

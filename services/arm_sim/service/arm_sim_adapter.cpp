@@ -95,9 +95,10 @@ Expected<msg::SceneDescription> ArmSimAdapter::on_scene_reset(const msg::SceneRe
   announced.reply().request_id(req.request().request_id());
   announced.reply().stamp(dds::now_stamp());
   episode_scene_.write(announced);
-  spdlog::info("scene {} ({}, seed {}): {} objects, target {}, hash {:016x}, {:.2f} s", episode_id_, scene->kind,
+  if (!world_.last_cache_problem().empty()) spdlog::warn("settled-scene cache: {}", world_.last_cache_problem());
+  spdlog::info("scene {} ({}, seed {}): {} objects, target {}, hash {:016x}, {:.2f} s ({})", episode_id_, scene->kind,
                req.seed(), scene->objects.size(), scene->target_id, scene->pose_hash(),
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), world_.last_scene_source());
   return rep;
 }
 

@@ -41,18 +41,24 @@ Expected<const Scene*> ArmWorld::reset(SceneKind kind, uint32_t seed, int num_ob
   SceneOptions opts;
   opts.object_count = kind == SceneKind::kSingle ? 1 : num_objects;
   opts.cancelled = config_.cancelled;
+  opts.cache_dir = config_.scene_cache_dir;
+  last_cache_problem_.clear();
   auto kept = std::find_if(settled_.begin(), settled_.end(), [&](const SettledScene& c) {
     return c.kind == kind && c.seed == seed && c.object_count == opts.object_count;
   });
   Scene s;
   if (kept != settled_.end()) {
     s = kept->scene;
+    last_scene_source_ = "kept in memory";
   } else {
+    SettleReport rep;
     try {
-      s = kind == SceneKind::kPile ? generate_pile_scene(seed, opts) : generate_packed_scene(seed, opts);
+      s = kind == SceneKind::kPile ? generate_pile_scene(seed, opts, &rep) : generate_packed_scene(seed, opts, &rep);
     } catch (const SceneCancelled&) {
       return Failure{msg::STATUS_INTERNAL, "scene reset cancelled: arm_sim is stopping"};
     }
+    last_scene_source_ = rep.from_cache ? "settled-scene cache" : "settled";
+    last_cache_problem_ = rep.cache_problem;
     if (kind == SceneKind::kSingle) s.kind = "single";
     if (config_.scene_cache_size > 0) {
       settled_.push_front({kind, seed, opts.object_count, s});

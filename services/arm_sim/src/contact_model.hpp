@@ -7,6 +7,7 @@
 
 namespace agdds::arm_sim {
 
+// Changing anything here moves resting poses: change kSettleVersion (scene_settling.hpp) too.
 // Stiff enough that a 0.4 kg object sinks about a millimetre into the table, soft enough for
 // CPodes to take millisecond steps (a 1 cm layer was twice as slow to settle).
 constexpr double kContactStiffnessPa = 1e6;

@@ -3,6 +3,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "fnv1a.hpp"
+
 namespace agdds::arm_sim {
 
 const SceneObject& Scene::object(int id) const {
@@ -12,22 +14,14 @@ const SceneObject& Scene::object(int id) const {
 }
 
 std::uint64_t Scene::pose_hash() const {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i) {
-      h ^= p[i];
-      h *= 1099511628211ull;
-    }
-  };
-  mix(&target_id, sizeof target_id);
+  Fnv1a f;
+  f.mix_value(target_id);
   for (const auto& o : objects) {
-    const int family = static_cast<int>(o.model.family);
-    mix(&o.id, sizeof o.id);
-    mix(&family, sizeof family);
-    mix(o.world_T_object.matrix().data(), 16 * sizeof(double));
+    f.mix_value(o.id);
+    f.mix_value(static_cast<int>(o.model.family));
+    f.mix(o.world_T_object.matrix().data(), 16 * sizeof(double));
   }
-  return h;
+  return f.h;
 }
 
 }  // namespace agdds::arm_sim

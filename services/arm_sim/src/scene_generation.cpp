@@ -7,6 +7,7 @@
 
 #include "cpu_time.hpp"
 #include "scene_settling.hpp"
+#include "settled_scene_cache.hpp"
 
 namespace agdds::arm_sim {
 namespace {
@@ -89,19 +90,26 @@ Scene generate_pile_scene(std::uint64_t seed, const SceneOptions& opt, SettleRep
     o.world_T_object.translation() = centre - o.world_T_object.linear() * o.model.bounds_centre_m;
   }
 
-  SettleOptions s;
-  s.cancelled = opt.cancelled;
-  s.walls = true;
-  s.wall_min_xy = c - Eigen::Vector2d::Constant(half);
-  s.wall_max_xy = c + Eigen::Vector2d::Constant(half);
-  s.max_time_s = opt.settle_with_box_s;
-  double simulated = settle_objects(scene.objects, scene.table, s);
-  s.walls = false;
-  s.max_time_s = opt.settle_without_box_s;
-  simulated += settle_objects(scene.objects, scene.table, s);
-  const int removed = remove_strays(scene, opt.keep_radius_m);
-  choose_target(scene, rng);
-  if (report) *report = {simulated, cpu_seconds() - cpu0, removed};
+  SettleReport rep;
+  const std::uint64_t key = settle_key(scene, opt);
+  if (!load_settled_scene(opt.cache_dir, key, scene, rep)) {
+    SettleOptions s;
+    s.cancelled = opt.cancelled;
+    s.walls = true;
+    s.wall_min_xy = c - Eigen::Vector2d::Constant(half);
+    s.wall_max_xy = c + Eigen::Vector2d::Constant(half);
+    s.max_time_s = opt.settle_with_box_s;
+    rep.simulated_s = settle_objects(scene.objects, scene.table, s);
+    s.walls = false;
+    s.max_time_s = opt.settle_without_box_s;
+    rep.simulated_s += settle_objects(scene.objects, scene.table, s);
+    rep.removed_objects = remove_strays(scene, opt.keep_radius_m);
+    choose_target(scene, rng);
+    rep.cpu_s = cpu_seconds() - cpu0;
+    store_settled_scene(opt.cache_dir, key, scene, rep);
+  }
+  rep.cpu_s = cpu_seconds() - cpu0;
+  if (report) *report = rep;
   return scene;
 }
 
@@ -132,13 +140,20 @@ Scene generate_packed_scene(std::uint64_t seed, const SceneOptions& opt, SettleR
     }
   }
   const int unplaced = opt.object_count - static_cast<int>(scene.objects.size());
-  SettleOptions s;
-  s.cancelled = opt.cancelled;
-  s.max_time_s = opt.settle_without_box_s * 0.5;
-  const double simulated = settle_objects(scene.objects, scene.table, s);
-  const int removed = remove_strays(scene, opt.keep_radius_m);
-  choose_target(scene, rng);
-  if (report) *report = {simulated, cpu_seconds() - cpu0, removed + unplaced};
+  SettleReport rep;
+  const std::uint64_t key = settle_key(scene, opt);
+  if (!load_settled_scene(opt.cache_dir, key, scene, rep)) {
+    SettleOptions s;
+    s.cancelled = opt.cancelled;
+    s.max_time_s = opt.settle_without_box_s * 0.5;
+    rep.simulated_s = settle_objects(scene.objects, scene.table, s);
+    rep.removed_objects = remove_strays(scene, opt.keep_radius_m) + unplaced;
+    choose_target(scene, rng);
+    rep.cpu_s = cpu_seconds() - cpu0;
+    store_settled_scene(opt.cache_dir, key, scene, rep);
+  }
+  rep.cpu_s = cpu_seconds() - cpu0;
+  if (report) *report = rep;
   return scene;
 }
 

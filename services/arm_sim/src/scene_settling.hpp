@@ -9,6 +9,11 @@
 
 namespace agdds::arm_sim {
 
+/// Version of the settling code for the settled-scene cache: change it with anything that moves
+/// resting poses (this file's integrator settings, damping, rest test; contact_model.hpp's
+/// constants and surfaces; the object bodies), so that no cached pose of the old code is reused.
+inline constexpr const char* kSettleVersion = "settle-1 (CPodes BDF 1e-2, 10 ms steps, damping 0.04, EF contact 1e6 Pa)";
+
 struct SettleOptions {
   bool walls = false;  ///< four vertical walls around [wall_min, wall_max] (a box without lid)
   Eigen::Vector2d wall_min_xy{0, 0}, wall_max_xy{0, 0};

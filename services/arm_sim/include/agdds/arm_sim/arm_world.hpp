@@ -38,6 +38,8 @@ struct WorldConfig {
   /// Settled scenes kept by reset(), newest first: a benchmark that runs every policy on the same
   /// seed settles each scene once (settling is deterministic, so a kept scene is the same scene).
   std::size_t scene_cache_size = 16;
+  /// Settled scenes on disk (SceneOptions::cache_dir): a seed settles once per machine. Empty: none.
+  std::string scene_cache_dir;
   /// Polled during long work (settling a scene): true ends it with a Failure (the service passes
   /// its shutdown flag, so SIGTERM during settling stops within a fraction of a second).
   std::function<bool()> cancelled;
@@ -84,6 +86,10 @@ class ArmWorld {
   /// id must exist in the scene (NOT_FOUND otherwise); num_objects outside 1..30 is INVALID_ARGUMENT.
   /// The pointer stays valid until the next reset/set_scene.
   Expected<const Scene*> reset(SceneKind kind, uint32_t seed, int num_objects, int target_id);
+  /// Where the last reset's scene came from ("kept in memory", "settled-scene cache" or "settled"),
+  /// and why the disk cache could not be used, if it could not (empty otherwise).
+  const std::string& last_scene_source() const { return last_scene_source_; }
+  const std::string& last_cache_problem() const { return last_cache_problem_; }
   /// Takes a scene built elsewhere (tools that generated it already); the arm goes to the ready
   /// configuration. Precondition (throws std::invalid_argument / std::out_of_range): the scene has
   /// objects and its target.
@@ -134,6 +140,7 @@ class ArmWorld {
     int object_count;
     Scene scene;
   };
+  std::string last_scene_source_, last_cache_problem_;
   std::deque<SettledScene> settled_;  ///< scene_cache_size most recent generated scenes
   /// The scene's objects and table as obstacles: with the arm's clearance, and touching only.
   std::optional<robot::CollisionChecker> clearance_check_, touch_check_;
