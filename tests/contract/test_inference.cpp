@@ -117,7 +117,9 @@ TEST_F(InferenceContract, GivenAMapThenASortedGraspSetAndItsEntropyGradientComeB
   double eta = 0;
   for (std::size_t i = 0; i < set.grasps().size(); ++i) {
     const msg::Grasp& g = set.grasps()[i];
-    if (i > 0) EXPECT_LE(g.p_success(), set.grasps()[i - 1].p_success()) << "sorted by p_S";
+    if (i > 0) {
+      EXPECT_LE(g.p_success(), set.grasps()[i - 1].p_success()) << "sorted by p_S";
+    }
     EXPECT_GE(g.p_success(), 0.0);
     EXPECT_LE(g.p_success() + g.p_failure(), 1.0 + 1e-9);
     EXPECT_GE(g.width_m(), 0.0);

@@ -83,8 +83,9 @@ job:
   for (std::string line; std::getline(lines, line);) results.push_back(nlohmann::json::parse(line));
   ASSERT_GE(results.size(), 2u) << log;
   EXPECT_TRUE(results[1].at("completed").get<bool>()) << "the episode after the restart ran: " << results[1].dump();
-  if (!results[0].at("completed").get<bool>())  // the killed call fails naming the service
+  if (!results[0].at("completed").get<bool>()) {  // the killed call fails naming the service
     EXPECT_NE(results[0].at("failure").at("reason").get<std::string>().find("inference"), std::string::npos) << results[0].dump();
+  }
 }
 
 }  // namespace

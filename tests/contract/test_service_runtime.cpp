@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <future>
 #include <nlohmann/json.hpp>
 
@@ -166,6 +169,35 @@ TEST_F(ServiceRuntimeContract, ShutdownCommandIsAnsweredThenTheServiceExits) {
   auto code = service_->child().wait(Millis(10000));
   ASSERT_TRUE(code);
   EXPECT_EQ(*code, 0);
+}
+
+// A call made the moment a server appears is answered, never lost in the gap where the client has
+// matched the server but the server's reply writer has not yet matched the client (replies are
+// TRANSIENT_LOCAL, deploy/profiles/qos.xml). Each round: a fresh service process and a fresh
+// client, which waits for the server and calls at once, without waiting for READY.
+TEST(ServiceRuntimeFreshServer, ACallMadeAsSoonAsTheServerIsMatchedIsAnswered) {
+  testing::DomainLease domain;
+  dds::DdsOptions opts;
+  opts.domain_id = domain.id();
+  constexpr int kRounds = 6;
+  int answered = 0;
+  std::vector<double> wait_s;
+  for (int round = 0; round < kRounds; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    testing::ServiceProcess service(AGDDS_BIN_DDS_BENCH, "dds_bench_echo", domain.id(), {"echo"});
+    dds::Node node("fresh_client_" + std::to_string(round), opts);
+    CommandClient client(node, dds::topics::service_command_request(), dds::topics::service_command_reply());
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_TRUE(client.wait_for_server(Millis(20000))) << service.log_tail();
+    wait_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const auto r = client.call(command("dds_bench_echo", msg::COMMAND_PING), Millis(5000));
+    EXPECT_TRUE(r.ok()) << r.error << "\n" << service.log_tail();
+    answered += r.ok();
+    EXPECT_EQ(service.stop(), 0);
+  }
+  std::printf("[ figures  ] %d of %d calls made as soon as a fresh server matched were answered (matched after %.2f-%.2f s)\n",
+              answered, kRounds, *std::min_element(wait_s.begin(), wait_s.end()),
+              *std::max_element(wait_s.begin(), wait_s.end()));
 }
 
 }  // namespace

@@ -139,14 +139,18 @@ class ViewSelectionContract : public ::testing::Test {
     ASSERT_TRUE(frames_->wait_for_readers(1, Millis(10000)));
   }
   void TearDown() override {
-    if (service_) EXPECT_EQ(service_->stop(), 0);
+    if (service_) {
+      EXPECT_EQ(service_->stop(), 0);
+    }
   }
   // Version `version` of "ep1": map + H_D, and the gradient unless told otherwise.
   void publish_version(std::uint64_t version, bool gradient = true) { publish_version(map_, version, gradient); }
   void publish_version(const splat::GaussianMap& map, std::uint64_t version, bool gradient) {
     ASSERT_TRUE(fishers_->write(fisher_msg(map, "ep1", version)));
     ASSERT_TRUE(maps_->write(map_msg(map, "ep1", version)));
-    if (gradient) ASSERT_TRUE(gradients_->write(gradient_msg(map, "ep1", version)));
+    if (gradient) {
+      ASSERT_TRUE(gradients_->write(gradient_msg(map, "ep1", version)));
+    }
   }
   void publish_frames() { publish_frames(map_); }
   void publish_frames(const splat::GaussianMap& map) {
@@ -197,7 +201,9 @@ class ViewSelectionContract : public ::testing::Test {
     EXPECT_EQ(rep.best().candidate_index(), best_i) << "the best is the argmax of the reachable scores";
     EXPECT_EQ(rep.best().score(), best);
     EXPECT_EQ(rep.best().camera_pose().position().x(), rep.candidates()[best_i].camera_pose().position().x());
-    if (positive_best) EXPECT_GT(best, 0.0);
+    if (positive_best) {
+      EXPECT_GT(best, 0.0);
+    }
     EXPECT_GT(rep.compute_time_s(), 0.0);
   }
   static void expect_same(const msg::ViewSelectReply& a, const msg::ViewSelectReply& b) {

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -52,10 +53,39 @@ std::set<std::string> shm_entries() {
   return out;
 }
 
+namespace {
+// /dev/shm names some live process maps now (from /proc/<pid>/maps).
+std::set<std::string> shm_mapped_by_live_processes() {
+  std::set<std::string> out;
+  DIR* proc = opendir("/proc");
+  if (!proc) return out;
+  while (dirent* e = readdir(proc)) {
+    if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
+    std::ifstream maps(std::string("/proc/") + e->d_name + "/maps");
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find("/dev/shm/");
+      if (at == std::string::npos) continue;
+      std::string name = line.substr(at + 9);
+      if (const auto sp = name.find(' '); sp != std::string::npos) name.resize(sp);  // "(deleted)"
+      out.insert(name);
+    }
+  }
+  closedir(proc);
+  return out;
+}
+}  // namespace
+
 std::vector<std::string> new_entries(const std::set<std::string>& before, const std::set<std::string>& after) {
+  const std::set<std::string> in_use = shm_mapped_by_live_processes();
+  auto used = [&](std::string n) {
+    for (const char* suffix : {"_el", "_mutex"})
+      if (n.size() > std::strlen(suffix) && n.compare(n.size() - std::strlen(suffix), std::string::npos, suffix) == 0)
+        n.resize(n.size() - std::strlen(suffix));
+    return in_use.count(n) > 0;
+  };
   std::vector<std::string> out;
   for (const auto& n : after)
-    if (!before.count(n)) out.push_back(n);
+    if (!before.count(n) && !used(n)) out.push_back(n);
   return out;
 }
 

@@ -34,7 +34,8 @@ class DomainLease {
 /// Names of the entries in /dev/shm (Fast DDS segments, port queues, data-sharing pools).
 std::set<std::string> shm_entries();
 
-/// Entries of `after` that are not in `before`.
+/// Entries of `after` that are not in `before` and that no live process maps (a segment, or its
+/// "_el" / "_mutex" lock, of another process running beside the test is not a leftover).
 std::vector<std::string> new_entries(const std::set<std::string>& before, const std::set<std::string>& after);
 
 /// A service binary running as its own process on `domain`, with its log in the test's temp dir.
