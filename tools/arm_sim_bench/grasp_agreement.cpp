@@ -46,6 +46,7 @@ void write_picture(const std::string& path, const arm_sim::ArmWorld& world, cons
       o.robot_q = q;
     }
     o.extra_items = extra;
+    o.robot_opacity = 0.45f;  // the fingers and the target show through the hand
     const arm_sim::RgbdFrame f = arm_sim::render_scene(s, cam, view, o);
     return image_io::RgbImage{f.width, f.height, f.rgb};
   };

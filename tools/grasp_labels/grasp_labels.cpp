@@ -115,6 +115,7 @@ void write_grasp_picture(const std::string& path, const arm_sim::Scene& scene, c
   auto render = [&](const arm_sim::Scene& s, const Pose& world_T_hand, double finger_q0, double finger_q1) {
     arm_sim::SceneRenderOptions o;
     o.extra_items = hand.items(world_T_hand, {finger_q0, finger_q1});
+    o.robot_opacity = 0.45f;  // the fingers and the target show through the palm
     const arm_sim::RgbdFrame f = arm_sim::render_scene(s, cam, view, o);
     return image_io::RgbImage{f.width, f.height, f.rgb};
   };
@@ -163,7 +164,7 @@ int run(int argc, char** argv) {
   // Everything that can refuse the run without the scene is checked before its settling (~10 s).
   const bool exists = std::filesystem::exists(out) && std::filesystem::file_size(out) > 0;
   if (exists && !resume) throw std::runtime_error(out + " exists: pass --resume to continue it, or choose another --out");
-  for (const std::filesystem::path dir : {std::filesystem::path(out).parent_path(), std::filesystem::path(pictures_dir)}) {
+  for (const std::filesystem::path& dir : {std::filesystem::path(out).parent_path(), std::filesystem::path(pictures_dir)}) {
     std::error_code ec;
     if (!dir.empty()) std::filesystem::create_directories(dir, ec);
     if (ec) throw std::runtime_error("cannot create the folder " + dir.string() + ": " + ec.message());

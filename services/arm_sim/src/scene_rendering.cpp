@@ -1,5 +1,6 @@
 #include "agdds/arm_sim/scene_rendering.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace agdds::arm_sim {
@@ -87,6 +88,7 @@ RgbdFrame render_scene(const Scene& scene, const camera::PinholeCamera& camera, 
     items.push_back({&obj.model.render_mesh, obj.world_T_object, object_colour(obj.id),
                      static_cast<std::uint16_t>(kInstanceFirstObject + obj.id)});
   }
+  const size_t scene_items = items.size();  // the table and the objects; the robot and extras follow
   if (o.robot) {
     const std::vector<RenderItem> robot_items = o.robot->items(o.robot_q, o.world_T_robot_base);
     items.insert(items.end(), robot_items.begin(), robot_items.end());
@@ -94,7 +96,28 @@ RgbdFrame render_scene(const Scene& scene, const camera::PinholeCamera& camera, 
   items.insert(items.end(), o.extra_items.begin(), o.extra_items.end());
   const std::uint16_t target =
       scene.target_id >= 0 ? static_cast<std::uint16_t>(kInstanceFirstObject + scene.target_id) : kInstanceNone;
-  return render_rgbd(items, camera, world_T_camera, target, o.noise);
+  RgbdFrame frame = render_rgbd(items, camera, world_T_camera, target, o.noise);
+  if (!(o.robot_opacity >= 1.0f) && items.size() > scene_items) {
+    if (!(o.robot_opacity > 0.0f)) throw std::invalid_argument("render_scene: robot_opacity must be in (0, 1]");
+    items.resize(scene_items);
+    const RgbdFrame behind = render_rgbd(items, camera, world_T_camera, target, {});
+    const float a = o.robot_opacity;
+    const int w = frame.width, h = frame.height;
+    auto robot_at = [&](int x, int y) {
+      return x >= 0 && y >= 0 && x < w && y < h && frame.instance[static_cast<size_t>(y) * w + x] == kInstanceRobot;
+    };
+    std::vector<std::uint8_t> rgb = frame.rgb;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (!robot_at(x, y)) continue;
+        const size_t i = 3 * (static_cast<size_t>(y) * w + x);
+        const bool edge = !robot_at(x - 1, y) || !robot_at(x + 1, y) || !robot_at(x, y - 1) || !robot_at(x, y + 1);
+        for (int c = 0; c < 3; ++c)
+          rgb[i + c] = edge ? 30 : static_cast<std::uint8_t>(std::lround(a * frame.rgb[i + c] + (1 - a) * behind.rgb[i + c]));
+      }
+    frame.rgb = std::move(rgb);
+  }
+  return frame;
 }
 
 }  // namespace agdds::arm_sim

@@ -88,6 +88,49 @@ TEST(RgbdRenderer, GivenAPileThenMostPixelsReturnDepthAndTheTargetIsVisibleWithS
   EXPECT_NE(n1.depth_m, clean.depth_m);
 }
 
+// Grasp pictures: a translucent hand shows the target behind it, outlined; depth and ids stay.
+TEST(RgbdRenderer, GivenATranslucentRobotThenTheTargetShowsThroughItAndItsOutlineIsDark) {
+  Scene s = empty_scene();
+  SceneObject box;
+  box.id = 3;
+  box.model.render_mesh = robot::make_box_mesh({0.1, 0.1, 0.1}, 2);
+  box.world_T_object.translation() = Eigen::Vector3d(0.5, 0.0, 0.05);
+  s.objects.push_back(box);
+  s.target_id = 3;
+  const robot::TriangleMesh plate = robot::make_box_mesh({0.04, 0.04, 0.01}, 1);
+  SceneRenderOptions opaque;
+  Pose plate_pose = Pose::Identity();
+  plate_pose.translation() = Eigen::Vector3d(0.5, 0.0, 0.3);
+  opaque.extra_items.push_back({&plate, plate_pose, Eigen::Vector3f(0.2f, 0.2f, 0.9f), kInstanceRobot});
+  SceneRenderOptions translucent = opaque;
+  translucent.robot_opacity = 0.4f;
+  const auto cam = default_camera();
+  const Pose view = geometry::look_at({0.5, 0.0, 0.6}, {0.5, 0.0, 0.0}, Eigen::Vector3d::UnitX());
+  const RgbdFrame hidden = render_scene(s, cam, view, opaque), seen = render_scene(s, cam, view, translucent);
+  const RgbdFrame bare = render_scene(s, cam, view);
+  const size_t centre = 120 * 320 + 160;
+  ASSERT_EQ(hidden.instance[centre], kInstanceRobot);
+  EXPECT_EQ(seen.depth_m, hidden.depth_m);
+  EXPECT_EQ(seen.instance, hidden.instance);
+  EXPECT_EQ(seen.target_mask, hidden.target_mask);
+  for (int c = 0; c < 3; ++c) {
+    const double expected = 0.4 * hidden.rgb[3 * centre + c] + 0.6 * bare.rgb[3 * centre + c];
+    EXPECT_NEAR(seen.rgb[3 * centre + c], expected, 1.0) << "channel " << c;
+  }
+  int changed = 0;
+  for (int c = 0; c < 3; ++c) changed += std::abs(seen.rgb[3 * centre + c] - hidden.rgb[3 * centre + c]);
+  EXPECT_GT(changed, 30) << "the box's colour shows through";
+  // The plate's outline: the first robot pixel along the centre row.
+  size_t edge = 120 * 320;
+  while (seen.instance[edge] != kInstanceRobot) ++edge;
+  EXPECT_EQ(seen.rgb[3 * edge], 30);
+  EXPECT_NE(hidden.rgb[3 * edge], 30);
+  // Outside the plate nothing changes.
+  EXPECT_EQ(seen.rgb[0], hidden.rgb[0]);
+  translucent.robot_opacity = 0.0f;
+  EXPECT_THROW(render_scene(s, cam, view, translucent), std::invalid_argument);
+}
+
 TEST(RgbdRenderer, GivenTheRobotThenItAppearsInAViewFromTheSide) {
   const auto model = robot::RobotModel::from_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
   const RobotAppearance looks(model);

@@ -57,6 +57,11 @@ struct SceneRenderOptions {
   Pose world_T_robot_base = Pose::Identity();
   std::vector<RenderItem> extra_items;     ///< drawn as well (e.g. a floating hand)
   DepthNoise noise;
+  /// Opacity of the robot and the extra items in the RGB image, in (0, 1]. Below 1 they are drawn
+  /// translucent with a dark outline, so what they hide (the target between the fingers, the
+  /// objects under the palm) shows through: for pictures of grasps. Depth, instance ids and the
+  /// target mask stay those of the opaque scene.
+  float robot_opacity = 1.0f;
 };
 
 /// Per-object colour used by render_scene (a fixed palette indexed by object id).
