@@ -31,9 +31,10 @@ std::string hostname() {
 // Fast DDS 2.9 and later). So each participant this process creates excuses one such entry (shown at
 // debug); any further one is a real overflow and stays a warning.
 //
-// "Automatically unmatching on ~WriterProxy" is teardown, not a fault either: a reader deleted while
-// a writer of the same process is still matched to it (a service hears its own status topic) tells
-// that it unmatches the pair itself (WriterProxy::~WriterProxy). Shown at debug.
+// "Automatically unmatching on ~WriterProxy" and "Data received when NO readers are listening" are
+// teardown, not faults either: a reader deleted while a writer of the same process is still matched
+// to it (a service hears its own status topic), and a sample still in flight when the process has
+// deleted its readers. Shown at debug.
 std::atomic<int> expected_shm_start_entries{0};
 
 class SpdlogConsumer : public fdds::LogConsumer {
@@ -47,8 +48,21 @@ class SpdlogConsumer : public fdds::LogConsumer {
       return;
     }
     if (e.message.find("Buffer is being invalidated") != std::string::npos) expected_shm_start_entries.store(0);
+    // A LAN profile whitelists loopback beside the LAN interface (deploy/lan): each send to a peer
+    // on another host is also tried from the loopback socket, which the kernel refuses (EINVAL).
+    if (category == std::string("RTPS_MSG_OUT") && e.message.rfind("Invalid argument", 0) == 0) {
+      spdlog::debug("fastdds {}: {} (a loopback socket cannot send to another host)", category, e.message);
+      return;
+    }
     if (e.message.find("Automatically unmatching on ~WriterProxy") != std::string::npos) {
       spdlog::debug("fastdds {}: {} (a reader deleted before a writer of this process)", category, e.message);
+      return;
+    }
+    // Samples in flight for a reader this process has just deleted (when stopping, or the duplicate
+    // check's short-lived status reader at start-up) arrive for no reader.
+    if (e.message.find("Data received when NO readers are listening") != std::string::npos ||
+        e.message.find("No Reader accepts this message") != std::string::npos) {
+      spdlog::debug("fastdds {}: {} (a sample for a reader already deleted)", category, e.message);
       return;
     }
     switch (e.kind) {

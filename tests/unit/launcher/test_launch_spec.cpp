@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <fstream>
 
 #include "launch_spec.hpp"
@@ -128,8 +130,13 @@ job:
 }
 
 TEST(LaunchSpec, TheShippedSpecsLoad) {
-  for (const char* name : {"episode.yaml", "benchmark.yaml", "benchmark-quick.yaml"})
-    EXPECT_NO_THROW(load_launch_spec(std::string(AGDDS_SOURCE_DIR) + "/deploy/launch/" + name)) << name;
+  int specs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(AGDDS_SOURCE_DIR) + "/deploy/launch")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++specs;
+    EXPECT_NO_THROW(load_launch_spec(entry.path().string())) << entry.path();
+  }
+  EXPECT_GE(specs, 6) << "episode, benchmark, benchmark-quick and the three LAN hosts";
 }
 
 TEST(LaunchSpec, ExpandsKnownVariablesAndRejectsUnknownOnes) {

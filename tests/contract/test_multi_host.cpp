@@ -1,0 +1,197 @@
+// Three "hosts" on one machine: network namespaces the test creates itself, joined by veth links to
+// a bridge, with no multicast between them. A discovery server (fastdds-tools) runs on host A; each
+// host's processes use the LAN profile made by deploy/lan/make-profile.sh for its own address.
+// Host A runs arm_sim and the episode (agdds_launch, job orchestrator), host B mapping and
+// inference, host C view_selection: a whole episode crosses the links. Nothing is sent outside the
+// namespaces (the CI network guard watches the real interfaces). Needs root (ip netns); skipped
+// with the reason otherwise.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "agdds/testing/contract_harness.hpp"
+
+namespace agdds {
+namespace {
+
+namespace fs = std::filesystem;
+using dds::Millis;
+
+std::string shell_output(const std::string& command) {
+  std::string out;
+  if (FILE* p = ::popen(command.c_str(), "r")) {
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    ::pclose(p);
+  }
+  return out;
+}
+
+bool run(const std::string& command) { return std::system((command + " > /dev/null 2>&1").c_str()) == 0; }
+
+// Namespaces <prefix>-a (bridge br0, 10.77.N.1), -b (10.77.N.2) and -c (10.77.N.3); removed on
+// destruction, which also ends every process still inside.
+class Hosts {
+ public:
+  Hosts() : prefix_("agdds" + std::to_string(::getpid())), subnet_("10.77." + std::to_string(20 + ::getpid() % 200)) {}
+  ~Hosts() {
+    for (const char* h : {"a", "b", "c"}) run("ip netns delete " + ns(h));
+  }
+  // Empty on success, otherwise what failed.
+  std::string create() {
+    for (const char* h : {"a", "b", "c"})
+      if (!run("ip netns add " + ns(h)) || !run("ip -n " + ns(h) + " link set lo up")) return "ip netns add " + ns(h);
+    const std::string a = "ip -n " + ns("a");
+    if (!run(a + " link add br0 type bridge") || !run(a + " link set br0 up") ||
+        !run(a + " addr add " + ip("a") + "/24 dev br0"))
+      return "the bridge in " + ns("a");
+    for (const char* h : {"b", "c"}) {
+      const std::string v = std::string("v") + h;
+      if (!run(a + " link add " + v + " type veth peer name eth0 netns " + ns(h)) ||
+          !run(a + " link set " + v + " master br0 up") || !run("ip -n " + ns(h) + " link set eth0 up") ||
+          !run("ip -n " + ns(h) + " addr add " + ip(h) + "/24 dev eth0"))
+        return "the link to " + ns(h);
+    }
+    return "";
+  }
+  std::string ns(const std::string& h) const { return prefix_ + "-" + h; }
+  std::string ip(const std::string& h) const { return subnet_ + (h == "a" ? ".1" : h == "b" ? ".2" : ".3"); }
+  /// Bytes received + sent by host h's link (B and C: eth0; A: the bridge).
+  long long link_bytes(const std::string& h) const {
+    const std::string dev = h == "a" ? "br0" : "eth0";
+    long long total = 0;
+    for (const char* dir : {"rx_bytes", "tx_bytes"})
+      total += std::atoll(shell_output("ip netns exec " + ns(h) + " cat /sys/class/net/" + dev + "/statistics/" + dir).c_str());
+    return total;
+  }
+
+ private:
+  std::string prefix_, subnet_;
+};
+
+process::ChildSpec in_host(const Hosts& hosts, const std::string& h, const std::string& executable,
+                           std::vector<std::string> args, const std::string& profile, const std::string& log) {
+  std::vector<std::string> all{"netns", "exec", hosts.ns(h), executable};
+  all.insert(all.end(), args.begin(), args.end());
+  return {"ip", all, {{"AGDDS_DDS_PROFILE", profile}}, log};
+}
+
+const char* kServicesB = R"(
+name: lan_host_b
+services:
+  - name: mapping
+    executable: mapping_service
+    args: ["--steps-per-view", "60"]
+  - name: inference
+    executable: inference_service
+)";
+const char* kServicesC = R"(
+name: lan_host_c
+services:
+  - name: view_selection
+    executable: view_selection_service
+)";
+const char* kEpisodeA = R"(
+name: lan_host_a
+services:
+  - name: arm_sim
+    executable: arm_sim_service
+    args: ["--width", "160", "--height", "120"]
+job:
+  executable: orchestrator
+  args: ["--scene", "packed", "--seed", "3", "--objects", "4", "--method", "activegrasp",
+         "--candidates", "24", "--ig-grasps", "32", "--ig-steps", "10", "--ig-fit-steps", "5",
+         "--exec-grasps", "64", "--exec-steps", "20", "--exec-fit-steps", "5", "--execute-top", "16",
+         "--out", "${RUN_DIR}/episode", "--results", "${RUN_DIR}/episodes.jsonl"]
+)";
+
+TEST(MultiHost, AnEpisodeRunsWithItsServicesOnThreeHostsThroughADiscoveryServer) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to create network namespaces (ip netns)";
+  Hosts hosts;
+  if (const std::string failed = hosts.create(); !failed.empty())
+    GTEST_SKIP() << "cannot create the test's network namespaces here (" << failed << "); run as root with ip netns";
+  testing::DomainLease domain;  // SHM is shared between namespaces: keep the domain apart from other tests
+  const std::string dir = testing::make_temp_dir("multi_host");
+  const std::string bin_dir = fs::path(AGDDS_BIN_AGDDS_LAUNCH).parent_path().string();
+  const std::string server = hosts.ip("a") + ":11811";
+  std::map<std::string, std::string> profile;
+  for (const char* h : {"a", "b", "c"}) {
+    profile[h] = dir + "/profile-" + h + ".xml";
+    const std::string make = std::string(AGDDS_SOURCE_DIR) + "/deploy/lan/make-profile.sh " + server + " " + hosts.ip(h);
+    ASSERT_EQ(std::system((make + " > " + profile[h]).c_str()), 0) << make;
+  }
+  std::ofstream(dir + "/b.yaml") << kServicesB;
+  std::ofstream(dir + "/c.yaml") << kServicesC;
+  std::ofstream(dir + "/a.yaml") << kEpisodeA;
+  const long long bytes_b0 = hosts.link_bytes("b"), bytes_c0 = hosts.link_bytes("c");
+
+  process::ChildProcess discovery({"ip",
+                                   {"netns", "exec", hosts.ns("a"), "fast-discovery-server", "-i", "0", "-l", hosts.ip("a"), "-p", "11811"},
+                                   {},
+                                   dir + "/discovery.log"});
+  ASSERT_TRUE(testing::wait_for_log(discovery, "Server is running", Millis(10000))) << discovery.log_tail();
+  auto launch = [&](const std::string& h, const std::string& spec) {
+    return std::make_unique<process::ChildProcess>(in_host(
+        hosts, h, AGDDS_BIN_AGDDS_LAUNCH,
+        {spec, "--bin-dir", bin_dir, "--run-dir", dir + "/run-" + h, "--domain", std::to_string(domain.id())}, profile[h],
+        dir + "/launch-" + h + ".log"));
+  };
+  auto host_b = launch("b", dir + "/b.yaml");
+  auto host_c = launch("c", dir + "/c.yaml");
+  ASSERT_TRUE(testing::wait_for_log(*host_b, "inference        READY", Millis(60000))) << host_b->log_tail();
+  ASSERT_TRUE(testing::wait_for_log(*host_c, "view_selection   READY", Millis(60000))) << host_c->log_tail();
+
+  // agdds_status on host A sees the services of hosts B and C through the server.
+  process::ChildProcess status(in_host(hosts, "a", AGDDS_BIN_AGDDS_STATUS, {"--domain", std::to_string(domain.id())},
+                                       profile["a"], dir + "/status.log"));
+  ASSERT_TRUE(status.wait(Millis(30000)));
+  const std::string table = status.log_tail();
+  for (const char* service : {"| mapping |", "| inference |", "| view_selection |"})
+    EXPECT_NE(table.find(service), std::string::npos) << service << " not heard from host A:\n" << table;
+
+  auto host_a = launch("a", dir + "/a.yaml");
+  const auto code = host_a->wait(Millis(300000));
+  ASSERT_TRUE(code) << "the episode did not end within 300 s\n" << host_a->log_tail();
+  EXPECT_EQ(*code, 0) << host_a->log_tail(20000) << "\nhost B:\n" << host_b->log_tail() << "\nhost C:\n" << host_c->log_tail();
+  std::ifstream results(dir + "/run-a/episodes.jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(results, line)) << host_a->log_tail(20000);
+  const auto j = nlohmann::json::parse(line);
+  EXPECT_TRUE(j.at("completed").get<bool>()) << line;
+  const std::string outcome = j.at("outcome");
+  EXPECT_TRUE(outcome == "success" || outcome == "drop" || outcome == "fail") << line;
+  std::ifstream report_file(dir + "/run-a/episode/report.json");  // one episode: --out is its folder
+  ASSERT_TRUE(report_file) << line;
+  const auto report = nlohmann::json::parse(report_file);
+  EXPECT_EQ(report.at("views").size(), 4u) << "2 fixed views and 2 chosen by view_selection on host C";
+
+  // The frames (A -> B, C), the maps (B -> A, C) and the replies crossed the links.
+  const double mb_b = (hosts.link_bytes("b") - bytes_b0) / 1e6, mb_c = (hosts.link_bytes("c") - bytes_c0) / 1e6;
+  std::printf("[ figures  ] the episode moved %.1f MB over host B's link and %.1f MB over host C's\n", mb_b, mb_c);
+  EXPECT_GT(mb_b, 1.0);
+  EXPECT_GT(mb_c, 1.0);
+  // Nothing alarming on any host: no Fast DDS warning in any service's log.
+  for (const char* h : {"a", "b", "c"})
+    for (const auto& entry : fs::directory_iterator(dir + "/run-" + h + "/logs")) {
+      std::ifstream in(entry.path());
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      EXPECT_EQ(text.find("fastdds RTPS"), std::string::npos) << entry.path() << "\n" << text;
+    }
+  for (auto* launcher : {host_b.get(), host_c.get()}) {
+    launcher->signal(SIGTERM);
+    EXPECT_TRUE(launcher->wait(Millis(30000))) << launcher->log_tail();
+  }
+}
+
+}  // namespace
+}  // namespace agdds
