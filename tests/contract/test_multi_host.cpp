@@ -18,6 +18,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
+#include <chrono>
+#include <memory>
+#include <vector>
 
 #include "agdds/testing/contract_harness.hpp"
 
@@ -115,82 +119,144 @@ job:
          "--out", "${RUN_DIR}/episode", "--results", "${RUN_DIR}/episodes.jsonl"]
 )";
 
-TEST(MultiHost, AnEpisodeRunsWithItsServicesOnThreeHostsThroughADiscoveryServer) {
-  if (::geteuid() != 0) GTEST_SKIP() << "needs root to create network namespaces (ip netns)";
-  Hosts hosts;
-  if (const std::string failed = hosts.create(); !failed.empty())
-    GTEST_SKIP() << "cannot create the test's network namespaces here (" << failed << "); run as root with ip netns";
-  testing::DomainLease domain;  // SHM is shared between namespaces: keep the domain apart from other tests
-  const std::string dir = testing::make_temp_dir("multi_host");
-  const std::string bin_dir = fs::path(AGDDS_BIN_AGDDS_LAUNCH).parent_path().string();
-  const std::string server = hosts.ip("a") + ":11811";
-  std::map<std::string, std::string> profile;
-  for (const char* h : {"a", "b", "c"}) {
-    profile[h] = dir + "/profile-" + h + ".xml";
-    const std::string make = std::string(AGDDS_SOURCE_DIR) + "/deploy/lan/make-profile.sh " + server + " " + hosts.ip(h);
-    ASSERT_EQ(std::system((make + " > " + profile[h]).c_str()), 0) << make;
+// The three hosts, their profiles, the discovery server on A and the services of B and C, READY.
+class MultiHost : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (::geteuid() != 0) GTEST_SKIP() << "needs root to create network namespaces (ip netns)";
+    if (const std::string failed = hosts_.create(); !failed.empty())
+      GTEST_SKIP() << "cannot create the test's network namespaces here (" << failed << "); run as root with ip netns";
+    dir_ = testing::make_temp_dir("multi_host");
+    const std::string server = hosts_.ip("a") + ":11811";
+    for (const char* h : {"a", "b", "c"}) {
+      profile_[h] = dir_ + "/profile-" + h + ".xml";
+      const std::string make = std::string(AGDDS_SOURCE_DIR) + "/deploy/lan/make-profile.sh " + server + " " + hosts_.ip(h);
+      ASSERT_EQ(std::system((make + " > " + profile_[h]).c_str()), 0) << make;
+    }
+    std::ofstream(dir_ + "/b.yaml") << kServicesB;
+    std::ofstream(dir_ + "/c.yaml") << kServicesC;
+    std::ofstream(dir_ + "/a.yaml") << kEpisodeA;
+    bytes_b0_ = hosts_.link_bytes("b");
+    bytes_c0_ = hosts_.link_bytes("c");
+    start_discovery_server();
+    host_b_ = launch("b", dir_ + "/b.yaml");
+    host_c_ = launch("c", dir_ + "/c.yaml");
+    ASSERT_TRUE(testing::wait_for_log(*host_b_, "inference        READY", Millis(60000))) << host_b_->log_tail();
+    ASSERT_TRUE(testing::wait_for_log(*host_c_, "view_selection   READY", Millis(60000))) << host_c_->log_tail();
   }
-  std::ofstream(dir + "/b.yaml") << kServicesB;
-  std::ofstream(dir + "/c.yaml") << kServicesC;
-  std::ofstream(dir + "/a.yaml") << kEpisodeA;
-  const long long bytes_b0 = hosts.link_bytes("b"), bytes_c0 = hosts.link_bytes("c");
+  void TearDown() override {
+    for (auto* launcher : {host_b_.get(), host_c_.get()})
+      if (launcher) {
+        launcher->signal(SIGTERM);
+        EXPECT_TRUE(launcher->wait(Millis(30000))) << launcher->log_tail();
+      }
+  }
 
-  process::ChildProcess discovery({"ip",
-                                   {"netns", "exec", hosts.ns("a"), "fast-discovery-server", "-i", "0", "-l", hosts.ip("a"), "-p", "11811"},
-                                   {},
-                                   dir + "/discovery.log"});
-  ASSERT_TRUE(testing::wait_for_log(discovery, "Server is running", Millis(10000))) << discovery.log_tail();
-  auto launch = [&](const std::string& h, const std::string& spec) {
-    return std::make_unique<process::ChildProcess>(in_host(
-        hosts, h, AGDDS_BIN_AGDDS_LAUNCH,
-        {spec, "--bin-dir", bin_dir, "--run-dir", dir + "/run-" + h, "--domain", std::to_string(domain.id())}, profile[h],
-        dir + "/launch-" + h + ".log"));
-  };
-  auto host_b = launch("b", dir + "/b.yaml");
-  auto host_c = launch("c", dir + "/c.yaml");
-  ASSERT_TRUE(testing::wait_for_log(*host_b, "inference        READY", Millis(60000))) << host_b->log_tail();
-  ASSERT_TRUE(testing::wait_for_log(*host_c, "view_selection   READY", Millis(60000))) << host_c->log_tail();
+  void start_discovery_server() {
+    // -b: the server keeps its discovery database in a backup file (in its working folder) and a
+    // restarted one resumes from it; without it, the clients that knew the old server (same GUID)
+    // never announce their endpoints to the new one.
+    const std::string server = "cd " + dir_ + " && exec fast-discovery-server -i 0 -l " + hosts_.ip("a") + " -p 11811 -b";
+    discovery_ = std::make_unique<process::ChildProcess>(process::ChildSpec{
+        "ip", {"netns", "exec", hosts_.ns("a"), "sh", "-c", server}, {}, dir_ + "/discovery-" + std::to_string(servers_started_++) + ".log"});
+    ASSERT_TRUE(testing::wait_for_log(*discovery_, "Server is running", Millis(10000))) << discovery_->log_tail();
+  }
+  std::unique_ptr<process::ChildProcess> launch(const std::string& h, const std::string& spec,
+                                                std::vector<std::string> job_args = {}) {
+    const std::string bin_dir = fs::path(AGDDS_BIN_AGDDS_LAUNCH).parent_path().string();
+    std::vector<std::string> args{spec, "--bin-dir", bin_dir, "--run-dir", dir_ + "/run-" + h, "--domain", std::to_string(domain_.id())};
+    if (!job_args.empty()) {
+      args.push_back("--");
+      args.insert(args.end(), job_args.begin(), job_args.end());
+    }
+    return std::make_unique<process::ChildProcess>(in_host(hosts_, h, AGDDS_BIN_AGDDS_LAUNCH, args, profile_[h],
+                                                           dir_ + "/launch-" + h + ".log"));
+  }
+  std::vector<nlohmann::json> results() const {
+    std::vector<nlohmann::json> out;
+    std::ifstream in(dir_ + "/run-a/episodes.jsonl");
+    for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
+    return out;
+  }
 
+  Hosts hosts_;
+  testing::DomainLease domain_;  // SHM is shared between namespaces: keep the domain apart from other tests
+  std::string dir_;
+  std::map<std::string, std::string> profile_;
+  long long bytes_b0_ = 0, bytes_c0_ = 0;
+  int servers_started_ = 0;
+  std::unique_ptr<process::ChildProcess> discovery_, host_b_, host_c_;
+};
+
+TEST_F(MultiHost, AnEpisodeRunsWithItsServicesOnThreeHostsThroughADiscoveryServer) {
   // agdds_status on host A sees the services of hosts B and C through the server.
-  process::ChildProcess status(in_host(hosts, "a", AGDDS_BIN_AGDDS_STATUS, {"--domain", std::to_string(domain.id())},
-                                       profile["a"], dir + "/status.log"));
+  process::ChildProcess status(in_host(hosts_, "a", AGDDS_BIN_AGDDS_STATUS, {"--domain", std::to_string(domain_.id())},
+                                       profile_["a"], dir_ + "/status.log"));
   ASSERT_TRUE(status.wait(Millis(30000)));
   const std::string table = status.log_tail();
   for (const char* service : {"| mapping |", "| inference |", "| view_selection |"})
     EXPECT_NE(table.find(service), std::string::npos) << service << " not heard from host A:\n" << table;
 
-  auto host_a = launch("a", dir + "/a.yaml");
+  auto host_a = launch("a", dir_ + "/a.yaml");
   const auto code = host_a->wait(Millis(300000));
   ASSERT_TRUE(code) << "the episode did not end within 300 s\n" << host_a->log_tail();
-  EXPECT_EQ(*code, 0) << host_a->log_tail(20000) << "\nhost B:\n" << host_b->log_tail() << "\nhost C:\n" << host_c->log_tail();
-  std::ifstream results(dir + "/run-a/episodes.jsonl");
-  std::string line;
-  ASSERT_TRUE(std::getline(results, line)) << host_a->log_tail(20000);
-  const auto j = nlohmann::json::parse(line);
-  EXPECT_TRUE(j.at("completed").get<bool>()) << line;
+  EXPECT_EQ(*code, 0) << host_a->log_tail(20000) << "\nhost B:\n" << host_b_->log_tail() << "\nhost C:\n" << host_c_->log_tail();
+  const auto episodes = results();
+  ASSERT_EQ(episodes.size(), 1u) << host_a->log_tail(20000);
+  const auto& j = episodes[0];
+  EXPECT_TRUE(j.at("completed").get<bool>()) << j.dump();
   const std::string outcome = j.at("outcome");
-  EXPECT_TRUE(outcome == "success" || outcome == "drop" || outcome == "fail") << line;
-  std::ifstream report_file(dir + "/run-a/episode/report.json");  // one episode: --out is its folder
-  ASSERT_TRUE(report_file) << line;
+  EXPECT_TRUE(outcome == "success" || outcome == "drop" || outcome == "fail") << j.dump();
+  std::ifstream report_file(dir_ + "/run-a/episode/report.json");  // one episode: --out is its folder
+  ASSERT_TRUE(report_file) << j.dump();
   const auto report = nlohmann::json::parse(report_file);
   EXPECT_EQ(report.at("views").size(), 4u) << "2 fixed views and 2 chosen by view_selection on host C";
 
   // The frames (A -> B, C), the maps (B -> A, C) and the replies crossed the links.
-  const double mb_b = (hosts.link_bytes("b") - bytes_b0) / 1e6, mb_c = (hosts.link_bytes("c") - bytes_c0) / 1e6;
+  const double mb_b = (hosts_.link_bytes("b") - bytes_b0_) / 1e6, mb_c = (hosts_.link_bytes("c") - bytes_c0_) / 1e6;
   std::printf("[ figures  ] the episode moved %.1f MB over host B's link and %.1f MB over host C's\n", mb_b, mb_c);
   EXPECT_GT(mb_b, 1.0);
   EXPECT_GT(mb_c, 1.0);
   // Nothing alarming on any host: no Fast DDS warning in any service's log.
   for (const char* h : {"a", "b", "c"})
-    for (const auto& entry : fs::directory_iterator(dir + "/run-" + h + "/logs")) {
+    for (const auto& entry : fs::directory_iterator(dir_ + "/run-" + h + "/logs")) {
       std::ifstream in(entry.path());
       const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       EXPECT_EQ(text.find("fastdds RTPS"), std::string::npos) << entry.path() << "\n" << text;
     }
-  for (auto* launcher : {host_b.get(), host_c.get()}) {
-    launcher->signal(SIGTERM);
-    EXPECT_TRUE(launcher->wait(Millis(30000))) << launcher->log_tail();
+}
+
+// Faults across hosts: the discovery server is killed and a new one started (it resumes from its
+// backup file); then host C's link goes down for 10 s in the middle of an episode. The services
+// find each other again, the episode hit by the outage ends (completed once the link is back: the
+// LAN profile's 30 s lease keeps every match through it; or failed with the reason), the next one
+// runs, and nothing hangs.
+TEST_F(MultiHost, AfterTheServerRestartsAndALinkIsDownFor10SecondsTheNextEpisodeRuns) {
+  discovery_->signal(SIGKILL);
+  ASSERT_TRUE(discovery_->wait(Millis(5000)));
+  start_discovery_server();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto host_a = launch("a", dir_ + "/a.yaml", {"--episodes", "2", "--service-timeout-s", "60"});
+  ASSERT_TRUE(testing::wait_for_log(*host_a, "waiting for the map of views [0,1]", Millis(120000))) << host_a->log_tail(20000);
+  ASSERT_TRUE(run("ip -n " + hosts_.ns("c") + " link set eth0 down"));
+  std::this_thread::sleep_for(std::chrono::seconds(10));
+  ASSERT_TRUE(run("ip -n " + hosts_.ns("c") + " link set eth0 up"));
+  const auto code = host_a->wait(Millis(300000));
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(code) << "the episodes did not end within 300 s\n" << host_a->log_tail(20000);
+  const auto episodes = results();
+  ASSERT_EQ(episodes.size(), 2u) << host_a->log_tail(20000);
+  const auto& hit = episodes[0];
+  if (!hit.at("completed").get<bool>()) {
+    const std::string reason = hit.at("failure").at("reason");
+    EXPECT_FALSE(reason.empty()) << hit.dump();
   }
+  EXPECT_TRUE(episodes[1].at("completed").get<bool>()) << "the episode after the outage runs: " << episodes[1].dump()
+                                                        << "\n" << host_a->log_tail(20000);
+  std::printf("[ figures  ] server restarted, host C's link down 10 s: episode 1 %s, episode 2 %s; %.1f s in all (exit %d)\n",
+              hit.at("completed").get<bool>() ? "completed" : ("failed: " + hit.at("failure").at("reason").get<std::string>()).c_str(),
+              episodes[1].at("completed").get<bool>() ? "completed" : "failed", took_s, *code);
 }
 
 }  // namespace

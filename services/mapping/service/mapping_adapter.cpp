@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "agdds/dds/time.hpp"
@@ -39,7 +40,56 @@ MappingAdapter::MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfi
       });
   runtime.subscribe<msg::SceneDescription>(dds::topics::episode_scene(),
                                            [this](const msg::SceneDescription& s) { on_scene(s); });
+  expiry_thread_ = std::thread([this] { expire_held_frames(); });
   runtime.subscribe<msg::RgbdFrame>(dds::topics::rgbd_frames(), [this](const msg::RgbdFrame& f) { on_frame(f); });
+}
+
+MappingAdapter::~MappingAdapter() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  held_cv_.notify_all();
+  expiry_thread_.join();
+}
+
+bool MappingAdapter::hold_if_episode_unknown(const msg::RgbdFrame& frame) {
+  const std::string episode = frame.episode_id().to_string();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (episode.empty() || episode == episode_id_ || held_.size() >= 8 ||
+        std::find(past_episodes_.begin(), past_episodes_.end(), episode) != past_episodes_.end())
+      return false;
+    held_.push_back({std::chrono::steady_clock::now(), frame});
+  }
+  held_cv_.notify_all();
+  spdlog::info("mapping: view {} of episode '{}' held until its scene arrives (up to {} ms)", frame.view_id(), episode,
+               kHoldUnknownEpisode.count());
+  return true;
+}
+
+void MappingAdapter::expire_held_frames() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stopping_) {
+    if (held_.empty()) {
+      held_cv_.wait(lock);
+      continue;
+    }
+    const auto due = held_.front().since + kHoldUnknownEpisode;
+    if (std::chrono::steady_clock::now() < due) {
+      held_cv_.wait_until(lock, due);
+      continue;
+    }
+    HeldFrame expired = std::move(held_.front());
+    held_.pop_front();
+    const std::string current = episode_id_;
+    lock.unlock();
+    const std::string episode = expired.frame.episode_id().to_string();
+    publish_frame_status(episode, expired.frame.view_id(),
+                         current.empty() ? "no scene yet: frames are accepted after arm_sim described a scene"
+                                         : "unknown episode '" + episode + "' (current episode: '" + current + "')");
+    lock.lock();
+  }
 }
 
 nlohmann::json MappingAdapter::describe() const {
@@ -65,6 +115,10 @@ void MappingAdapter::on_scene(const msg::SceneDescription& scene) {
   std::uint64_t generation;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!episode_id_.empty()) {
+      past_episodes_.push_back(episode_id_);
+      if (past_episodes_.size() > 64) past_episodes_.pop_front();
+    }
     episode_id_ = scene.episode_id().to_string();
     ++episode_generation_;
     accepted_views_.clear();
@@ -75,6 +129,19 @@ void MappingAdapter::on_scene(const msg::SceneDescription& scene) {
   spdlog::info("mapping: new episode '{}' (scene seed {}, {} objects): map reset", scene.episode_id().to_string(), scene.seed(),
                scene.objects().size());
   worker_->submit({generation});  // a run of the previous episode stops at its next progress point
+  // Frames of this episode that came before its scene: taken now, in arrival order.
+  std::vector<msg::RgbdFrame> released;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = held_.begin(); it != held_.end();)
+      if (it->frame.episode_id().to_string() == episode_id_) {
+        released.push_back(std::move(it->frame));
+        it = held_.erase(it);
+      } else {
+        ++it;
+      }
+  }
+  for (const msg::RgbdFrame& f : released) on_frame(f);
 }
 
 void MappingAdapter::publish_frame_status(const std::string& episode_id, std::uint32_t view_id,
@@ -93,6 +160,7 @@ void MappingAdapter::publish_frame_status(const std::string& episode_id, std::ui
 }
 
 void MappingAdapter::on_frame(const msg::RgbdFrame& m) {
+  if (hold_if_episode_unknown(m)) return;
   const std::string frame_episode = m.episode_id().to_string();
   std::string rejection;
   std::uint64_t generation = 0;

@@ -11,7 +11,10 @@
 // next progress point and that episode's map is dropped.
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <deque>
+#include <thread>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -34,6 +37,12 @@ struct MappingServiceConfig {
 class MappingAdapter {
  public:
   MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfig config);
+  ~MappingAdapter();
+
+  /// A frame of an episode whose scene has not arrived yet is held this long before it is refused:
+  /// across hosts the episode topic can match later than the frames' (discovery order is not
+  /// guaranteed), and the scene then arrives a moment after the first frame.
+  static constexpr std::chrono::milliseconds kHoldUnknownEpisode{1500};
 
  private:
   struct QueuedView {
@@ -49,6 +58,9 @@ class MappingAdapter {
   // DDS listener threads.
   void on_scene(const msg::SceneDescription& scene);
   void on_frame(const msg::RgbdFrame& frame);
+  // Holds the frame when its episode is neither the current one nor a past one; true if held.
+  bool hold_if_episode_unknown(const msg::RgbdFrame& frame);
+  void expire_held_frames();  ///< its own thread: refuses frames held longer than kHoldUnknownEpisode
   nlohmann::json describe() const;  ///< settings, current episode, views, latest version
   // Any thread.
   void publish_frame_status(const std::string& episode_id, std::uint32_t view_id, const std::string& rejection);
@@ -71,6 +83,15 @@ class MappingAdapter {
   std::vector<std::uint32_t> accepted_views_;  ///< of the current episode, in arrival order
   int first_width_ = 0, first_height_ = 0; ///< training size of the episode's first view
   std::deque<QueuedView> queue_;
+  struct HeldFrame {
+    std::chrono::steady_clock::time_point since;
+    msg::RgbdFrame frame;
+  };
+  std::deque<HeldFrame> held_;             ///< frames of episodes not announced yet (at most 8)
+  std::deque<std::string> past_episodes_;  ///< the last 64 episode ids before the current one
+  bool stopping_ = false;
+  std::condition_variable held_cv_;
+  std::thread expiry_thread_;
   // Latest state for DESCRIBE (written by the worker).
   std::uint64_t latest_version_ = 0;
   int latest_gaussians_ = 0;

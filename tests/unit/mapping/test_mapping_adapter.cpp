@@ -113,6 +113,28 @@ TEST_F(MappingAdapterTest, GivenFramesThenEachIsAcceptedOrRejectedWithItsReason)
   EXPECT_EQ(j.at("settings").at("min_views"), 3);
 }
 
+// Across hosts the episode topic can match after the frames' topic: a frame whose scene comes a
+// moment later is held and then accepted; one of an episode that is already over is refused at once.
+TEST_F(MappingAdapterTest, GivenAFrameJustBeforeItsSceneThenItIsHeldAndAcceptedOnceTheSceneArrives) {
+  describe_scene("ep1", 1);
+  ASSERT_TRUE(dds::poll_until([&] { return runtime_.describe().find("\"episode_id\":\"ep1\"") != std::string::npos; },
+                              Millis(5000)));
+  ASSERT_TRUE(frames_.write(frame("ep2", 0)));
+  std::this_thread::sleep_for(Millis(300));
+  EXPECT_FALSE(status_.take(Millis(10))) << "the frame was answered before its scene came";
+  describe_scene("ep2", 2);
+  auto st = status_.wait_for([](const msg::FrameStatus& s) { return s.episode_id().to_string() == "ep2"; }, Millis(5000));
+  ASSERT_TRUE(st);
+  EXPECT_TRUE(st->accepted()) << st->reason().to_string();
+  EXPECT_EQ(st->view_id(), 0u);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto stale = send(frame("ep1", 1));
+  EXPECT_FALSE(stale.accepted());
+  EXPECT_EQ(stale.reason(), "unknown episode 'ep1' (current episode: 'ep2')");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, MappingAdapter::kHoldUnknownEpisode) << "a past episode is not held";
+}
+
 // The log line of a cancelled training run says why it was cancelled: a new scene (naming the new
 // episode) or the service shutting down (it used to say "new scene or shutdown" for both).
 TEST(MappingAdapterCancel, TheLogSaysWhetherANewSceneOrTheShutdownCancelledTheRun) {
