@@ -19,14 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 using dds::Millis;
 
-int pid_in_log(const std::string& log, const std::string& service) {
-  const std::regex ready("\\[launch\\] " + service + " +(?:READY|restarted) +pid +([0-9]+)");
-  int pid = -1;
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), ready); it != std::sregex_iterator(); ++it)
-    pid = std::stoi((*it)[1]);  // the latest start
-  return pid;
-}
-
 TEST(LauncherRestart, AKilledServiceIsRestartedAndTheJobGoesOnUntilItsRestartsAreUsedUp) {
   testing::DomainLease domain;
   const std::string dir = testing::make_temp_dir("launch_restart");
@@ -60,14 +52,14 @@ job:
                                   dir + "/launch.log"});
   // First kill: while the first episode's map trains.
   ASSERT_TRUE(testing::wait_for_log(launcher, "mapping: map v1 step", Millis(180000))) << launcher.log_tail(20000);
-  const int first = pid_in_log(launcher.log_tail(100000), "inference");
+  const int first = testing::launched_pid(launcher.log_tail(100000), "inference");
   ASSERT_GT(first, 0) << launcher.log_tail(20000);
   ASSERT_EQ(::kill(first, SIGKILL), 0);
   ASSERT_TRUE(testing::wait_for_log(launcher, "restarting it (1 of 1)", Millis(30000))) << launcher.log_tail(20000);
   ASSERT_TRUE(testing::wait_for_log(launcher, "inference        READY again", Millis(60000))) << launcher.log_tail(20000);
   // The job went on: the second episode ends in an outcome with the restarted inference.
   ASSERT_TRUE(testing::wait_for_log(launcher, "== episode 3 of 3", Millis(240000))) << launcher.log_tail(20000);
-  const int second = pid_in_log(launcher.log_tail(100000), "inference");
+  const int second = testing::launched_pid(launcher.log_tail(100000), "inference");
   ASSERT_GT(second, 0);
   EXPECT_NE(second, first);
   // Second kill: no restart left, the launcher stops the job and says why.

@@ -98,6 +98,8 @@ services:
     args: ["--steps-per-view", "60"]
   - name: inference
     executable: inference_service
+    restart: on-failure
+    max_restarts: 1
 )";
 const char* kServicesC = R"(
 name: lan_host_c
@@ -257,6 +259,32 @@ TEST_F(MultiHost, AfterTheServerRestartsAndALinkIsDownFor10SecondsTheNextEpisode
   std::printf("[ figures  ] server restarted, host C's link down 10 s: episode 1 %s, episode 2 %s; %.1f s in all (exit %d)\n",
               hit.at("completed").get<bool>() ? "completed" : ("failed: " + hit.at("failure").at("reason").get<std::string>()).c_str(),
               episodes[1].at("completed").get<bool>() ? "completed" : "failed", took_s, *code);
+}
+
+// A service killed on another host: inference on host B dies (SIGKILL) while host A's first episode
+// trains its map; B's launcher restarts it, the episode it hit ends (completed with the new
+// instance, or failed naming inference), and the next one runs.
+TEST_F(MultiHost, AServiceKilledOnAnotherHostIsRestartedThereAndTheNextEpisodeRuns) {
+  auto host_a = launch("a", dir_ + "/a.yaml", {"--episodes", "2", "--service-timeout-s", "60"});
+  ASSERT_TRUE(testing::wait_for_log(*host_a, "mapping: map v1 step", Millis(120000))) << host_a->log_tail(20000);
+  const int killed = testing::launched_pid(host_b_->log_tail(100000), "inference");
+  ASSERT_GT(killed, 0) << host_b_->log_tail();
+  ASSERT_EQ(::kill(killed, SIGKILL), 0);
+  ASSERT_TRUE(testing::wait_for_log(*host_b_, "inference        READY again", Millis(60000))) << host_b_->log_tail();
+  const auto code = host_a->wait(Millis(300000));
+  ASSERT_TRUE(code) << "the episodes did not end within 300 s\n" << host_a->log_tail(20000);
+  const auto episodes = results();
+  ASSERT_EQ(episodes.size(), 2u) << host_a->log_tail(20000);
+  if (!episodes[0].at("completed").get<bool>()) {
+    EXPECT_NE(episodes[0].at("failure").at("reason").get<std::string>().find("inference"), std::string::npos)
+        << episodes[0].dump();
+  }
+  EXPECT_TRUE(episodes[1].at("completed").get<bool>()) << "the episode after the restart runs: " << episodes[1].dump();
+  EXPECT_NE(testing::launched_pid(host_b_->log_tail(100000), "inference"), killed);
+  std::printf("[ figures  ] inference killed on host B and restarted there: episode 1 %s, episode 2 %s\n",
+              episodes[0].at("completed").get<bool>() ? "completed"
+                                                      : ("failed: " + episodes[0].at("failure").at("reason").get<std::string>()).c_str(),
+              episodes[1].at("completed").get<bool>() ? "completed" : "failed");
 }
 
 }  // namespace

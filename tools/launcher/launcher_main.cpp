@@ -128,22 +128,25 @@ int launch_main(int argc, char** argv) {
         }
       }
   };
-  // A service that exited during the job: restarted when its policy allows (true), else false.
+  // A service that exited during the job (or, in a spec without a job, while the services run):
+  // restarted when its policy allows (true), else false.
+  const char* const during = spec.has_job ? "during the job" : "while serving";
+  const char* const stopping = spec.has_job ? "stopping the job" : "stopping the services";
   auto restart_if_allowed = [&](Running& s) {
     const int code = s.child->exit_code();
     const bool allowed = s.spec.restart == launch::ProcessSpec::Restart::kOnFailure && code != 0;
     if (!allowed || s.restarts >= s.spec.max_restarts) {
-      std::printf("[launch] service %s exited (code %d) during the job%s; log tail:\n%s\n", s.spec.name.c_str(), code,
+      std::printf("[launch] service %s exited (code %d) %s%s; log tail:\n%s\n", s.spec.name.c_str(), code, during,
                   allowed ? (", " + std::to_string(s.restarts) + " restart(s) used of " + std::to_string(s.spec.max_restarts) +
-                             ": stopping the job").c_str()
+                             ": " + stopping).c_str()
                           : "",
                   s.child->log_tail(2000).c_str());
       return false;
     }
     const double delay_s = s.spec.restart_delay_s * std::pow(2.0, s.restarts);
     ++s.restarts;
-    std::printf("[launch] service %s exited (code %d) during the job; restarting it (%d of %d) in %.1f s; log tail:\n%s\n",
-                s.spec.name.c_str(), code, s.restarts, s.spec.max_restarts, delay_s, s.child->log_tail(1000).c_str());
+    std::printf("[launch] service %s exited (code %d) %s; restarting it (%d of %d) in %.1f s; log tail:\n%s\n",
+                s.spec.name.c_str(), code, during, s.restarts, s.spec.max_restarts, delay_s, s.child->log_tail(1000).c_str());
     std::fflush(stdout);
     if (dds::wait_for_shutdown(Millis(static_cast<long long>(delay_s * 1000)))) return true;  // stopping anyway
     s.child = start_service(s.spec, s.restarts);
@@ -180,7 +183,14 @@ int launch_main(int argc, char** argv) {
   } else if (rc == 0 && !spec.has_job) {
     std::printf("[launch] all services READY; Ctrl-C stops them\n");
     std::fflush(stdout);
-    while (!dds::wait_for_shutdown(Millis(1000))) absorb_status();
+    // No job (a host of a LAN deployment): the services are the point; their restart policy holds
+    // as during a job, and one that dies past it stops the others.
+    while (!dds::wait_for_shutdown(Millis(200))) {
+      for (auto& s : services)
+        if (!s.child->running() && !restart_if_allowed(s)) rc = 1;
+      if (rc) break;
+      absorb_status();
+    }
   }
 
   absorb_status();

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -87,6 +88,14 @@ std::vector<std::string> new_entries(const std::set<std::string>& before, const 
   for (const auto& n : after)
     if (!before.count(n) && !used(n)) out.push_back(n);
   return out;
+}
+
+int launched_pid(const std::string& log, const std::string& service) {
+  const std::regex ready("\\[launch\\] " + service + " +(?:READY|restarted) +pid +([0-9]+)");
+  int pid = -1;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), ready); it != std::sregex_iterator(); ++it)
+    pid = std::stoi((*it)[1]);  // the latest start
+  return pid;
 }
 
 std::string make_temp_dir(const std::string& prefix) {

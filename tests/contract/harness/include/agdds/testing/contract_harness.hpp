@@ -34,6 +34,10 @@ class DomainLease {
 /// Names of the entries in /dev/shm (Fast DDS segments, port queues, data-sharing pools).
 std::set<std::string> shm_entries();
 
+/// The pid agdds_launch last reported for `service` in its log ("READY" or "restarted" lines);
+/// -1 when none.
+int launched_pid(const std::string& launcher_log, const std::string& service);
+
 /// Entries of `after` that are not in `before` and that no live process maps (a segment, or its
 /// "_el" / "_mutex" lock, of another process running beside the test is not a leftover).
 std::vector<std::string> new_entries(const std::set<std::string>& before, const std::set<std::string>& after);
