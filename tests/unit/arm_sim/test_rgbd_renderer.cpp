@@ -16,6 +16,18 @@ Scene empty_scene() {
   return s;
 }
 
+// A 10 cm box (object 3, the target) standing on the table at (0.5, 0).
+Scene box_scene() {
+  Scene s = empty_scene();
+  SceneObject box;
+  box.id = 3;
+  box.model.render_mesh = robot::make_box_mesh({0.1, 0.1, 0.1}, 2);
+  box.world_T_object.translation() = Eigen::Vector3d(0.5, 0.0, 0.05);
+  s.objects.push_back(box);
+  s.target_id = 3;
+  return s;
+}
+
 TEST(RgbdRenderer, GivenACameraLookingDownAtTheTableThenDepthIsTheHeightEverywhere) {
   const auto cam = default_camera();
   const Pose cam_pose = geometry::look_at({0.5, 0.0, 0.5}, {0.5, 0.0, 0.0}, Eigen::Vector3d::UnitX());
@@ -51,13 +63,7 @@ TEST(RgbdRenderer, GivenAnObliqueViewThenEveryTablePixelHasTheRayPlaneDepth) {
 }
 
 TEST(RgbdRenderer, GivenABoxUnderTheCameraThenItsTopIsAtTheAnalyticDepthAndMasked) {
-  Scene s = empty_scene();
-  SceneObject box;
-  box.id = 3;
-  box.model.render_mesh = robot::make_box_mesh({0.1, 0.1, 0.1}, 2);
-  box.world_T_object.translation() = Eigen::Vector3d(0.5, 0.0, 0.05);
-  s.objects.push_back(box);
-  s.target_id = 3;
+  const Scene s = box_scene();
   const auto cam = default_camera();
   const RgbdFrame f = render_scene(s, cam, geometry::look_at({0.5, 0.0, 0.6}, {0.5, 0.0, 0.0}, Eigen::Vector3d::UnitX()));
   const int centre = 120 * 320 + 160;
@@ -90,13 +96,7 @@ TEST(RgbdRenderer, GivenAPileThenMostPixelsReturnDepthAndTheTargetIsVisibleWithS
 
 // Grasp pictures: a translucent hand shows the target behind it, outlined; depth and ids stay.
 TEST(RgbdRenderer, GivenATranslucentRobotThenTheTargetShowsThroughItAndItsOutlineIsDark) {
-  Scene s = empty_scene();
-  SceneObject box;
-  box.id = 3;
-  box.model.render_mesh = robot::make_box_mesh({0.1, 0.1, 0.1}, 2);
-  box.world_T_object.translation() = Eigen::Vector3d(0.5, 0.0, 0.05);
-  s.objects.push_back(box);
-  s.target_id = 3;
+  const Scene s = box_scene();
   const robot::TriangleMesh plate = robot::make_box_mesh({0.04, 0.04, 0.01}, 1);
   SceneRenderOptions opaque;
   Pose plate_pose = Pose::Identity();
