@@ -30,7 +30,8 @@ MappingAdapter::MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfi
       map_writer_(runtime.node(), dds::topics::gaussian_map()),
       fisher_writer_(runtime.node(), dds::topics::fisher_diagonal()),
       progress_writer_(runtime.node(), dds::topics::mapping_progress()),
-      status_writer_(runtime.node(), dds::topics::frame_status()) {
+      status_writer_(runtime.node(), dds::topics::frame_status()),
+      held_(kHoldUnknownEpisode, 8, [this](msg::RgbdFrame f) { refuse_held_frame(f); }) {
   if (!config_.export_dir.empty()) std::filesystem::create_directories(config_.export_dir);
   runtime.describe_with([this] { return describe(); });
   worker_ = &runtime.start_worker<TrainRequest>(
@@ -40,56 +41,30 @@ MappingAdapter::MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfi
       });
   runtime.subscribe<msg::SceneDescription>(dds::topics::episode_scene(),
                                            [this](const msg::SceneDescription& s) { on_scene(s); });
-  expiry_thread_ = std::thread([this] { expire_held_frames(); });
   runtime.subscribe<msg::RgbdFrame>(dds::topics::rgbd_frames(), [this](const msg::RgbdFrame& f) { on_frame(f); });
-}
-
-MappingAdapter::~MappingAdapter() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-  }
-  held_cv_.notify_all();
-  expiry_thread_.join();
 }
 
 bool MappingAdapter::hold_if_episode_unknown(const msg::RgbdFrame& frame) {
   const std::string episode = frame.episode_id().to_string();
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (episode.empty() || episode == episode_id_ || held_.size() >= 8 ||
-        std::find(past_episodes_.begin(), past_episodes_.end(), episode) != past_episodes_.end())
-      return false;
-    held_.push_back({std::chrono::steady_clock::now(), frame});
+    if (episode.empty() || episode == episode_id_ || episodes_.is_past(episode) || !held_.hold(frame)) return false;
   }
-  held_cv_.notify_all();
   spdlog::info("mapping: view {} of episode '{}' held until its scene arrives (up to {} ms)", frame.view_id(), episode,
                kHoldUnknownEpisode.count());
   return true;
 }
 
-void MappingAdapter::expire_held_frames() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (!stopping_) {
-    if (held_.empty()) {
-      held_cv_.wait(lock);
-      continue;
-    }
-    const auto due = held_.front().since + kHoldUnknownEpisode;
-    if (std::chrono::steady_clock::now() < due) {
-      held_cv_.wait_until(lock, due);
-      continue;
-    }
-    HeldFrame expired = std::move(held_.front());
-    held_.pop_front();
-    const std::string current = episode_id_;
-    lock.unlock();
-    const std::string episode = expired.frame.episode_id().to_string();
-    publish_frame_status(episode, expired.frame.view_id(),
-                         current.empty() ? "no scene yet: frames are accepted after arm_sim described a scene"
-                                         : "unknown episode '" + episode + "' (current episode: '" + current + "')");
-    lock.lock();
+void MappingAdapter::refuse_held_frame(const msg::RgbdFrame& frame) {
+  std::string current;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    current = episode_id_;
   }
+  const std::string episode = frame.episode_id().to_string();
+  publish_frame_status(episode, frame.view_id(),
+                       current.empty() ? "no scene yet: frames are accepted after arm_sim described a scene"
+                                       : "unknown episode '" + episode + "' (current episode: '" + current + "')");
 }
 
 nlohmann::json MappingAdapter::describe() const {
@@ -115,10 +90,6 @@ void MappingAdapter::on_scene(const msg::SceneDescription& scene) {
   std::uint64_t generation;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!episode_id_.empty()) {
-      past_episodes_.push_back(episode_id_);
-      if (past_episodes_.size() > 64) past_episodes_.pop_front();
-    }
     episode_id_ = scene.episode_id().to_string();
     ++episode_generation_;
     accepted_views_.clear();
@@ -133,13 +104,7 @@ void MappingAdapter::on_scene(const msg::SceneDescription& scene) {
   std::vector<msg::RgbdFrame> released;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (auto it = held_.begin(); it != held_.end();)
-      if (it->frame.episode_id().to_string() == episode_id_) {
-        released.push_back(std::move(it->frame));
-        it = held_.erase(it);
-      } else {
-        ++it;
-      }
+    released = held_.take_if([&](const msg::RgbdFrame& f) { return f.episode_id().to_string() == episode_id_; });
   }
   for (const msg::RgbdFrame& f : released) on_frame(f);
 }

@@ -12,15 +12,14 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <deque>
-#include <thread>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "agdds/dds/episode_tracker.hpp"
+#include "agdds/dds/hold_queue.hpp"
 #include "agdds/dds/io.hpp"
 #include "agdds/dds/service_runtime.hpp"
 #include "agdds/mapping/mapping_session.hpp"
@@ -37,7 +36,6 @@ struct MappingServiceConfig {
 class MappingAdapter {
  public:
   MappingAdapter(dds::ServiceRuntime& runtime, MappingServiceConfig config);
-  ~MappingAdapter();
 
   /// A frame of an episode whose scene has not arrived yet is held this long before it is refused:
   /// across hosts the episode topic can match later than the frames' (discovery order is not
@@ -60,7 +58,7 @@ class MappingAdapter {
   void on_frame(const msg::RgbdFrame& frame);
   // Holds the frame when its episode is neither the current one nor a past one; true if held.
   bool hold_if_episode_unknown(const msg::RgbdFrame& frame);
-  void expire_held_frames();  ///< its own thread: refuses frames held longer than kHoldUnknownEpisode
+  void refuse_held_frame(const msg::RgbdFrame& frame);  ///< held_'s timer thread: held too long
   nlohmann::json describe() const;  ///< settings, current episode, views, latest version
   // Any thread.
   void publish_frame_status(const std::string& episode_id, std::uint32_t view_id, const std::string& rejection);
@@ -83,15 +81,9 @@ class MappingAdapter {
   std::vector<std::uint32_t> accepted_views_;  ///< of the current episode, in arrival order
   int first_width_ = 0, first_height_ = 0; ///< training size of the episode's first view
   std::deque<QueuedView> queue_;
-  struct HeldFrame {
-    std::chrono::steady_clock::time_point since;
-    msg::RgbdFrame frame;
-  };
-  std::deque<HeldFrame> held_;             ///< frames of episodes not announced yet (at most 8)
-  std::deque<std::string> past_episodes_;  ///< the last 64 episode ids before the current one
-  bool stopping_ = false;
-  std::condition_variable held_cv_;
-  std::thread expiry_thread_;
+  /// Frames of episodes not announced yet (at most 8); taken and put under mutex_, so a scene
+  /// arriving between the check and the hold still finds its frame.
+  dds::HoldQueue<msg::RgbdFrame> held_;
   // Latest state for DESCRIBE (written by the worker).
   std::uint64_t latest_version_ = 0;
   int latest_gaussians_ = 0;

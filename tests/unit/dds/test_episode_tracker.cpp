@@ -38,5 +38,24 @@ TEST(EpisodeTracker, EachResetOpensOneEpisodeAndRepeatedSamplesDoNot) {
   EXPECT_EQ(t.generation(), 3u);
 }
 
+TEST(EpisodeTracker, RemembersThePastEpisodesUpToItsLimit) {
+  EpisodeTracker t;
+  EXPECT_FALSE(t.is_past("ep0"));
+  ASSERT_TRUE(t.update(scene("ep0", "o", 1)));
+  EXPECT_FALSE(t.is_past("ep0")) << "current, not past";
+  ASSERT_TRUE(t.update(scene("ep1", "o", 2)));
+  EXPECT_TRUE(t.is_past("ep0"));
+  EXPECT_FALSE(t.is_past("ep1"));
+  EXPECT_FALSE(t.is_past("ep2")) << "not announced yet";
+  ASSERT_TRUE(t.update(scene("ep0", "o", 3)));  // an id opened again is current again
+  EXPECT_FALSE(t.is_past("ep0"));
+  EXPECT_TRUE(t.is_past("ep1"));
+  for (std::uint64_t i = 0; i < EpisodeTracker::kPastEpisodes; ++i)
+    ASSERT_TRUE(t.update(scene("later" + std::to_string(i), "o", 10 + i)));
+  EXPECT_FALSE(t.is_past("ep1")) << "older than the last kPastEpisodes";
+  EXPECT_TRUE(t.is_past("later0"));
+  EXPECT_TRUE(t.is_past("ep0"));
+}
+
 }  // namespace
 }  // namespace agdds::dds
