@@ -32,40 +32,19 @@ int send_command(dds::Node& node, const std::string& command,
   // Command topics first, so their discovery overlaps the listening.
   dds::Writer<msg::ServiceCommandRequest> requests(node, dds::topics::service_command_request());
   dds::Reader<msg::ServiceCommandReply> replies(node, dds::topics::service_command_reply(), nullptr, 1024);
+  // A named call ends once its service is heard (after at least 0.5 s). '*' listens at least
+  // `listen_s`, then on while instances keep appearing (until none new for `listen_s`). Either
+  // waits for matched status writers not heard yet, at most 4 x listen_s: on a loaded machine
+  // services are discovered over seconds, not at once.
+  const dds::Millis listen(static_cast<int>(listen_s * 1000));
+  dds::HeardRules rules;
+  rules.min_listen = service == "*" ? listen : dds::Millis(500);
+  rules.max_listen = 4 * listen;
+  rules.quiet = service == "*" ? listen : dds::Millis(0);
+  rules.wanted = [&](const msg::ServiceStatus& s) { return service == "*" || s.service_name().to_string() == service; };
   std::map<std::string, msg::ServiceStatus> live;  // instance id -> latest status, not STOPPING
-  {
-    // One reader for the whole discovery (a new reader would have to match every writer again).
-    // A named call ends once its service is heard (after at least 0.5 s). '*' listens at least
-    // `listen_s`, then on while instances keep appearing (until none new for `listen_s`) or a
-    // matched status writer is not heard yet. At most 4 x listen_s either way: on a loaded
-    // machine services are discovered over seconds, not at once.
-    dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
-    std::map<std::string, msg::ServiceStatus> latest;
-    const auto start = Clock::now(), min_end = start + dds::Millis(static_cast<int>(listen_s * 1000));
-    const auto max_end = start + dds::Millis(static_cast<int>(4 * listen_s * 1000));
-    auto last_new = start;
-    auto addressed_heard = [&] {
-      for (const auto& [id, st] : latest)
-        if (st.state() != msg::SERVICE_STOPPING && (service == "*" || st.service_name().to_string() == service)) return true;
-      return false;
-    };
-    while (!dds::shutdown_requested()) {
-      const auto now = Clock::now();
-      if (now >= max_end) break;
-      const bool all_matched_heard = static_cast<int>(latest.size()) >= status.matched_writers();
-      if (service != "*" && addressed_heard() && all_matched_heard && now - start >= dds::Millis(500)) break;
-      if (service == "*" && now >= min_end && now - last_new >= dds::Millis(static_cast<int>(listen_s * 1000)) &&
-          all_matched_heard && addressed_heard())
-        break;
-      if (auto st = status.take(dds::Millis(50))) {
-        if (!latest.count(st->instance_id().to_string())) last_new = Clock::now();
-        latest[st->instance_id().to_string()] = *st;
-      }
-    }
-    for (auto& st : status.take_all()) latest[st.instance_id().to_string()] = st;
-    for (auto& [id, st] : latest)
-      if (st.state() != msg::SERVICE_STOPPING) live.emplace(id, st);
-  }
+  for (const auto& st : dds::heard_services(node, rules))
+    if (st.state() != msg::SERVICE_STOPPING) live.emplace(st.instance_id().to_string(), st);
   std::map<std::string, std::string> addressed;  // instance id -> service name
   std::set<std::string> names;
   for (const auto& [id, s] : live) {

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 
 #include "agdds/dds/shutdown.hpp"
@@ -33,19 +34,29 @@ const char* to_string(msg::ReplyStatus status) {
   return "UNKNOWN";
 }
 
-std::vector<msg::ServiceStatus> heard_services(Node& node, Millis listen, Millis grace) {
+std::vector<msg::ServiceStatus> heard_services(Node& node, const HeardRules& rules) {
   Reader<msg::ServiceStatus> reader(node, topics::service_status(), nullptr, 4096);
   std::map<std::string, msg::ServiceStatus> latest;  // by instance id
-  auto listen_until = [&](std::chrono::steady_clock::time_point end, bool until_all_matched_heard) {
-    while (std::chrono::steady_clock::now() < end && !shutdown_requested()) {
-      if (until_all_matched_heard && static_cast<int>(latest.size()) >= reader.matched_writers()) return;
-      if (auto s = reader.take(Millis(50))) latest[s->instance_id().to_string()] = *s;
-    }
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto last_new = start;
+  auto wanted_heard = [&] {
+    if (!rules.wanted) return true;
+    for (const auto& [id, s] : latest)
+      if (s.state() != msg::SERVICE_STOPPING && rules.wanted(s)) return true;
+    return false;
   };
-  const auto start = std::chrono::steady_clock::now();
-  listen_until(start + listen, false);
-  // A writer matched late in the window: its transient-local heartbeats are on their way.
-  listen_until(std::chrono::steady_clock::now() + grace, true);
+  while (!shutdown_requested()) {
+    const auto now = Clock::now();
+    if (now - start >= rules.max_listen) break;
+    if (now - start >= rules.min_listen && now - last_new >= rules.quiet &&
+        static_cast<int>(latest.size()) >= reader.matched_writers() && wanted_heard())
+      break;
+    if (auto s = reader.take(Millis(50))) {
+      if (!latest.count(s->instance_id().to_string())) last_new = Clock::now();
+      latest[s->instance_id().to_string()] = *s;
+    }
+  }
   for (auto& s : reader.take_all()) latest[s.instance_id().to_string()] = s;
   std::vector<msg::ServiceStatus> out;
   for (auto& [id, s] : latest) out.push_back(std::move(s));

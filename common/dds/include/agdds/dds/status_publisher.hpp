@@ -12,19 +12,36 @@
 #include <vector>
 
 #include "agdds/dds/io.hpp"
+#include <functional>
+
 #include "agdds/dds/request_reply.hpp"
 
 namespace agdds::dds {
 
 const char* to_string(msg::ServiceState state);
 
+/// When a listen for service heartbeats (heard_services) ends: at `max_listen`, or earlier once
+/// all of these hold: `min_listen` has passed, every matched status writer has been heard, no new
+/// instance appeared for `quiet`, and (when `wanted` is given) a heard instance that is not
+/// STOPPING satisfies `wanted`.
+struct HeardRules {
+  Millis min_listen{0};
+  Millis max_listen{0};
+  Millis quiet{0};
+  std::function<bool(const msg::ServiceStatus&)> wanted;
+};
+
 /// The services heard on `node`'s domain: the latest ServiceStatus of each instance (by
-/// instance_id) received within `listen`, sorted by service name, then instance id. Services
-/// publish a heartbeat every second, and the status QoS (transient local) hands a new reader each
-/// live writer's last heartbeats as soon as it matches. When, at the end of `listen`, more status
-/// writers are matched than instances heard, it waits up to `grace` longer for their heartbeats.
-/// The latest state may be STOPPING (a service on its way out). Returns early on shutdown.
-std::vector<msg::ServiceStatus> heard_services(Node& node, Millis listen, Millis grace = Millis(2000));
+/// instance_id), sorted by service name, then instance id. Services publish a heartbeat every
+/// second, and the status QoS (transient local) hands a new reader each live writer's last
+/// heartbeats as soon as it matches. The latest state may be STOPPING (a service on its way out).
+/// Returns early on shutdown.
+std::vector<msg::ServiceStatus> heard_services(Node& node, const HeardRules& rules);
+/// Listens the whole of `listen`; when more status writers are matched than instances heard by
+/// then, up to `grace` longer for their heartbeats.
+inline std::vector<msg::ServiceStatus> heard_services(Node& node, Millis listen, Millis grace = Millis(2000)) {
+  return heard_services(node, HeardRules{listen, listen + grace, Millis(0), nullptr});
+}
 
 class StatusPublisher : public ServerObserver {
  public:
