@@ -7,7 +7,7 @@ pkg_check_modules(ZSTD_DATASET REQUIRED IMPORTED_TARGET libzstd)
 add_library(agdds_grasp_dataset_io grasp_dataset_io.cpp)
 target_include_directories(agdds_grasp_dataset_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(agdds_grasp_dataset_io PUBLIC agdds_splat agdds_geometry agdds_inference nlohmann_json::nlohmann_json
-                                             Eigen3::Eigen PRIVATE PkgConfig::ZSTD_DATASET)
+                                             Eigen3::Eigen PRIVATE agdds_base64 PkgConfig::ZSTD_DATASET)
 
 add_library(agdds_grasp_dataset_scene grasp_dataset_scene.cpp)
 target_include_directories(agdds_grasp_dataset_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

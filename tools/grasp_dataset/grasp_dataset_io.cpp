@@ -12,6 +12,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "agdds/base64/base64.hpp"
+
 namespace agdds::grasp_dataset {
 
 using nlohmann::json;
@@ -124,9 +126,9 @@ json encode_map_points(const MapPoints& p) {
   return {{"origin", {p.origin_world.x(), p.origin_world.y(), p.origin_world.z()}},
           {"count", n},
           {"position_quantum_m", kPositionQuantumM},
-          {"xyz_int16_base64", base64_encode(xyz.data(), xyz.size())},
-          {"target_u8_base64", base64_encode(target.data(), target.size())},
-          {"opacity_u8_base64", base64_encode(opacity.data(), opacity.size())}};
+          {"xyz_int16_base64", base64::encode(xyz.data(), xyz.size())},
+          {"target_u8_base64", base64::encode(target.data(), target.size())},
+          {"opacity_u8_base64", base64::encode(opacity.data(), opacity.size())}};
 }
 
 MapPoints decode_map_points(const json& j) {
@@ -135,9 +137,9 @@ MapPoints decode_map_points(const json& j) {
   p.origin_world = Eigen::Vector3d(o.at(0).get<double>(), o.at(1).get<double>(), o.at(2).get<double>());
   const int n = j.at("count").get<int>();
   const double quantum = j.at("position_quantum_m").get<double>();
-  const auto xyz = base64_decode(j.at("xyz_int16_base64").get<std::string>());
-  const auto target = base64_decode(j.at("target_u8_base64").get<std::string>());
-  const auto opacity = base64_decode(j.at("opacity_u8_base64").get<std::string>());
+  const auto xyz = base64::decode(j.at("xyz_int16_base64").get<std::string>());
+  const auto target = base64::decode(j.at("target_u8_base64").get<std::string>());
+  const auto opacity = base64::decode(j.at("opacity_u8_base64").get<std::string>());
   if (n < 0 || xyz.size() != 6 * static_cast<std::size_t>(n) || target.size() != static_cast<std::size_t>(n) ||
       opacity.size() != static_cast<std::size_t>(n))
     throw std::runtime_error("map points: sizes do not match count " + std::to_string(n));
@@ -187,46 +189,6 @@ Expected<inference::MapPointSet> scene_points_from_stored_map(const MapPoints& s
                                                               const inference::MapPointSettings& settings,
                                                               double probability_clamp) {
   return inference::extract_map_points(gaussian_map_from_stored_map(stored, probability_clamp), settings);
-}
-
-namespace {
-constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-}
-
-std::string base64_encode(const std::uint8_t* data, std::size_t size) {
-  std::string out;
-  out.reserve(4 * ((size + 2) / 3));
-  for (std::size_t i = 0; i < size; i += 3) {
-    const std::uint32_t b = (data[i] << 16) | (i + 1 < size ? data[i + 1] << 8 : 0) | (i + 2 < size ? data[i + 2] : 0);
-    out += kAlphabet[(b >> 18) & 63];
-    out += kAlphabet[(b >> 12) & 63];
-    out += i + 1 < size ? kAlphabet[(b >> 6) & 63] : '=';
-    out += i + 2 < size ? kAlphabet[b & 63] : '=';
-  }
-  return out;
-}
-
-std::vector<std::uint8_t> base64_decode(const std::string& text) {
-  if (text.size() % 4 != 0) throw std::runtime_error("base64: length is not a multiple of 4");
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    throw std::runtime_error(std::string("base64: bad character '") + c + "'");
-  };
-  std::vector<std::uint8_t> out;
-  out.reserve(text.size() / 4 * 3);
-  for (std::size_t i = 0; i < text.size(); i += 4) {
-    const int pad = (text[i + 3] == '=') + (text[i + 2] == '=');
-    const std::uint32_t b = (value(text[i]) << 18) | (value(text[i + 1]) << 12) |
-                            (pad >= 2 ? 0 : value(text[i + 2]) << 6) | (pad >= 1 ? 0 : value(text[i + 3]));
-    out.push_back(static_cast<std::uint8_t>(b >> 16));
-    if (pad < 2) out.push_back(static_cast<std::uint8_t>((b >> 8) & 0xff));
-    if (pad < 1) out.push_back(static_cast<std::uint8_t>(b & 0xff));
-  }
-  return out;
 }
 
 }  // namespace agdds::grasp_dataset

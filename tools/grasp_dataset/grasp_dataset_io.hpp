@@ -71,7 +71,4 @@ nlohmann::json pose_json(const geometry::Pose& pose);
 /// The inverse of pose_json (quaternion normalised). Throws nlohmann::json::exception on bad data.
 geometry::Pose pose_from_json(const nlohmann::json& j);
 
-std::string base64_encode(const std::uint8_t* data, std::size_t size);
-std::vector<std::uint8_t> base64_decode(const std::string& text);
-
 }  // namespace agdds::grasp_dataset

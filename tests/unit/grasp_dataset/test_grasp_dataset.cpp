@@ -30,21 +30,6 @@ class GraspDataset : public ::testing::Test {
   std::filesystem::path dir;
 };
 
-TEST(Base64, RoundTripsEveryLengthAndRejectsBadText) {
-  EXPECT_EQ(base64_encode(nullptr, 0), "");
-  EXPECT_TRUE(base64_decode("").empty());
-  std::vector<std::uint8_t> bytes;
-  for (std::size_t n = 1; n < 10; ++n) {
-    bytes.push_back(static_cast<std::uint8_t>(37 * n + 250));
-    const std::string text = base64_encode(bytes.data(), n);
-    EXPECT_EQ(text.size() % 4, 0u);
-    EXPECT_EQ(base64_decode(text), bytes) << "n = " << n;
-  }
-  EXPECT_EQ(base64_encode(reinterpret_cast<const std::uint8_t*>("Man"), 3), "TWFu");
-  EXPECT_THROW(base64_decode("abc"), std::runtime_error);
-  EXPECT_THROW(base64_decode("ab!d"), std::runtime_error);
-}
-
 TEST(MapPoints, GivenAMapThenOnlyOpaqueGaussiansNearTheOriginAreKeptToATenthOfAMillimetre) {
   splat::GaussianMap map;
   map.set_zero(4);
