@@ -3,6 +3,7 @@
 add_library(agdds_contract_harness STATIC harness/src/contract_harness.cpp)
 target_include_directories(agdds_contract_harness PUBLIC harness/include)
 target_link_libraries(agdds_contract_harness PUBLIC agdds_dds agdds_process)
+target_compile_definitions(agdds_contract_harness PRIVATE AGDDS_NODE_PACKAGES_DIR="${CMAKE_SOURCE_DIR}/tests/node")
 
 # Zombie segments of crashed runs would confuse the shared-memory checks: clean before and after.
 find_program(FASTDDS_CLI fastdds REQUIRED)
@@ -40,10 +41,10 @@ agdds_contract_test(NAME contract_network_isolation SOURCES test_network_isolati
 agdds_contract_test(NAME contract_arm_sim SOURCES test_arm_sim.cpp LIBS agdds_msg_convert agdds_service_clients SERVICES arm_sim_service
                     TIMEOUT 300)
 # The recorder (tools/recorder) against live traffic of the benchmark responder; read back with our
-# MCAP reader and, where npm is available, with @mcap/core (installed into the build tree).
+# MCAP reader and, where node and tests/node's packages are installed, with @mcap/core.
 agdds_contract_test(NAME contract_recorder SOURCES test_recorder.cpp LIBS agdds_mcap SERVICES dds_bench agdds_record
                     SERIAL TIMEOUT 300)
-# agdds_record's split parts (by size, by duration; read by @mcap/core where npm exists, replayed
+# agdds_record's split parts (by size, by duration; read by @mcap/core where tests/node's packages are installed, replayed
 # as a directory by agdds_play) and a full disk (a tmpfs in a private mount namespace).
 agdds_contract_test(NAME contract_recorder_files SOURCES test_recorder_files.cpp LIBS agdds_mcap nlohmann_json::nlohmann_json
                     SERVICES agdds_record agdds_play SERIAL TIMEOUT 120)

@@ -2,7 +2,7 @@
 // recorders running as their own processes (zstd / uncompressed with an include filter / one
 // killed with SIGKILL) must hold every sample and every echo, with the IDL schemas, "cdr"
 // channels carrying their QoS, and both timestamps. The files are read with our reader and, where
-// node and npm exist, with the independent @mcap/core implementation.
+// node and the npm packages of tests/node exist, with the independent @mcap/core implementation.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -13,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <cstring>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -177,21 +178,11 @@ TEST_F(RecorderContract, KilledRecorderLeavesAFileReadableUpToItsLastChunk) {
   expect_bench_topics(killed);
 }
 
-// Where node and npm exist: install @mcap/core into the build tree and read the uncompressed
-// file with it (indexed reader through the summary, stream reader through every record with CRCs).
+// Where node and tests/node's packages exist: read the uncompressed file with @mcap/core (indexed reader through the summary, stream reader through every record with CRCs).
 TEST_F(RecorderContract, IndependentMcapReaderSeesTheSameTopicsSchemasAndCounts) {
-  if (std::system("command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "node or npm not installed: no independent reader available";
-  const fs::path build_dir = fs::read_symlink("/proc/self/exe").parent_path().parent_path();
-  const fs::path npm_dir = build_dir / "npm-mcap";
-  const fs::path module_dir = npm_dir / "node_modules";
-  if (!fs::exists(module_dir / "@mcap" / "core" / "package.json")) {
-    fs::create_directories(npm_dir);
-    const std::string cmd = "timeout 180 npm install --prefix '" + npm_dir.string() +
-                            "' --no-audit --no-fund @mcap/core@2 > '" + (npm_dir / "npm.log").string() + "' 2>&1";
-    if (std::system(cmd.c_str()) != 0)
-      GTEST_SKIP() << "npm install @mcap/core failed (offline?); see " << (npm_dir / "npm.log").string();
-  }
+  std::string why_not;
+  const fs::path module_dir = testing::node_modules_dir(&why_not);
+  if (module_dir.empty()) GTEST_SKIP() << why_not;
   const std::string dir = testing::make_temp_dir("recorder_interop");
   const std::string script = dir + "/mcap_check.js";
   std::ofstream(script) << R"js(
@@ -235,6 +226,45 @@ main().catch((e) => { console.error("mcap_check: " + e.message); process.exit(1)
   mcap::Reader ours(recording().plain_file);
   EXPECT_EQ(j.at("stream_messages").get<uint64_t>(), ours.statistics().message_count);
   EXPECT_EQ(j.at("statistics_messages").get<uint64_t>(), ours.statistics().message_count);
+}
+
+
+// A recorder started before `dds_bench run` (its own responder process, 1 MB pings at 10 Hz and
+// their echoes) holds every ping and every echo from the first, in ten runs out of ten. The
+// benchmark's writers wait for two matched readers (--readers 2: the benchmark's own and the
+// recorder's), because DDS gives a volatile writer's samples only to the readers matched when it
+// writes; what this shows is that nothing is lost once matched, at 10 MB/s, from the first sample.
+TEST(RecorderFromTheFirstSample, RecordsEveryPingAndEchoOfDdsBenchRunTenTimesInARow) {
+  constexpr int kRuns = 10, kCount = 40;
+  testing::DomainLease domain;
+  const std::string dir = testing::make_temp_dir("recorder_first_sample");
+  for (int run = 0; run < kRuns; ++run) {
+    const std::string file = dir + "/run" + std::to_string(run) + ".mcap";
+    testing::ServiceProcess rec(AGDDS_BIN_AGDDS_RECORD, "recorder_first_" + std::to_string(run), domain.id(),
+                                {"-o", file, "--include", "ag/bench/*"});
+    ASSERT_TRUE(testing::wait_for_log(rec.child(), "recorder: recording", Millis(20000))) << rec.log_tail();
+    testing::ServiceProcess bench(AGDDS_BIN_DDS_BENCH, "dds_bench_run_" + std::to_string(run), domain.id(),
+                                  {"run", "--sizes-mb", "1", "--rate-hz", "10", "--count", std::to_string(kCount), "--readers",
+                                   "2"});
+    const auto rc = bench.child().wait(Millis(90000));
+    ASSERT_TRUE(rc.has_value()) << "dds_bench run did not end; log:\n" << bench.log_tail();
+    ASSERT_EQ(*rc, 0) << "dds_bench run lost samples itself; log:\n" << bench.log_tail();
+    std::this_thread::sleep_for(Millis(300));  // the last echo reaches the recorder's queue
+    rec.child().signal(SIGINT);
+    const auto rec_rc = rec.child().wait(Millis(15000));
+    ASSERT_TRUE(rec_rc && *rec_rc == 0) << rec.log_tail();
+
+    const mcap::Reader r(file);
+    const mcap::Channel* ping = channel_of(r, dds::topics::bench_ping().name);
+    const mcap::Channel* echo = channel_of(r, dds::topics::bench_echo().name);
+    ASSERT_TRUE(ping && echo) << "run " << run;
+    std::map<uint16_t, uint64_t> counts;
+    r.for_each_message([&](const mcap::Message& m) { ++counts[m.channel_id]; });
+    EXPECT_EQ(counts[ping->id], static_cast<uint64_t>(kCount)) << "run " << run << ": pings recorded; recorder log:\n"
+                                                               << rec.log_tail();
+    EXPECT_EQ(counts[echo->id], static_cast<uint64_t>(kCount)) << "run " << run << ": echoes recorded; recorder log:\n"
+                                                               << rec.log_tail();
+  }
 }
 
 }  // namespace

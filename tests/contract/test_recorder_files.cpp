@@ -1,7 +1,7 @@
 // Contract of agdds_record's files beyond one closed file:
 // - split by size and by duration: two recorders of the same live BenchSamples write numbered
 //   parts; every part is a complete MCAP (schemas, channels, summary) readable by our reader and,
-//   where node and npm exist, by @mcap/core; the parts together hold each sample exactly once; and
+//   where node and tests/node's npm packages exist, by @mcap/core; the parts together hold each sample exactly once; and
 //   agdds_play replays the directory of parts as one recording;
 // - a full disk: a recorder writing onto a 3 MiB tmpfs (mounted in a private mount namespace the
 //   test creates with unshare) stops with a clear error and exit code 1, and its file reads up to
@@ -186,22 +186,12 @@ TEST_F(RecorderFilesContract, SplitByDurationGivesPartsOfAtMostTheDuration) {
   for (const PartInfo& p : parts) EXPECT_LT(p.last_log_ns - p.first_log_ns, 200'000'000u) << p.path;
 }
 
-// Where node and npm exist: @mcap/core reads every part (indexed and CRC-validating stream reader).
+// Where node and tests/node's packages exist: @mcap/core reads every part (indexed and CRC-validating stream reader).
 // Both recordings are uncompressed: @mcap/core needs extra decompression packages for zstd/lz4.
 TEST_F(RecorderFilesContract, SplitPartsAreReadByAnIndependentMcapReader) {
-  if (std::system("command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "node or npm not installed: no independent reader available";
-  // Same install as contract_recorder (both SERIAL, so never at the same time).
-  const fs::path build_dir = fs::read_symlink("/proc/self/exe").parent_path().parent_path();
-  const fs::path npm_dir = build_dir / "npm-mcap";
-  const fs::path module_dir = npm_dir / "node_modules";
-  if (!fs::exists(module_dir / "@mcap" / "core" / "package.json")) {
-    fs::create_directories(npm_dir);
-    const std::string cmd = "timeout 180 npm install --prefix '" + npm_dir.string() +
-                            "' --no-audit --no-fund @mcap/core@2 > '" + (npm_dir / "npm.log").string() + "' 2>&1";
-    if (std::system(cmd.c_str()) != 0)
-      GTEST_SKIP() << "npm install @mcap/core failed (offline?); see " << (npm_dir / "npm.log").string();
-  }
+  std::string why_not;
+  const fs::path module_dir = testing::node_modules_dir(&why_not);
+  if (module_dir.empty()) GTEST_SKIP() << why_not;
   const std::string dir = testing::make_temp_dir("recorder_split_interop");
   const std::string script = dir + "/parts_check.js";
   std::ofstream(script) << R"js(

@@ -1,7 +1,13 @@
 // dds_bench: one-way latency, throughput and loss of large samples between two processes.
 //
 //   dds_bench run  [--sizes-mb 0.1,1,2,4] [--rate-hz 10 | 0 = closed loop] [--count 200] [--delivery auto|shm]
+//                  [--readers N]
 //   dds_bench echo                       (the responder; `run` starts it as a child process)
+//
+// --readers N: both writers (ping, echo) wait until N readers have matched before their first
+// sample, so a further reader started before the benchmark (agdds_record, N = 2) is sure to be
+// matched and must receive every sample from the first: DDS hands a volatile writer's samples
+// only to readers matched when it writes.
 //
 // The responder stamps CLOCK_MONOTONIC when it takes each sample and echoes the stamps back on a
 // small topic, so latency is one-way (writer -> reader), measured on one host's clock.
@@ -34,9 +40,13 @@ void apply_delivery(const std::string& delivery, eprosima::fastdds::dds::DataSha
   if (delivery == "shm") ds.off();
 }
 
-int run_echo(const dds::DdsOptions& options, const std::string& delivery, const std::string& name) {
+int run_echo(const dds::DdsOptions& options, const std::string& delivery, const std::string& name, int readers) {
   dds::ServiceRuntime runtime(name, options);
   dds::Writer<msg::BenchEcho> echo(runtime.node(), dds::topics::bench_echo());
+  // The ping reader comes after the echo writer has its readers, so the run's first ping (which
+  // waits for this reader) cannot be echoed before every echo reader is matched.
+  if (readers > 1 && !echo.wait_for_readers(readers, Millis(20000)))
+    spdlog::warn("dds_bench echo: only {} of {} echo readers matched within 20 s", echo.matched_readers(), readers);
   dds::Reader<msg::BenchSample> ping(
       runtime.node(), dds::topics::bench_ping(),
       [&](const msg::BenchSample& s) {
@@ -66,10 +76,10 @@ double percentile(std::vector<double> v, double p) {
 }
 
 int run_bench(const dds::DdsOptions& options, const std::vector<double>& sizes_mb, double rate_hz, int count,
-              const std::string& delivery, const std::string& self) {
+              const std::string& delivery, int readers, const std::string& self) {
   const int domain = dds::resolve_domain_id(options);
   std::vector<std::string> args{"echo", "--domain", std::to_string(domain), "--delivery", delivery,
-                                "--log-level", "warn"};
+                                "--readers", std::to_string(readers), "--log-level", "warn"};
   if (!options.profile_file.empty()) args.insert(args.end(), {"--dds-profile", options.profile_file});
   process::ChildProcess responder({self, args, {}, ""});
 
@@ -79,6 +89,10 @@ int run_bench(const dds::DdsOptions& options, const std::vector<double>& sizes_m
   dds::Reader<msg::BenchEcho> echo(node, dds::topics::bench_echo(), nullptr, 1 << 16);
   if (!ping.wait_for_readers(1, Millis(10000)) || !echo.wait_for_writers(1, Millis(10000))) {
     std::fprintf(stderr, "dds_bench: the responder did not match within 10 s\n");
+    return 1;
+  }
+  if (readers > 1 && !ping.wait_for_readers(readers, Millis(30000))) {
+    std::fprintf(stderr, "dds_bench: only %d of %d ping readers matched within 30 s\n", ping.matched_readers(), readers);
     return 1;
   }
   std::this_thread::sleep_for(Millis(300));  // let discovery settle both ways
@@ -168,6 +182,11 @@ int dds_bench_main(int argc, char** argv) {
   std::string delivery = "auto";
   app.add_option("--delivery", delivery, "auto: profile's data-sharing; shm: SHM transport only")
       ->check(CLI::IsMember({"auto", "shm"}));
+  int readers = 1;
+  app.add_option("--readers", readers,
+                 "each writer waits for this many matched readers before its first sample (2: a recorder started "
+                 "first hears every sample)")
+      ->check(CLI::Range(1, 16));
   auto* echo_cmd = app.add_subcommand("echo", "the responder process");
   // One instance per service name and domain: a second responder on the same domain needs its own name.
   std::string echo_name = "dds_bench_echo";
@@ -184,9 +203,9 @@ int dds_bench_main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   dds::setup_logging(echo_cmd->parsed() ? "dds_bench_echo" : "dds_bench", options.log_level);
   try {
-    if (echo_cmd->parsed()) return run_echo(options, delivery, echo_name);
+    if (echo_cmd->parsed()) return run_echo(options, delivery, echo_name, readers);
     const std::string self = std::filesystem::canonical("/proc/self/exe").string();
-    return run_bench(options, parse_sizes(sizes), rate_hz, count, delivery, self);
+    return run_bench(options, parse_sizes(sizes), rate_hz, count, delivery, readers, self);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_bench: %s\n", e.what());
     return 1;

@@ -8,6 +8,9 @@
 //   agdds_mcap_info run/ --export out/ [--include 'ag/camera/*']
 //       RgbdFrame messages to PNG (colour, depth colour map, depth in mm as 16-bit PNG, mask) and
 //       one nerfstudio transforms.json over them, GaussianMap messages to .ply
+//   agdds_mcap_info run/ --foxglove episode_foxglove.mcap
+//       the recording in Foxglove's well-known schemas (images, camera transforms and
+//       calibration, map point clouds, grasp arrows): open the file in Foxglove
 //
 // Exit code 1 on unreadable files or a failed export, 2 on bad arguments.
 
@@ -18,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include "agdds/mcap/recording_files.hpp"
+#include "foxglove_export.hpp"
 #include "recording_export.hpp"
 #include "recording_summary.hpp"
 
@@ -28,23 +32,37 @@ int run(int argc, char** argv) {
   CLI::App app("Summarise an MCAP recording and export its images (PNG), depth (16-bit PNG in mm), cameras "
                "(nerfstudio transforms.json) and maps (3DGS .ply)");
   std::vector<std::string> inputs, include, exclude;
-  std::string export_dir;
+  std::string export_dir, foxglove_file, foxglove_compression = "zstd";
   bool separate = false;
   app.add_option("files", inputs, "MCAP files or directories of one recording")->required();
   app.add_flag("--separate", separate, "summarise each file on its own instead of as one recording");
-  CLI::Option* export_option = app.add_option(
+  app.add_option(
       "--export", export_dir,
       "write into DIR (created if missing): per RgbdFrame the colour, a depth colour map, the depth in mm "
       "(16-bit PNG, 0 = none) and the mask as PNG, one transforms.json (nerfstudio) over the frames, and "
       "GaussianMap messages as .ply");
-  // A filter without --export would silently do nothing: CLI11 refuses it (exit 2).
-  app.add_option("--include", include, "with --export: glob of topics to export (repeatable; default: all)")
-      ->needs(export_option);
-  app.add_option("--exclude", exclude, "with --export: glob of topics not to export (repeatable)")->needs(export_option);
+  CLI::Option* foxglove_option = app.add_option(
+      "--foxglove", foxglove_file,
+      "write FILE: the recording converted to Foxglove's well-known schemas (JSON): per RgbdFrame topic T "
+      "T/rgb, T/depth (32FC1 m), T/mask (RawImage), T/calibration and /tf (world -> camera); per map topic "
+      "T/means (PointCloud coloured by colour, with target_probability and opacity); grasp sets and the "
+      "executed grasp as SceneUpdate arrows coloured by p_S");
+  app.add_option("--foxglove-compression", foxglove_compression, "with --foxglove: chunk compression none|zstd|lz4")
+      ->needs(foxglove_option)
+      ->check(CLI::IsMember({"none", "zstd", "lz4"}));
+  // A filter without --export or --foxglove would silently do nothing: refused below (exit 2).
+  CLI::Option* include_option =
+      app.add_option("--include", include, "with --export/--foxglove: glob of topics to convert (repeatable; default: all)");
+  CLI::Option* exclude_option =
+      app.add_option("--exclude", exclude, "with --export/--foxglove: glob of topics not to convert (repeatable)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;  // --help is 0; every usage error is 2
+  }
+  if ((include_option->count() || exclude_option->count()) && export_dir.empty() && foxglove_file.empty()) {
+    std::fprintf(stderr, "agdds_mcap_info: --include/--exclude select topics for --export or --foxglove; give one of them\n");
+    return 2;
   }
 
   std::vector<std::string> files;
@@ -98,6 +116,31 @@ int run(int argc, char** argv) {
       if (!r.skipped.empty()) rc = 1;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "agdds_mcap_info: export failed: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (!foxglove_file.empty()) {
+    if (rc != 0) {
+      std::fprintf(stderr, "agdds_mcap_info: not converting: a file of the recording is unreadable\n");
+      return rc;
+    }
+    const std::filesystem::path parent = std::filesystem::path(foxglove_file).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+      std::fprintf(stderr, "agdds_mcap_info: the folder of --foxglove %s does not exist\n", foxglove_file.c_str());
+      return 1;
+    }
+    try {
+      const mcap_info::FoxgloveResult r = mcap_info::export_foxglove(
+          files, {foxglove_file, include, exclude, mcap::parse_compression(foxglove_compression)});
+      for (const std::string& why : r.skipped) std::fprintf(stderr, "agdds_mcap_info: skipped %s\n", why.c_str());
+      std::printf("Foxglove:          %s: %llu frames, %llu maps, %llu grasp sets, %llu grasp outcomes -> %llu messages "
+                  "on %zu topics, %zu skipped\n",
+                  foxglove_file.c_str(), static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.maps),
+                  static_cast<unsigned long long>(r.grasp_sets), static_cast<unsigned long long>(r.outcomes),
+                  static_cast<unsigned long long>(r.messages), r.topics.size(), r.skipped.size());
+      if (!r.skipped.empty()) rc = 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "agdds_mcap_info: Foxglove conversion failed: %s\n", e.what());
       return 1;
     }
   }

@@ -8,7 +8,6 @@
 #include <map>
 #include <stdexcept>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <nlohmann/json.hpp>
 
 #include "agdds/image_io/image_io.hpp"
@@ -19,32 +18,13 @@
 #include "agdds/msg_convert/map_convert.hpp"
 #include "agdds/msg_convert/validate.hpp"
 #include "agdds/splat/ply_io.hpp"
+#include "recorded_messages.hpp"
 #include "topic_filter.hpp"
 
 namespace agdds::mcap_info {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The recorded bytes are the serialized payload with its encapsulation header, as on the wire.
-template <class PubSubType, class T>
-bool deserialize(const std::vector<uint8_t>& bytes, T& out) {
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
-  std::memcpy(payload.data, bytes.data(), bytes.size());
-  payload.length = static_cast<uint32_t>(bytes.size());
-  PubSubType type;
-  try {
-    return type.deserialize(&payload, &out);
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-std::string type_of(const mcap::Reader& r, const mcap::Channel& ch) {
-  if (auto it = ch.metadata.find("type_name"); it != ch.metadata.end() && !it->second.empty()) return it->second;
-  auto s = r.schemas().find(ch.schema_id);
-  return s != r.schemas().end() ? s->second.name : "";
-}
 
 std::string numbered(const char* prefix, uint64_t k) {
   char buf[64];
@@ -101,7 +81,7 @@ ExportResult export_recording(const std::vector<std::string>& files, const Expor
     const mcap::Reader reader(path);
     std::map<uint16_t, std::pair<std::string, std::string>> exported;  // channel id -> (topic, type)
     for (const auto& [id, ch] : reader.channels()) {
-      const std::string type = type_of(reader, ch);
+      const std::string type = recorded_type(reader, ch);
       if (ch.message_encoding != "cdr" || (type != kRgbdFrameType && type != kGaussianMapType)) continue;
       if (recorder::topic_selected(ch.topic, options.include, options.exclude)) exported[id] = {ch.topic, type};
     }
@@ -119,7 +99,7 @@ ExportResult export_recording(const std::vector<std::string>& files, const Expor
       fs::create_directories(dir);
       const std::string where = topic + " message " + std::to_string(k) + " (" + path + ")";
       if (type == kRgbdFrameType) {
-        if (!deserialize<msg::RgbdFramePubSubType>(m.data, frame)) {
+        if (!deserialize_recorded<msg::RgbdFramePubSubType>(m.data, frame)) {
           result.skipped.push_back(where + ": not the CDR of an RgbdFrame");
           return;
         }
@@ -155,7 +135,7 @@ ExportResult export_recording(const std::vector<std::string>& files, const Expor
         if (std::find(result.episodes.begin(), result.episodes.end(), episode) == result.episodes.end())
           result.episodes.push_back(episode);
       } else {
-        if (!deserialize<msg::GaussianMapPubSubType>(m.data, map)) {
+        if (!deserialize_recorded<msg::GaussianMapPubSubType>(m.data, map)) {
           result.skipped.push_back(where + ": not the CDR of a GaussianMap");
           return;
         }

@@ -29,7 +29,12 @@ std::vector<fs::path> code_files() {
   std::vector<fs::path> out;
   for (const char* top : {"common", "services", "tools", "tests", "idl", "deploy", "cmake", "docs"}) {
     if (!fs::exists(kRoot / top)) continue;
-    for (const auto& e : fs::recursive_directory_iterator(kRoot / top)) {
+    for (auto it = fs::recursive_directory_iterator(kRoot / top); it != fs::recursive_directory_iterator(); ++it) {
+      const fs::directory_entry& e = *it;
+      if (e.is_directory() && e.path().filename() == "node_modules") {  // npm packages of tests/foxglove: not ours
+        it.disable_recursion_pending();
+        continue;
+      }
       if (!e.is_regular_file() || !kExt.count(e.path().extension().string())) continue;
       if (e.path() == kRoot / "docs" / "method.md" || e.path().filename() == "test_method_sections.cpp") continue;
       out.push_back(e.path());

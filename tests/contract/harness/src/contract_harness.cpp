@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <cstring>
 #include <fstream>
 #include <regex>
@@ -150,5 +151,19 @@ std::optional<msg::ServiceStatus> ServiceProcess::wait_ready(dds::Reader<msg::Se
 }
 
 int ServiceProcess::stop(dds::Millis grace) { return child_->stop(grace); }
+
+std::string node_modules_dir(std::string* why_not) {
+  const std::string dir = std::string(AGDDS_NODE_PACKAGES_DIR) + "/node_modules";
+  if (std::system("command -v node > /dev/null 2>&1") != 0) {
+    *why_not = "node is not installed: no independent reader available";
+    return "";
+  }
+  if (!std::filesystem::exists(dir + "/@mcap/core/package.json")) {
+    *why_not = "the npm packages of " + std::string(AGDDS_NODE_PACKAGES_DIR) +
+               " are not installed (tools/install-deps.sh runs npm ci there; it needs the npm registry)";
+    return "";
+  }
+  return dir;
+}
 
 }  // namespace agdds::testing

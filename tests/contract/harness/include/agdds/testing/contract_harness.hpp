@@ -70,6 +70,11 @@ std::string make_temp_dir(const std::string& prefix);
 /// The whole content of a text file ("" when it cannot be read).
 std::string read_text(const std::string& path);
 
+/// The node_modules folder of tests/node (the npm packages tests read our files with, as other
+/// tools would: @mcap/core, Foxglove's schemas; installed by tools/install-deps.sh), or "" with
+/// `why_not` saying why it cannot be used (no node, packages not installed).
+std::string node_modules_dir(std::string* why_not);
+
 /// Polls the child's log file until it contains `text` (e.g. the recorder's "<topic> matched 1
 /// writer(s)"); false after `timeout`.
 bool wait_for_log(const process::ChildProcess& child, const std::string& text, dds::Millis timeout);
