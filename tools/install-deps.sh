@@ -12,8 +12,8 @@ PACKAGES=(
   libeigen3-dev libpcl-dev libopencv-dev libsimbody-dev liburdfdom-dev
   # small helpers
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libzstd-dev liblz4-dev
-  # tests
-  libgtest-dev tcpdump iproute2
+  # tests (openssl: also deploy/security/make-security.sh)
+  libgtest-dev tcpdump iproute2 openssl
 )
 
 missing=()

@@ -98,3 +98,12 @@ add_subdirectory(mapping)
 # A service killed mid-episode: that episode fails with the reason, the next one runs once it is back.
 agdds_contract_test(NAME contract_episode_faults SOURCES test_episode_faults.cpp LIBS nlohmann_json::nlohmann_json
                     SERVICES arm_sim_service mapping_service inference_service orchestrator TIMEOUT 400)
+
+# DDS Security: a secured episode with one identity per process, a participant without a
+# certificate that sees nothing, grants that refuse a writer, a secured recording replayed
+# (deploy/security/make-security.sh makes the CA, documents and identities; needs openssl).
+agdds_contract_test(NAME contract_security SOURCES test_security.cpp LIBS agdds_mcap nlohmann_json::nlohmann_json
+                    SERVICES agdds_launch arm_sim_service mapping_service inference_service view_selection_service orchestrator
+                             agdds_record agdds_play agdds_status dds_bench
+                    SERIAL TIMEOUT 400)
+target_compile_definitions(contract_security PRIVATE AGDDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

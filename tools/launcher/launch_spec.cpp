@@ -48,7 +48,8 @@ void check_keys(const YAML::Node& n, const std::vector<std::string>& known, cons
 ProcessSpec parse_process(const YAML::Node& n, const std::string& where) {
   ProcessSpec p;
   if (!n.IsMap()) throw std::runtime_error(where + ": expected a map");
-  check_keys(n, {"name", "executable", "args", "ready_timeout_s", "restart", "max_restarts", "restart_delay_s"}, where);
+  check_keys(n, {"name", "executable", "args", "ready_timeout_s", "restart", "max_restarts", "restart_delay_s", "identity"},
+             where);
   if (!n["executable"]) throw std::runtime_error(where + ": 'executable' is required");
   p.executable = n["executable"].as<std::string>();
   p.name = n["name"] ? n["name"].as<std::string>() : p.executable;
@@ -57,6 +58,9 @@ ProcessSpec parse_process(const YAML::Node& n, const std::string& where) {
     for (const auto& a : n["args"]) p.args.push_back(a.as<std::string>());
   }
   if (n["ready_timeout_s"]) p.ready_timeout_s = n["ready_timeout_s"].as<double>();
+  p.identity = n["identity"] ? n["identity"].as<std::string>() : p.name;
+  if (p.identity.empty() || p.identity.find('/') != std::string::npos || p.identity.find("..") != std::string::npos)
+    throw std::runtime_error(where + ": identity must be a plain name, not '" + p.identity + "'");
   if (n["restart"]) {
     const std::string r = n["restart"].as<std::string>();
     if (r != "never" && r != "on-failure")
@@ -101,6 +105,7 @@ LaunchSpec load_launch_spec(const std::string& path) {
     if (root["job"]) {
       spec.has_job = true;
       spec.job = parse_process(root["job"], path + ": job");
+      if (!root["job"]["identity"]) spec.job.identity = "orchestrator";
       if (root["job"]["restart"] || root["job"]["max_restarts"] || root["job"]["restart_delay_s"])
         throw std::runtime_error(path + ": job: restart, max_restarts and restart_delay_s are for services (the job runs once)");
     }

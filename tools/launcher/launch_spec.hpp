@@ -11,9 +11,11 @@
 //       restart: on-failure           # never (default) | on-failure: restart it when it dies
 //       max_restarts: 3               # then the launcher stops the job and exits non-zero
 //       restart_delay_s: 1            # back-off before a restart, doubled each time
+//       identity: arm_sim             # with --security-dir: whose certificate (default: name)
 //   job:
 //     executable: orchestrator
 //     args: ["--episodes", "1"]
+//     identity: orchestrator          # (the job's default)
 //
 // A key other than these is an error naming it, where it is and the closest known key, so a
 // misspelling (`ready_timout_s`) never launches with the default instead.
@@ -36,6 +38,10 @@ struct ProcessSpec {
   Restart restart = Restart::kNever;
   int max_restarts = 3;
   double restart_delay_s = 1.0;
+  /// Under agdds_launch --security-dir DIR: the process runs with DIR/<identity>/profile.xml
+  /// (deploy/security/make-security.sh makes one per identity). Default: the service's name; for
+  /// the job "orchestrator".
+  std::string identity;
 };
 
 struct LaunchSpec {

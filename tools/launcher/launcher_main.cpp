@@ -57,9 +57,27 @@ int launch_main(int argc, char** argv) {
   app.add_option("--bin-dir", bin_dir, "where the service executables are (default: next to agdds_launch)");
   app.add_option("--run-dir", run_dir, "folder for logs and outputs (default: out/run-<time>)");
   app.add_option("job_args", job_args, "after --: more arguments for the job (they follow the spec's own, so they win)");
+  std::string security_dir;
+  app.add_option("--security-dir", security_dir,
+                 "DDS Security: run each process with DIR/<identity>/profile.xml (deploy/security/make-security.sh "
+                 "makes DIR; identity = the spec's, default the service name, the job's orchestrator) and the launcher "
+                 "itself with DIR/tools/profile.xml")
+      ->check(CLI::ExistingDirectory);
   dds::add_dds_cli_options(app, options);
   CLI11_PARSE(app, argc, argv);
   dds::setup_logging("launch", options.log_level);
+  if (!security_dir.empty() && !options.profile_file.empty()) {
+    std::fprintf(stderr, "agdds_launch: --security-dir gives every process its own profile; it cannot go with --dds-profile\n");
+    return 2;
+  }
+  security_dir = security_dir.empty() ? "" : fs::canonical(security_dir).string();
+  auto identity_profile = [&](const std::string& identity) {
+    const std::string p = security_dir + "/" + identity + "/profile.xml";
+    if (!fs::exists(p))
+      throw std::runtime_error("--security-dir " + security_dir + " has no identity '" + identity + "' (" + p +
+                               " is missing; deploy/security/make-security.sh makes one per role)");
+    return p;
+  };
 
   const launch::LaunchSpec spec = launch::load_launch_spec(spec_path);
   if (bin_dir.empty()) bin_dir = fs::canonical("/proc/self/exe").parent_path().string();
@@ -72,7 +90,8 @@ int launch_main(int argc, char** argv) {
 
   auto child_args = [&](const launch::ProcessSpec& p) {
     std::vector<std::string> args{"--domain", std::to_string(domain)};
-    if (!options.profile_file.empty()) args.insert(args.end(), {"--dds-profile", options.profile_file});
+    if (!security_dir.empty()) args.insert(args.end(), {"--dds-profile", identity_profile(p.identity)});
+    else if (!options.profile_file.empty()) args.insert(args.end(), {"--dds-profile", options.profile_file});
     for (const auto& a : p.args) args.push_back(launch::expand(a, vars));
     return args;
   };
@@ -80,6 +99,13 @@ int launch_main(int argc, char** argv) {
   std::printf("[launch] %s: %zu service(s) on DDS domain %d, logs in %s/logs\n", spec.name.c_str(),
               spec.services.size(), domain, run_dir.c_str());
   std::fflush(stdout);
+  if (!security_dir.empty()) {
+    // Every identity the spec needs exists, before anything starts.
+    for (const auto& sv : spec.services) identity_profile(sv.identity);
+    if (spec.has_job) identity_profile(spec.job.identity);
+    options.profile_file = identity_profile("tools");
+    std::printf("[launch] DDS Security on: identities from %s\n", security_dir.c_str());
+  }
   dds::Node node("agdds_launch", options);
   dds::Reader<msg::ServiceStatus> status(node, dds::topics::service_status(), nullptr, 4096);
 

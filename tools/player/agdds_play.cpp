@@ -348,7 +348,7 @@ int run(int argc, char** argv) {
     const uint32_t initial = static_cast<uint32_t>(c.max_size);
     fdds::Topic* t = node.topic_by_type(c.topic, [&] { return fdds::TypeSupport(new recorder::OpaqueType(c.type_name, initial)); });
     c.writer = node.publisher()->create_datawriter(t, qos);
-    if (!c.writer) throw std::runtime_error("cannot create a writer for " + c.topic);
+    if (!c.writer) throw std::runtime_error("cannot create a writer for " + c.topic + node.refusal_hint("publishing"));
     spdlog::info("player: {} ({}, {}): {} messages", c.topic, c.type_name, profile, c.count);
   }
 
@@ -367,6 +367,7 @@ int run(int argc, char** argv) {
   while (!unmatched().empty() && Clock::now() < wait_end && !dds::wait_for_shutdown(std::chrono::milliseconds(20))) {
   }
   for (const std::string& t : unmatched()) spdlog::warn("player: {} has no matched reader; playing anyway", t);
+  if (node.secured()) std::this_thread::sleep_for(dds::kSecureMatchSettle);  // the keys of the new matches
 
   Control control;
   if (start_paused) {

@@ -43,7 +43,8 @@ class TopicRecorder::Tap : public fdds::DataReaderListener {
     fdds::Topic* t = owner.node_.topic_by_type(
         topic.name, [&] { return fdds::TypeSupport(new OpaqueType(topic.type_name)); });
     reader_ = owner.node_.subscriber()->create_datareader(t, qos, this);
-    if (!reader_) throw std::runtime_error("recorder: cannot create a reader for " + topic.name);
+    if (!reader_)
+      throw std::runtime_error("recorder: cannot create a reader for " + topic.name + owner.node_.refusal_hint("subscribing to"));
   }
   void remove() {
     if (!reader_) return;

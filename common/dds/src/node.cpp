@@ -65,6 +65,13 @@ class SpdlogConsumer : public fdds::LogConsumer {
       spdlog::debug("fastdds {}: {} (a sample for a reader already deleted)", category, e.message);
       return;
     }
+    // DDS Security: a message from a peer whose crypto keys have not arrived yet (the key exchange
+    // of a new match is still under way). Reliable samples are sent again once the keys are there;
+    // hundreds of these per start-up say nothing the user can act on.
+    if (category == std::string("SECURITY_CRYPTO") && e.message.find("No key material yet") != std::string::npos) {
+      spdlog::debug("fastdds {}: {} (the key exchange of a new match is under way)", category, e.message);
+      return;
+    }
     switch (e.kind) {
       case fdds::Log::Kind::Error:
         spdlog::error("fastdds {}: {}", category, e.message);
@@ -111,8 +118,14 @@ Node::Node(const std::string& name, const DdsOptions& options) : name_(name) {
   fdds::DomainParticipantQos qos;
   factory->get_participant_qos_from_profile(kParticipantProfile, qos);
   qos.name(name);
+  for (const auto& p : qos.properties().properties())
+    if (p.name() == "dds.sec.auth.plugin") secured_ = true;
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);
-  if (!participant_) throw std::runtime_error("cannot create DDS participant '" + name + "' on domain " + std::to_string(domain_id_));
+  if (!participant_)
+    throw std::runtime_error("cannot create DDS participant '" + name + "' on domain " + std::to_string(domain_id_) +
+                             (secured_ ? " (DDS Security is on: check the certificate, key, governance and permissions "
+                                         "files the profile names, and the Fast DDS error above)"
+                                       : ""));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create publisher/subscriber for '" + name + "'");

@@ -54,7 +54,7 @@ class Writer {
       throw std::runtime_error("no DDS profile '" + profile + "' for topic " + spec.name);
     if (tweak) tweak(qos);
     writer_ = node.publisher()->create_datawriter(node.topic(spec), qos);
-    if (!writer_) throw std::runtime_error("cannot create writer for " + spec.name);
+    if (!writer_) throw std::runtime_error("cannot create writer for " + spec.name + node.refusal_hint("publishing"));
   }
   ~Writer() { node_.publisher()->delete_datawriter(writer_); }
   Writer(const Writer&) = delete;
@@ -110,7 +110,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       throw std::runtime_error("no DDS profile '" + profile + "' for topic " + spec.name);
     if (tweak) tweak(qos);
     reader_ = node.subscriber()->create_datareader(node.topic(spec), qos, this);
-    if (!reader_) throw std::runtime_error("cannot create reader for " + spec.name);
+    if (!reader_) throw std::runtime_error("cannot create reader for " + spec.name + node.refusal_hint("subscribing to"));
   }
   ~Reader() override {
     reader_->set_listener(nullptr);

@@ -2,6 +2,7 @@
 // A Node is the one DomainParticipant of a process, created from our XML profile, with one
 // publisher and one subscriber and the topics its readers and writers use.
 
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -19,6 +20,12 @@
 
 namespace agdds::dds {
 
+/// Under DDS Security a writer reports a new match before the other side has the keys and has
+/// matched it back: a sample written at once can be dropped there (seen: an orchestrator's scene
+/// reset request never reached arm_sim). A secured writer whose first sample matters (a request,
+/// a command, a replay) waits until its match is this old.
+inline constexpr std::chrono::milliseconds kSecureMatchSettle{1500};
+
 class Node {
  public:
   /// Creates the participant `name` (the service or tool name) on the domain and profile the
@@ -34,6 +41,15 @@ class Node {
   const std::string& client_id() const { return client_id_; }
   /// Where the profile came from (for the start-up log line).
   const std::string& profile_source() const { return profile_source_; }
+  /// True when the profile turns DDS Security on (deploy/security/make-security.sh).
+  bool secured() const { return secured_; }
+  /// Said after "cannot create writer/reader for T": under DDS Security the usual reason is the
+  /// identity's grants; "" otherwise.
+  std::string refusal_hint(const char* action) const {
+    return secured_ ? std::string(" (DDS Security is on: do the permissions of this identity grant ") + action +
+                          " it? see docs/deploy.md)"
+                    : std::string();
+  }
 
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
@@ -54,6 +70,7 @@ class Node {
   int domain_id_ = 0;
   std::string client_id_;
   std::string profile_source_;
+  bool secured_ = false;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -55,10 +55,24 @@ class Client {
         reader_(node, reply_topic, [this](const Rep& r) { on_reply(r); }) {}
 
   /// Waits until a server's request reader and reply writer are both matched (or `stop`, polled
-  /// every few ms, turns true).
+  /// every few ms, turns true); under DDS Security also until that match is kSecureMatchSettle old (node.hpp).
   bool wait_for_server(Millis timeout, const std::function<bool()>& stop = nullptr) {
-    return poll_until([&] { return (writer_.matched_readers() > 0 && reader_.matched_writers() > 0) || (stop && stop()); },
-                      timeout) &&
+    auto now_ns = [] {
+      return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    };
+    return poll_until(
+               [&] {
+                 if (stop && stop()) return true;
+                 if (writer_.matched_readers() == 0 || reader_.matched_writers() == 0) {
+                   matched_since_ns_ = 0;
+                   return false;
+                 }
+                 if (!node_.secured()) return true;
+                 int64_t expected = 0;
+                 matched_since_ns_.compare_exchange_strong(expected, now_ns());
+                 return now_ns() - matched_since_ns_.load() >= std::chrono::nanoseconds(kSecureMatchSettle).count();
+               },
+               timeout) &&
            !(stop && stop());
   }
 
@@ -140,6 +154,7 @@ class Client {
   Writer<Req> writer_;
   Reader<Rep> reader_;
   std::atomic<uint64_t> next_id_{1};
+  std::atomic<int64_t> matched_since_ns_{0};  ///< steady clock; 0 while no server is matched
   std::mutex mutex_;
   std::map<uint64_t, std::shared_ptr<std::promise<Rep>>> pending_;
 };
