@@ -23,7 +23,8 @@ BUILD_DIR=${BUILD_DIR:-build}
 DOMAIN=${AGDDS_DOMAIN_ID:-198}
 
 # name|file|command|quick command   (commands are in $BUILD_DIR/bin, run from the repository root;
-# '-' = no quick variant: skipped with --quick)
+# a command starting with "bash " is a script of the repository; '-' = no quick variant: skipped
+# with --quick)
 FIGURES=(
   "dds-datasharing|docs/benchmarks.md|dds_bench run --sizes-mb 0.1,1,2,4 --rate-hz 10 --count 300 --domain $DOMAIN|dds_bench run --sizes-mb 0.1 --rate-hz 50 --count 20 --domain $DOMAIN"
   "dds-shm|docs/benchmarks.md|dds_bench run --sizes-mb 0.1,1,2,4 --rate-hz 10 --count 300 --delivery shm --domain $DOMAIN|dds_bench run --sizes-mb 0.1 --rate-hz 50 --count 20 --delivery shm --domain $DOMAIN"
@@ -35,6 +36,7 @@ FIGURES=(
   "view-selection-speed|docs/view_selection.md|view_selection_bench --rounds 3|view_selection_bench --quick"
   "grasp-model-speed|docs/grasp_model.md|grasp_model_bench|-"
   "arm-sim|docs/arm_sim.md|arm_sim_bench --frames 50 --seed 1 --trials 10|-"
+  "security-cost|docs/deploy.md|bash deploy/security/measure-cost.sh \$BUILD_DIR 300|bash deploy/security/measure-cost.sh \$BUILD_DIR 20"
 )
 
 only="" quick=0 list=0 docs_root="$ROOT"
@@ -99,7 +101,13 @@ for f in "${FIGURES[@]}"; do
   start=$(date +%s)
   probe=$("$BUILD_DIR/bin/agdds_speed_probe")
   # shellcheck disable=SC2086  # the command is a word list on purpose
-  if ! $BUILD_DIR/bin/$run > "$out" 2> "$out.err"; then
+  if [[ "$run" == bash\ * ]]; then
+    run=${run//\$BUILD_DIR/$BUILD_DIR}
+    cmdline=($run)
+  else
+    cmdline=($BUILD_DIR/bin/$run)
+  fi
+  if ! "${cmdline[@]}" > "$out" 2> "$out.err"; then
     echo "update-figures: '$run' failed; $file left as it was:" >&2; tail -20 "$out.err" >&2
     failed=1; rm -f "$out" "$out.err" "$content"; continue
   fi
