@@ -16,7 +16,7 @@ trap 'rm -rf "$pki"; pkill -f "dds_bench --domain $DOMAIN" 2> /dev/null || true'
 bash deploy/security/make-security.sh "$pki/out" > /dev/null
 
 row_of() {  # the 2.0 MB row of dds_bench's table: p50 p99 max lost
-  awk -F'|' '$2 ~ /^ *2\.0 *$/ { gsub(/ /, ""); print $9, $10, $11, $7 }'
+  awk -F'|' '$2 ~ /^ *2\.0 *$/ { gsub(/ /, ""); print $8, $9, $10, $7 }'
 }
 ping_ms() {  # median of 5 fresh agdds_status pings of the responder, ms
   local profile_args=("$@") times=() t0 t1
