@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agdds/testing/contract_harness.hpp"
+#include "short_episode_spec.hpp"
 
 namespace agdds {
 namespace {
@@ -40,27 +41,7 @@ LaunchRun launch(const std::string& spec_text, int domain) {
 
 TEST(LauncherEpisode, TwoShortEpisodesAcrossEveryServiceEndInAnOutcomeWithTheirReports) {
   testing::DomainLease domain;
-  const auto r = launch(R"(
-name: contract_episode
-services:
-  - name: arm_sim
-    executable: arm_sim_service
-    args: ["--width", "160", "--height", "120"]
-  - name: mapping
-    executable: mapping_service
-    args: ["--steps-per-view", "60", "--downsample", "1"]
-  - name: inference
-    executable: inference_service
-  - name: view_selection
-    executable: view_selection_service
-job:
-  executable: orchestrator
-  args: ["--scene", "packed", "--seed", "3", "--objects", "4", "--episodes", "2", "--method", "activegrasp",
-         "--candidates", "24", "--ig-grasps", "32", "--ig-steps", "10", "--ig-fit-steps", "5",
-         "--exec-grasps", "64", "--exec-steps", "20", "--exec-fit-steps", "5", "--execute-top", "16",
-         "--out", "${RUN_DIR}/episodes", "--results", "${RUN_DIR}/episodes.jsonl"]
-)",
-                        domain.id());
+  const auto r = launch(testing::short_episode_spec("contract_episode", 2), domain.id());
   ASSERT_EQ(r.exit_code, 0) << r.log;
   EXPECT_NE(r.log.find("arm_sim          READY"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("| inference |"), std::string::npos) << "summary table missing:\n" << r.log;

@@ -25,6 +25,7 @@
 #include "agdds/dds/status_publisher.hpp"
 #include "agdds/mcap/reader.hpp"
 #include "agdds/testing/contract_harness.hpp"
+#include "short_episode_spec.hpp"
 
 namespace agdds {
 namespace {
@@ -70,26 +71,6 @@ ProcessRun run_process(const std::string& exe, const std::vector<std::string>& a
   return r;
 }
 
-constexpr const char* kSpec = R"(
-name: secured_episode
-services:
-  - name: arm_sim
-    executable: arm_sim_service
-    args: ["--width", "160", "--height", "120"]
-  - name: mapping
-    executable: mapping_service
-    args: ["--steps-per-view", "60", "--downsample", "1"]
-  - name: inference
-    executable: inference_service
-  - name: view_selection
-    executable: view_selection_service
-job:
-  executable: orchestrator
-  args: ["--scene", "packed", "--seed", "3", "--objects", "4", "--episodes", "1", "--method", "activegrasp",
-         "--candidates", "24", "--ig-grasps", "32", "--ig-steps", "10", "--ig-fit-steps", "5",
-         "--exec-grasps", "64", "--exec-steps", "20", "--exec-fit-steps", "5", "--execute-top", "16",
-         "--out", "${RUN_DIR}/episodes", "--results", "${RUN_DIR}/episodes.jsonl"]
-)";
 
 class SecurityContract : public ::testing::Test {
  protected:
@@ -101,7 +82,7 @@ class SecurityContract : public ::testing::Test {
 TEST_F(SecurityContract, ASecuredEpisodeRunsAndAParticipantWithoutACertificateSeesNothingOfIt) {
   testing::DomainLease domain;
   const std::string run_dir = testing::make_temp_dir("secured_launch");
-  std::ofstream(run_dir + "/spec.yaml") << kSpec;
+  std::ofstream(run_dir + "/spec.yaml") << testing::short_episode_spec("secured_episode", 1);
   const std::string bin_dir = fs::path(AGDDS_BIN_ARM_SIM_SERVICE).parent_path().string();
 
   // (b) The outsider: our default profile, same domain, listening the whole time.
