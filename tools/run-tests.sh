@@ -2,7 +2,8 @@
 # Installs what is needed, builds, and runs the whole test suite (unit + contract tests) while a
 # packet capture on every external interface checks that nothing of ours leaves loopback.
 # Usage: bash tools/run-tests.sh            (from the repository root, as root or with sudo)
-# Env:   BUILD_DIR (default build), JOBS (default: number of cores), CTEST_ARGS (extra ctest flags)
+# Env:   BUILD_DIR (default build), JOBS (build jobs, default: number of cores), TEST_JOBS (ctest jobs,
+#        default JOBS + 1), CTEST_ARGS (extra ctest flags)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
@@ -39,9 +40,12 @@ else
   echo "== network guard skipped (needs root and tcpdump)"
 fi
 
-echo "== ctest"
+# One job more than cores: most tests wait on discovery and on their services more than they
+# compute; the "dds" slots of tests/CMakeLists.txt keep the timing tests to themselves.
+TEST_JOBS=${TEST_JOBS:-$(( JOBS + 1 ))}
+echo "== ctest ($TEST_JOBS jobs)"
 set +e
-(cd "$BUILD_DIR" && ctest --output-on-failure -j"$JOBS" ${CTEST_ARGS:-})
+(cd "$BUILD_DIR" && ctest --output-on-failure -j"$TEST_JOBS" ${CTEST_ARGS:-})
 rc=$?
 set -e
 

@@ -14,6 +14,8 @@ set_tests_properties(dds_shm_clean_after PROPERTIES FIXTURES_CLEANUP dds_shm LAB
 
 # agdds_contract_test(NAME n SOURCES ... LIBS ... [SERVICES target ...] [SERIAL] [TIMEOUT s])
 # SERVICES: binaries the test starts; their paths reach the test as AGDDS_BIN_<TARGET> definitions.
+# SERIAL: the test measures timing or throughput and runs with no other contract test beside it
+# (it takes every "dds" slot, tests/CMakeLists.txt; a unit test may still run beside it).
 function(agdds_contract_test)
   cmake_parse_arguments(T "SERIAL" "NAME;TIMEOUT" "SOURCES;LIBS;SERVICES" ${ARGN})
   if(NOT T_TIMEOUT)
@@ -27,10 +29,16 @@ function(agdds_contract_test)
     add_dependencies(${T_NAME} ${svc})
   endforeach()
   add_test(NAME ${T_NAME} COMMAND ${T_NAME} --gtest_color=no)
-  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS contract FIXTURES_REQUIRED dds_shm)
+  # A fresh clone has no timings yet: SERIAL tests go first, so the unit tests fill the cores they
+  # leave idle, then the other contract tests (ctest starts the highest COST first).
+  set(slots 1)
+  set(cost 100)
   if(T_SERIAL)
-    set_tests_properties(${T_NAME} PROPERTIES RUN_SERIAL TRUE)
+    set(slots ${AGDDS_TEST_DDS_SLOTS})
+    set(cost 1000)
   endif()
+  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS contract FIXTURES_REQUIRED dds_shm
+                       RESOURCE_GROUPS "dds:${slots}" COST ${cost})
 endfunction()
 
 # The service skeleton every service is built on (ServiceRuntime), exercised through the

@@ -115,6 +115,9 @@ TEST_F(NetworkIsolation, ServicesOnThisHostSendNothingOutOfExternalInterfaces) {
     dds::Writer<msg::BenchSample> ping(node, dds::topics::bench_ping());
     dds::Reader<msg::BenchEcho> echo(node, dds::topics::bench_echo());
     ASSERT_TRUE(ping.wait_for_readers(2, Millis(10000)));
+    // Both responders' echo writers matched to this reader too, or the first echoes go to nobody
+    // (seen under load, with other tests beside this one).
+    ASSERT_TRUE(echo.wait_for_writers(2, Millis(10000)));
     msg::BenchSample s;
     s.payload().assign(1 << 20, 7);
     for (int i = 0; i < 10; ++i) {

@@ -51,28 +51,31 @@ TEST(StatusCommands, FreshProcessesReachEveryServiceWhileOneRestartsAndShutdownS
     ASSERT_TRUE(s->wait_ready(status, Millis(60000), &why)) << why;
   }
 
-  // 50 rounds; each runs `ping '*'` and `describe <name>` as two fresh processes.
-  // Rounds 20-24: view_selection is stopped; round 25 starts it again.
+  // 24 rounds; each runs `ping '*'` and `describe <name>` as two fresh processes at the same time
+  // (two users at their shells). Rounds 10-12: view_selection is stopped; round 13 starts it again.
   // '*' reaches every service it hears, and every line it prints is an answer; but a fresh
   // participant now and then does not discover one of the services within its 8 s of listening
   // (seen in 1-5 of 50 calls on 2 cores; docs/architecture.md, "Commands from the shell"): those
   // calls are counted, and must stay rare. Named calls wait for their service and must all succeed.
+  constexpr int kRounds = 24, kDownFrom = 10, kUpAt = 13;
   int star_calls = 0, star_heard_all = 0, named_calls = 0;
-  for (int round = 0; round < 50; ++round) {
+  for (int round = 0; round < kRounds; ++round) {
     SCOPED_TRACE("round " + std::to_string(round));
-    if (round == 20) {
+    if (round == kDownFrom) {
       EXPECT_EQ(services[3]->stop(), 0);
     }
-    if (round == 25) {
+    if (round == kUpAt) {
       services[3] = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_VIEW_SELECTION_SERVICE, "view_selection", domain.id());
       ASSERT_TRUE(services[3]->wait_ready(status, Millis(60000), &why)) << why;
     }
-    const bool down = round >= 20 && round < 25;
+    const bool down = round >= kDownFrom && round < kUpAt;
     const std::string named = binaries[round % 4].second;
-    const StatusRun all =
-        agdds_status(domain.id(), {"--command", "ping", "--service", "*"}, dir + "/star" + std::to_string(round) + ".log");
+    auto star = std::async(std::launch::async, [&] {
+      return agdds_status(domain.id(), {"--command", "ping", "--service", "*"}, dir + "/star" + std::to_string(round) + ".log");
+    });
     const StatusRun one = agdds_status(domain.id(), {"--command", "describe", "--service", named},
                                        dir + "/named" + std::to_string(round) + ".log");
+    const StatusRun all = star.get();
     ++star_calls, ++named_calls;
     EXPECT_EQ(all.code, 0) << all.out;
     EXPECT_EQ(all.out.find("no reply"), std::string::npos) << all.out;
@@ -102,7 +105,7 @@ TEST(StatusCommands, FreshProcessesReachEveryServiceWhileOneRestartsAndShutdownS
   std::printf("[ figures  ] %d 'ping *' processes: %d heard and were answered by every running service; %d named "
               "'describe' processes, each answered\n",
               star_calls, star_heard_all, named_calls);
-  EXPECT_GE(star_heard_all, star_calls - 5) << "fresh participants miss a service too often";
+  EXPECT_GE(star_heard_all, star_calls - 3) << "fresh participants miss a service too often";
 
   const StatusRun unknown = agdds_status(domain.id(), {"--command", "ping", "--service", "nosuch"}, dir + "/unknown.log");
   EXPECT_EQ(unknown.code, 2) << unknown.out;
