@@ -21,6 +21,6 @@ add_library(agdds_dds
   src/cli.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_profile.cpp)
 target_include_directories(agdds_dds PUBLIC include)
-target_link_libraries(agdds_dds PUBLIC agdds_msgs agdds_expected fastrtps fastcdr spdlog::spdlog Threads::Threads CLI11::CLI11
+target_link_libraries(agdds_dds PUBLIC agdds_msgs agdds_expected fastrtps fastcdr spdlog::spdlog Threads::Threads agdds_cli
                                 nlohmann_json::nlohmann_json)
 target_compile_definitions(agdds_dds PRIVATE AGDDS_DEPLOY_DIR="${AGDDS_DEPLOY_DIR}")

@@ -59,9 +59,9 @@ std::set<std::string> episodes_in(const std::string& results) {
 
 int main(int argc, char** argv) {
   agdds::dds::install_shutdown_signals();
-  CLI::App app{"Run active-grasp episodes across the services and write a report per episode"};
+  agdds::cli::App app{"Run active-grasp episodes across the services and write a report per episode"};
   // A flag given twice takes the last value: agdds_launch appends the caller's arguments after the spec's.
-  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.last_value_wins();
   agdds::dds::DdsOptions dds_options;
   agdds::dds::add_dds_cli_options(app, dds_options);
   EpisodeOptions o;
@@ -71,27 +71,27 @@ int main(int argc, char** argv) {
   int episodes = 1;
   app.add_option("--episode-id", episode_id,
                  "id of the episode (one episode only; default: <method>[-<tag>]-<scene>-s<seed>-<token of this run>)");
-  app.add_option("--scene", o.scene_kind, "pile, packed or single")->check(CLI::IsMember({"pile", "packed", "single"}));
+  app.add_option("--scene", o.scene_kind, "pile, packed or single")->check(agdds::cli::IsMember({"pile", "packed", "single"}));
   app.add_option("--seed", o.seed, "scene seed of the first episode (same seed, same scene)");
-  app.add_option("--episodes", episodes, "episodes to run, seeds seed .. seed + episodes - 1")->check(CLI::Range(1, 100000));
-  app.add_option("--objects", o.num_objects, "objects in the scene")->check(CLI::Range(1, 30));
+  app.add_option("--episodes", episodes, "episodes to run, seeds seed .. seed + episodes - 1")->check(agdds::cli::Range(1, 100000));
+  app.add_option("--objects", o.num_objects, "objects in the scene")->check(agdds::cli::Range(1, 30));
   std::string method_list = o.method;
   app.add_option("--method", method_list,
                  "view selection: activegrasp, fisherrf, breyer, random or fixed; several, comma-separated, run one "
                  "after the other on each seed's scene");
   app.add_option("--tag", tag, "added to the episode ids (e.g. the setting of an ablation: n128)");
-  app.add_option("--fixed-views", o.fixed_views, "initial fixed views")->check(CLI::Range(1, 8));
-  app.add_option("--active-views", o.active_views, "actively selected views")->check(CLI::Range(0, 8));
-  app.add_option("--candidates", o.candidates, "candidate views per active step")->check(CLI::Range(1, 4096));
-  app.add_option("--lambda", o.lambda, "prior precision of the view score")->check(CLI::PositiveNumber);
-  app.add_option("--ig-grasps", o.ig_grasps, "grasps sampled for the entropy gradient (N)")->check(CLI::Range(1, 4096));
-  app.add_option("--ig-steps", o.ig_steps, "Langevin steps T for the entropy gradient")->check(CLI::Range(1, 1000));
-  app.add_option("--ig-fit-steps", o.ig_fit_steps, "noise-free steps T_fit for the entropy gradient")->check(CLI::Range(0, 1000));
-  app.add_option("--exec-grasps", o.exec_grasps, "grasps sampled for execution")->check(CLI::Range(1, 4096));
-  app.add_option("--exec-steps", o.exec_steps, "Langevin steps T for execution")->check(CLI::Range(1, 1000));
-  app.add_option("--exec-fit-steps", o.exec_fit_steps, "noise-free steps for execution")->check(CLI::Range(0, 1000));
+  app.add_option("--fixed-views", o.fixed_views, "initial fixed views")->check(agdds::cli::Range(1, 8));
+  app.add_option("--active-views", o.active_views, "actively selected views")->check(agdds::cli::Range(0, 8));
+  app.add_option("--candidates", o.candidates, "candidate views per active step")->check(agdds::cli::Range(1, 4096));
+  app.add_option("--lambda", o.lambda, "prior precision of the view score")->check(agdds::cli::PositiveNumber);
+  app.add_option("--ig-grasps", o.ig_grasps, "grasps sampled for the entropy gradient (N)")->check(agdds::cli::Range(1, 4096));
+  app.add_option("--ig-steps", o.ig_steps, "Langevin steps T for the entropy gradient")->check(agdds::cli::Range(1, 1000));
+  app.add_option("--ig-fit-steps", o.ig_fit_steps, "noise-free steps T_fit for the entropy gradient")->check(agdds::cli::Range(0, 1000));
+  app.add_option("--exec-grasps", o.exec_grasps, "grasps sampled for execution")->check(agdds::cli::Range(1, 4096));
+  app.add_option("--exec-steps", o.exec_steps, "Langevin steps T for execution")->check(agdds::cli::Range(1, 1000));
+  app.add_option("--exec-fit-steps", o.exec_fit_steps, "noise-free steps for execution")->check(agdds::cli::Range(0, 1000));
   app.add_option("--execute-top", o.execute_top, "best grasps sent to arm_sim, which runs the first it can reach")
-      ->check(CLI::Range(1, 4096));
+      ->check(agdds::cli::Range(1, 4096));
   app.add_option("--out", out_dir, "folder of the report and pictures (several episodes: a sub-folder each)");
   app.add_option("--results", results, "append one JSON line per episode here; episodes already completed in it are skipped");
   app.add_option("--service-timeout-s", timeouts.discovery_s, "how long to wait for a service to be there");
@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
   app.add_option("--move-timeout-s", timeouts.camera_move_s, "how long to wait for a camera move");
   app.add_option("--frame-timeout-s", timeouts.frame_s, "how long to wait for the frame after a move");
   app.add_option("--execute-timeout-s", timeouts.grasp_execution_s, "how long to wait for the grasp execution");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   agdds::dds::setup_logging("orchestrator", dds_options.log_level);
   if (!episode_id.empty() && episodes > 1) {  // several methods are refused below
     std::fprintf(stderr, "orchestrator: --episode-id names one episode; leave it out with --episodes %d\n", episodes);

@@ -3,7 +3,7 @@
 // the floating-gripper trial rate on sampled grasps (target alone and inside the pile), and the
 // path check and simulated arm move of camera moves.
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,16 +31,16 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"arm_sim renderer and scene benchmark"};
+  agdds::cli::App app{"arm_sim renderer and scene benchmark"};
   int width = 320, height = 240, frames = 200, objects = 10, trials = 10;
   std::uint64_t seed = 1;
   app.add_option("--width", width);
   app.add_option("--height", height);
-  app.add_option("--frames", frames, "frames per configuration")->check(CLI::PositiveNumber);
-  app.add_option("--objects", objects)->check(CLI::PositiveNumber);
+  app.add_option("--frames", frames, "frames per configuration")->check(agdds::cli::PositiveNumber);
+  app.add_option("--objects", objects)->check(agdds::cli::PositiveNumber);
   app.add_option("--seed", seed);
-  app.add_option("--trials", trials, "sampled grasp candidates per trial benchmark")->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--trials", trials, "sampled grasp candidates per trial benchmark")->check(agdds::cli::PositiveNumber);
+  AGDDS_CLI_PARSE(app, argc, argv);
 
   arm_sim::SceneOptions so;
   so.object_count = objects;

@@ -4,7 +4,7 @@
 // agreement (confusion matrix), trial rates and the arm execution's real-time factor.
 // One JSON line per grasp (resumable: --resume skips the grasps already in the file).
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -63,22 +63,22 @@ void write_picture(const std::string& path, const arm_sim::ArmWorld& world, cons
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"floating-gripper vs full-arm grasp execution on the same grasps"};
+  agdds::cli::App app{"floating-gripper vs full-arm grasp execution on the same grasps"};
   std::string kind = "pile", out_path = "grasp_agreement.jsonl";
   int first_seed = 1, seeds = 5, objects = 10, grasps_per_scene = 8;
   bool resume = false;
   std::string pictures_dir;
   int picture_count = 4;
-  app.add_option("--kind", kind, "pile | packed | single")->check(CLI::IsMember({"pile", "packed", "single"}));
+  app.add_option("--kind", kind, "pile | packed | single")->check(agdds::cli::IsMember({"pile", "packed", "single"}));
   app.add_option("--first-seed", first_seed);
-  app.add_option("--seeds", seeds, "scenes: seeds first-seed .. first-seed + seeds - 1")->check(CLI::PositiveNumber);
-  app.add_option("--objects", objects)->check(CLI::PositiveNumber);
-  app.add_option("--grasps", grasps_per_scene, "sampled grasps on each scene's target")->check(CLI::PositiveNumber);
+  app.add_option("--seeds", seeds, "scenes: seeds first-seed .. first-seed + seeds - 1")->check(agdds::cli::PositiveNumber);
+  app.add_option("--objects", objects)->check(agdds::cli::PositiveNumber);
+  app.add_option("--grasps", grasps_per_scene, "sampled grasps on each scene's target")->check(agdds::cli::PositiveNumber);
   app.add_option("--out", out_path, "JSON Lines, one grasp per line");
   app.add_flag("--resume", resume, "keep the grasps already in --out and run the missing ones");
   app.add_option("--pictures", pictures_dir, "folder for PNGs of executed grasps (arm pregrasp | grasp | after | floating after)");
   app.add_option("--picture-count", picture_count, "PNGs of the first N grasps the arm executed in this run");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   if (!pictures_dir.empty()) std::filesystem::create_directories(pictures_dir);
 
   std::set<std::pair<int, int>> done;

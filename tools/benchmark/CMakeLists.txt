@@ -8,5 +8,5 @@ target_link_libraries(agdds_benchmark_stats PUBLIC nlohmann_json::nlohmann_json 
 
 add_executable(agdds_benchmark_report agdds_benchmark_report.cpp)
 target_include_directories(agdds_benchmark_report PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(agdds_benchmark_report PRIVATE agdds_benchmark_stats agdds_grasp_eval agdds_image_io CLI11::CLI11
+target_link_libraries(agdds_benchmark_report PRIVATE agdds_benchmark_stats agdds_grasp_eval agdds_image_io agdds_cli
                                              opencv_core opencv_imgproc)

@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -122,13 +122,13 @@ void plot_times(const std::vector<PolicyRow>& rows, const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Tables and plots of benchmark episodes (JSON Lines from the orchestrator's --results)"};
+  agdds::cli::App app{"Tables and plots of benchmark episodes (JSON Lines from the orchestrator's --results)"};
   std::vector<std::string> inputs;
   std::string out_dir = "out/benchmark", reference = "activegrasp";
   app.add_option("inputs", inputs, "files or folders of *.jsonl (shards merge)")->required();
   app.add_option("--out-dir", out_dir, "where results.md, results.json and the plots go");
   app.add_option("--reference", reference, "the policy every other one is compared with on the same seeds");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   try {
     const std::vector<EpisodeLine> lines = read_lines(inputs);
     if (lines.empty()) throw std::runtime_error("no episode lines in the inputs");

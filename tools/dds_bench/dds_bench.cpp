@@ -175,18 +175,18 @@ std::vector<double> parse_sizes(const std::string& s) {
 
 int dds_bench_main(int argc, char** argv) {
   dds::install_shutdown_signals();
-  CLI::App app{"DDS latency/throughput benchmark between two processes"};
+  agdds::cli::App app{"DDS latency/throughput benchmark between two processes"};
   app.require_subcommand(1);
   dds::DdsOptions options;
   dds::add_dds_cli_options(app, options);
   std::string delivery = "auto";
   app.add_option("--delivery", delivery, "auto: profile's data-sharing; shm: SHM transport only")
-      ->check(CLI::IsMember({"auto", "shm"}));
+      ->check(agdds::cli::IsMember({"auto", "shm"}));
   int readers = 1;
   app.add_option("--readers", readers,
                  "each writer waits for this many matched readers before its first sample (2: a recorder started "
                  "first hears every sample)")
-      ->check(CLI::Range(1, 16));
+      ->check(agdds::cli::Range(1, 16));
   auto* echo_cmd = app.add_subcommand("echo", "the responder process");
   // One instance per service name and domain: a second responder on the same domain needs its own name.
   std::string echo_name = "dds_bench_echo";
@@ -197,10 +197,10 @@ int dds_bench_main(int argc, char** argv) {
   int count = 200;
   run_cmd->add_option("--sizes-mb", sizes, "comma-separated payload sizes in MiB (<= 4)");
   run_cmd->add_option("--rate-hz", rate_hz, "publish rate; 0 = closed loop (each sample waits for the previous one's acknowledgment)");
-  run_cmd->add_option("--count", count, "samples per size")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--count", count, "samples per size")->check(agdds::cli::PositiveNumber);
   echo_cmd->fallthrough();
   run_cmd->fallthrough();
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   dds::setup_logging(echo_cmd->parsed() ? "dds_bench_echo" : "dds_bench", options.log_level);
   try {
     if (echo_cmd->parsed()) return run_echo(options, delivery, echo_name, readers);

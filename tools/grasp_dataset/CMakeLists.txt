@@ -15,4 +15,4 @@ target_link_libraries(agdds_grasp_dataset_scene PUBLIC agdds_grasp_dataset_io ag
                                                 PRIVATE agdds_msg_convert agdds_mapping agdds_views)
 
 add_executable(agdds_grasp_dataset agdds_grasp_dataset.cpp)
-target_link_libraries(agdds_grasp_dataset PRIVATE agdds_grasp_dataset_scene CLI11::CLI11)
+target_link_libraries(agdds_grasp_dataset PRIVATE agdds_grasp_dataset_scene agdds_cli)

@@ -9,7 +9,7 @@
 // One zstd-framed JSON record per scene is appended to the shard file; a rerun resumes after the
 // last complete scene. Progress with ETA on stderr.
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -43,7 +43,7 @@ std::string format_duration(double s) {
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"Grasp-model training data: seeded scenes, maps after 2-5 views, labelled grasps (zstd JSON records)"};
+  agdds::cli::App app{"Grasp-model training data: seeded scenes, maps after 2-5 views, labelled grasps (zstd JSON records)"};
   std::string seeds = "0:10", out_dir = "data/grasp_dataset", out_file;
   grasp_dataset::SceneSettings s;
   bool quick = false, list = false;
@@ -51,16 +51,16 @@ int run(int argc, char** argv) {
   app.add_option("--out-dir", out_dir, "folder of the shard files (created)");
   app.add_option("--out", out_file, "shard file (default: OUT_DIR/shard_FIRST_END.zst)");
   app.add_option("--antipodal", s.antipodal, "clear antipodal candidates labelled by physics per scene")
-      ->check(CLI::Range(0, 10000));
+      ->check(agdds::cli::Range(0, 10000));
   app.add_option("--perturbed", s.perturbed, "clear perturbed candidates labelled by physics per scene")
-      ->check(CLI::Range(0, 10000));
-  app.add_option("--random", s.random, "random candidates near the target per scene")->check(CLI::Range(0, 10000));
+      ->check(agdds::cli::Range(0, 10000));
+  app.add_option("--random", s.random, "random candidates near the target per scene")->check(agdds::cli::Range(0, 10000));
   app.add_option("--steps-per-view", s.steps_per_view, "mapping steps after each view (the service's 1000)")
-      ->check(CLI::Range(0, 100000));
-  app.add_option("--threads", s.threads, "mapping threads (results do not depend on it)")->check(CLI::Range(1, 64));
+      ->check(agdds::cli::Range(0, 100000));
+  app.add_option("--threads", s.threads, "mapping threads (results do not depend on it)")->check(agdds::cli::Range(1, 64));
   app.add_flag("--list", list, "print each seed's scene kind, object count and split, and exit");
   app.add_flag("--quick", quick, "tests: 50 mapping steps, up to 4 + 2 antipodal, 4 + 2 perturbed, 4 random candidates (unless given)");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   if (quick) {  // smaller defaults; options given explicitly still win
     if (!app.count("--steps-per-view")) s.steps_per_view = 50;
     if (!app.count("--antipodal")) s.antipodal = 4;

@@ -11,7 +11,7 @@
 // One row per weights file (its head is part of its architecture). Writes eval.json, eval.md and
 // reliability.png to --out-dir. Seeded and deterministic; progress with ETA on stderr.
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -424,33 +424,33 @@ std::string markdown(const json& r, const Options& o, double seconds) {
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"Evaluate grasp-model weights on held-out scenes: AP, ECE, Ang/Trans acc./rec., executed ECE, best-grasp success"};
+  agdds::cli::App app{"Evaluate grasp-model weights on held-out scenes: AP, ECE, Ang/Trans acc./rec., executed ECE, best-grasp success"};
   Options o;
   bool quick = false;
-  app.add_option("--model", o.models, "weights file (repeat: one row each)")->check(CLI::ExistingFile);
+  app.add_option("--model", o.models, "weights file (repeat: one row each)")->check(agdds::cli::ExistingFile);
   std::string random_model, random_head = "unnormalized";
   std::uint64_t random_seed = 1;
   app.add_option("--write-random-model", random_model,
                  "write a randomly initialised weights file (default architecture, --random-head, --random-seed) and exit");
-  app.add_option("--random-head", random_head, "head of --write-random-model")->check(CLI::IsMember({"unnormalized", "normalized"}));
+  app.add_option("--random-head", random_head, "head of --write-random-model")->check(agdds::cli::IsMember({"unnormalized", "normalized"}));
   app.add_option("--random-seed", random_seed, "initialisation seed of --write-random-model");
   app.add_option("--shards", o.shards, "shard files or folders of shard_*.zst (read only)");
   app.add_option("--split", o.split, "records of this split are evaluated");
-  app.add_option("--max-scenes", o.max_scenes, "at most this many shard scenes, in seed order (0 = all)")->check(CLI::Range(0, 1000000));
+  app.add_option("--max-scenes", o.max_scenes, "at most this many shard scenes, in seed order (0 = all)")->check(agdds::cli::Range(0, 1000000));
   app.add_option("--extra-shards", o.extra_shards,
                  "shards of scenes generated apart from the training set (agdds_grasp_dataset --seeds 1000000:...): every record counts");
   app.add_option("--extra-seeds", o.extra_seeds, "also scenes FIRST:END generated now (use seeds never trained on, e.g. 1000000:1000004)");
-  app.add_option("--extra-steps-per-view", o.extra_steps_per_view, "mapping steps per view for the extra scenes")->check(CLI::Range(1, 100000));
-  app.add_option("--views", o.views, "maps after these numbers of views")->delimiter(',')->check(CLI::Range(2, 5));
-  app.add_option("--samples", o.samples, "Langevin grasps per map")->check(CLI::Range(1, 100000));
-  app.add_option("--steps", o.steps, "annealed Langevin steps")->check(CLI::Range(1, 100000));
-  app.add_option("--fit-steps", o.fit_steps, "noise-free fit steps")->check(CLI::Range(0, 100000));
-  app.add_option("--trials-per-map", o.trials_per_map, "sampled grasps executed per map (the best is executed as well)")->check(CLI::Range(0, 100000));
-  app.add_option("--threads", o.threads, "threads (results do not depend on it)")->check(CLI::Range(1, 64));
+  app.add_option("--extra-steps-per-view", o.extra_steps_per_view, "mapping steps per view for the extra scenes")->check(agdds::cli::Range(1, 100000));
+  app.add_option("--views", o.views, "maps after these numbers of views")->delimiter(',')->check(agdds::cli::Range(2, 5));
+  app.add_option("--samples", o.samples, "Langevin grasps per map")->check(agdds::cli::Range(1, 100000));
+  app.add_option("--steps", o.steps, "annealed Langevin steps")->check(agdds::cli::Range(1, 100000));
+  app.add_option("--fit-steps", o.fit_steps, "noise-free fit steps")->check(agdds::cli::Range(0, 100000));
+  app.add_option("--trials-per-map", o.trials_per_map, "sampled grasps executed per map (the best is executed as well)")->check(agdds::cli::Range(0, 100000));
+  app.add_option("--threads", o.threads, "threads (results do not depend on it)")->check(agdds::cli::Range(1, 64));
   app.add_option("--seed", o.seed, "sampling seed");
   app.add_option("--out-dir", o.out_dir, "eval.json, eval.md, reliability.png go here");
   app.add_flag("--quick", quick, "about a minute: 2 scenes, 32 samples, 40 + 20 steps, 4 trials per map (unless given)");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   if (quick) {
     if (!app.count("--max-scenes")) o.max_scenes = 2;
     if (!app.count("--samples")) o.samples = 32;

@@ -9,7 +9,7 @@
 // The camera: --eye / --look-at in the world, or by default --eye-offset from the target centre
 // looking at it.
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -37,34 +37,34 @@ namespace {
 using geometry::Pose;
 
 int run(int argc, char** argv) {
-  CLI::App app{"Sampled grasps drawn as grippers coloured by p_S over a rendered view of the map or the dataset scene"};
+  agdds::cli::App app{"Sampled grasps drawn as grippers coloured by p_S over a rendered view of the map or the dataset scene"};
   std::string model_path, ply, shard, out = "grasps.png";
   std::uint64_t scene_seed = 0, seed = 1;
   int views = 4, samples = 128, steps = 100, fit_steps = 50, top = 32, width = 640, height = 480, threads = 2;
   double hfov_deg = 70.0;
   std::vector<double> eye, look, eye_offset{-0.30, -0.30, 0.30};
-  app.add_option("--model", model_path, "weights file")->required()->check(CLI::ExistingFile);
-  app.add_option("--ply", ply, "3DGS map (.ply)")->check(CLI::ExistingFile);
-  app.add_option("--shard", shard, "dataset shard holding the scene (with --seed, --views)")->check(CLI::ExistingFile);
+  app.add_option("--model", model_path, "weights file")->required()->check(agdds::cli::ExistingFile);
+  app.add_option("--ply", ply, "3DGS map (.ply)")->check(agdds::cli::ExistingFile);
+  app.add_option("--shard", shard, "dataset shard holding the scene (with --seed, --views)")->check(agdds::cli::ExistingFile);
   app.add_option("--seed", scene_seed, "scene seed in the shard");
-  app.add_option("--views", views, "the stored map after this many views")->check(CLI::Range(2, 5));
-  app.add_option("--samples", samples, "Langevin grasps")->check(CLI::Range(1, 100000));
-  app.add_option("--steps", steps, "annealed Langevin steps")->check(CLI::Range(1, 100000));
-  app.add_option("--fit-steps", fit_steps, "noise-free fit steps")->check(CLI::Range(0, 100000));
+  app.add_option("--views", views, "the stored map after this many views")->check(agdds::cli::Range(2, 5));
+  app.add_option("--samples", samples, "Langevin grasps")->check(agdds::cli::Range(1, 100000));
+  app.add_option("--steps", steps, "annealed Langevin steps")->check(agdds::cli::Range(1, 100000));
+  app.add_option("--fit-steps", fit_steps, "noise-free fit steps")->check(agdds::cli::Range(0, 100000));
   app.add_option("--sample-seed", seed, "sampling seed");
   bool labelled = false;
   app.add_flag("--labelled", labelled, "with --shard: draw the scene's labelled successful grasps (at their stored opening) instead of samples, coloured by the model's p_S");
-  app.add_option("--top", top, "draw only the TOP highest-p_S grasps (0 = all)")->check(CLI::Range(0, 100000));
+  app.add_option("--top", top, "draw only the TOP highest-p_S grasps (0 = all)")->check(agdds::cli::Range(0, 100000));
   app.add_option("--eye", eye, "camera position x,y,z (m, world)")->delimiter(',')->expected(3);
   app.add_option("--look-at", look, "point the optical axis passes through (default: the target centre)")->delimiter(',')->expected(3);
   app.add_option("--eye-offset", eye_offset, "camera position relative to the target centre when --eye is not given")
       ->delimiter(',')->expected(3);
-  app.add_option("--width", width)->check(CLI::Range(32, 4096));
-  app.add_option("--height", height)->check(CLI::Range(32, 4096));
-  app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(CLI::Range(5.0, 170.0));
-  app.add_option("--threads", threads)->check(CLI::Range(1, 64));
+  app.add_option("--width", width)->check(agdds::cli::Range(32, 4096));
+  app.add_option("--height", height)->check(agdds::cli::Range(32, 4096));
+  app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(agdds::cli::Range(5.0, 170.0));
+  app.add_option("--threads", threads)->check(agdds::cli::Range(1, 64));
   app.add_option("-o,--out", out, "PNG to write (its folder is created if missing)");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   if (ply.empty() == shard.empty()) throw std::runtime_error("give exactly one of --ply and --shard");
   // The PNG's folder is made before the sampling, so a typo in -o fails (or is made) at once.
   if (const std::filesystem::path parent = std::filesystem::path(out).parent_path(); !parent.empty()) {

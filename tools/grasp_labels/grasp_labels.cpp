@@ -5,7 +5,7 @@
 // sampling; --resume continues a file whose header matches (same seed -> same candidates), so an
 // interrupted run loses at most the trial in progress. Progress goes to stderr.
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -129,18 +129,18 @@ void write_grasp_picture(const std::string& path, const arm_sim::Scene& scene, c
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"Grasp labels of a seeded arm_sim scene by floating-gripper trials (JSON Lines)"};
+  agdds::cli::App app{"Grasp labels of a seeded arm_sim scene by floating-gripper trials (JSON Lines)"};
   std::string kind = "pile", out, pictures_dir;
   std::uint64_t seed = 1, grasp_seed = 0;
   int objects = 10, target = -1, candidates = 64, pictures = 8, limit = -1;
   bool resume = false;
   std::string clutter = "target-only";
   double opening_margin = 0.02, accuracy = arm_sim::GraspTrialOptions{}.accuracy;
-  app.add_option("--kind", kind, "scene kind")->check(CLI::IsMember({"pile", "packed", "single"}));
+  app.add_option("--kind", kind, "scene kind")->check(agdds::cli::IsMember({"pile", "packed", "single"}));
   app.add_option("--seed", seed, "scene seed");
-  app.add_option("--objects", objects, "objects in pile/packed scenes")->check(CLI::Range(1, 30));
+  app.add_option("--objects", objects, "objects in pile/packed scenes")->check(agdds::cli::Range(1, 30));
   app.add_option("--target", target, "object id to grasp (-1: the scene's target)");
-  app.add_option("--candidates", candidates, "candidates to sample")->check(CLI::Range(1, 100000));
+  app.add_option("--candidates", candidates, "candidates to sample")->check(agdds::cli::Range(1, 100000));
   app.add_option("--grasp-seed", grasp_seed, "candidate sampling seed");
   app.add_option("--out", out, "label file (.jsonl)")->required();
   app.add_flag("--resume", resume, "continue an existing file with the same header");
@@ -148,18 +148,18 @@ int run(int argc, char** argv) {
   app.add_option("--clutter", clutter,
                  "other objects in the trial: target-only (fixed obstacles, fast), hand-path (objects in the hand's path "
                  "free, slow), all-free (reference, minutes per trial)")
-      ->check(CLI::IsMember({"target-only", "hand-path", "all-free"}));
+      ->check(agdds::cli::IsMember({"target-only", "hand-path", "all-free"}));
   app.add_option("--opening-margin", opening_margin,
                  "fingers open to the candidate's width + this (m) before the approach, as arm_sim does; < 0: full stroke");
   app.add_option("--accuracy", accuracy, "integrator relative accuracy of the trials (speed against fidelity)")
-      ->check(CLI::Range(1e-4, 0.5));
-  CLI::Option* pictures_option =
+      ->check(agdds::cli::Range(1e-4, 0.5));
+  agdds::cli::Option* pictures_option =
       app.add_option("--pictures", pictures_dir, "folder (created if missing) for PNGs of grasps before and after execution");
   app.add_option("--picture-count", pictures, "with --pictures: PNGs of the first N candidates labelled in this run")
       ->needs(pictures_option)
-      ->check(CLI::PositiveNumber)
+      ->check(agdds::cli::PositiveNumber)
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
 
   // Everything that can refuse the run without the scene is checked before its settling (~10 s).
   const bool exists = std::filesystem::exists(out) && std::filesystem::file_size(out) > 0;

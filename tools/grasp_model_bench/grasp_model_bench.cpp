@@ -3,7 +3,7 @@
 
 #include <sys/resource.h>
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -72,21 +72,21 @@ ScenePoints synthetic_scene(int target_count, int background_count, unsigned see
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app("grasp_model_bench: timings of the grasp model (forward + gradient, Langevin, entropy gradient)");
+  agdds::cli::App app("grasp_model_bench: timings of the grasp model (forward + gradient, Langevin, entropy gradient)");
   int threads = 2, samples = 512, steps = 100, fit_steps = 50, target_points = 512, background_points = 512;
   int hidden = 128;
   std::vector<int> scaling = {128, 256, 512, 1024};
-  app.add_option("--threads", threads, "pool threads")->check(CLI::PositiveNumber);
-  app.add_option("--samples", samples, "Langevin samples N")->check(CLI::PositiveNumber);
-  app.add_option("--steps", steps, "annealed steps T")->check(CLI::NonNegativeNumber);
-  app.add_option("--fit-steps", fit_steps, "noise-free steps T_fit")->check(CLI::NonNegativeNumber);
-  app.add_option("--target-points", target_points)->check(CLI::NonNegativeNumber);
-  app.add_option("--background-points", background_points)->check(CLI::NonNegativeNumber);
-  app.add_option("--hidden-units", hidden)->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "pool threads")->check(agdds::cli::PositiveNumber);
+  app.add_option("--samples", samples, "Langevin samples N")->check(agdds::cli::PositiveNumber);
+  app.add_option("--steps", steps, "annealed steps T")->check(agdds::cli::NonNegativeNumber);
+  app.add_option("--fit-steps", fit_steps, "noise-free steps T_fit")->check(agdds::cli::NonNegativeNumber);
+  app.add_option("--target-points", target_points)->check(agdds::cli::NonNegativeNumber);
+  app.add_option("--background-points", background_points)->check(agdds::cli::NonNegativeNumber);
+  app.add_option("--hidden-units", hidden)->check(agdds::cli::PositiveNumber);
   app.add_option("--scaling", scaling, "sample counts for the growth table");
   bool no_scaling = false;
   app.add_flag("--no-scaling", no_scaling, "skip the growth table");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
 
   GraspEnergyArchitecture arch;
   arch.hidden_units = hidden;

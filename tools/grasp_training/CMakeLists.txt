@@ -9,4 +9,4 @@ target_link_libraries(agdds_grasp_training PUBLIC agdds_inference agdds_grasp_da
                                            PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_executable(agdds_train_grasp_model agdds_train_grasp_model.cpp)
-target_link_libraries(agdds_train_grasp_model PRIVATE agdds_grasp_training CLI11::CLI11)
+target_link_libraries(agdds_train_grasp_model PRIVATE agdds_grasp_training agdds_cli)

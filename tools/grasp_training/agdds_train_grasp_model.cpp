@@ -2,7 +2,7 @@
 // (docs/grasp_model.md, Training) and writes the versioned weights file with the training-set hash
 // and this command line. With --checkpoint, the state is saved after every epoch and a rerun of
 // the same command continues where the last one stopped (bitwise the same result).
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -32,7 +32,7 @@ std::string format_duration(double seconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Train the grasp energy model (dual denoising score matching + dual AP loss) on grasp dataset shards"};
+  agdds::cli::App app{"Train the grasp energy model (dual denoising score matching + dual AP loss) on grasp dataset shards"};
   std::vector<std::string> data_paths;
   std::string out_path, checkpoint_path, curves_path, history_path;
   TrainingSettings settings;
@@ -55,11 +55,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-validation-items", settings.max_validation_items, "cap on validation items (0 = all)")->capture_default_str();
   std::string seed_ranges;
   app.add_option("--seeds", seed_ranges, "use only these scene seeds, e.g. 0-10,25-28 (default: every scene)");
-  app.add_option("--yaw-copies", data_settings.yaw_copies, "maps turned about the vertical for augmentation (1 = none)")->check(CLI::Range(1, 64))->capture_default_str();
+  app.add_option("--yaw-copies", data_settings.yaw_copies, "maps turned about the vertical for augmentation (1 = none)")->check(agdds::cli::Range(1, 64))->capture_default_str();
   app.add_option("--hidden-units", architecture.hidden_units, "hidden units of both layers")->capture_default_str();
-  app.add_option("--head", head, "unnormalized or normalized")->check(CLI::IsMember({"unnormalized", "normalized"}))->capture_default_str();
-  app.add_option("--threads", threads, "threads (results do not depend on it)")->check(CLI::Range(1, 256))->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--head", head, "unnormalized or normalized")->check(agdds::cli::IsMember({"unnormalized", "normalized"}))->capture_default_str();
+  app.add_option("--threads", threads, "threads (results do not depend on it)")->check(agdds::cli::Range(1, 256))->capture_default_str();
+  AGDDS_CLI_PARSE(app, argc, argv);
   architecture.head = head == "normalized" ? inference::ProbabilityHead::kNormalized : inference::ProbabilityHead::kUnnormalized;
 
   std::string command_line;

@@ -49,11 +49,11 @@ std::string resolve_executable(const std::string& exe, const fs::path& bin_dir) 
 
 int launch_main(int argc, char** argv) {
   dds::install_shutdown_signals();
-  CLI::App app{"Start the services of a launch spec as separate processes and run its job"};
+  agdds::cli::App app{"Start the services of a launch spec as separate processes and run its job"};
   std::string spec_path, bin_dir, run_dir;
   std::vector<std::string> job_args;
   dds::DdsOptions options;
-  app.add_option("spec", spec_path, "launch spec (YAML), e.g. deploy/launch/episode.yaml")->required()->check(CLI::ExistingFile);
+  app.add_option("spec", spec_path, "launch spec (YAML), e.g. deploy/launch/episode.yaml")->required()->check(agdds::cli::ExistingFile);
   app.add_option("--bin-dir", bin_dir, "where the service executables are (default: next to agdds_launch)");
   app.add_option("--run-dir", run_dir, "folder for logs and outputs (default: out/run-<time>)");
   app.add_option("job_args", job_args, "after --: more arguments for the job (they follow the spec's own, so they win)");
@@ -62,9 +62,9 @@ int launch_main(int argc, char** argv) {
                  "DDS Security: run each process with DIR/<identity>/profile.xml (deploy/security/make-security.sh "
                  "makes DIR; identity = the spec's, default the service name, the job's orchestrator) and the launcher "
                  "itself with DIR/tools/profile.xml")
-      ->check(CLI::ExistingDirectory);
+      ->check(agdds::cli::ExistingDirectory);
   dds::add_dds_cli_options(app, options);
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   dds::setup_logging("launch", options.log_level);
   if (!security_dir.empty() && !options.profile_file.empty()) {
     std::fprintf(stderr, "agdds_launch: --security-dir gives every process its own profile; it cannot go with --dds-profile\n");

@@ -7,7 +7,7 @@
 // (all pixels but ignored ones), depth mean absolute error on pixels with an observed return, IoU
 // of rendered target probability > 0.5 against the target mask.
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -72,20 +72,20 @@ Quality evaluate(const splat::GaussianMap& map, const mapping::TrainingFrame& he
 
 int main(int argc, char** argv) {
   using namespace agdds;
-  CLI::App app{"Quality of the 3DGS map on arm_sim pile scenes: held-out PSNR, depth MAE, target IoU"};
+  agdds::cli::App app{"Quality of the 3DGS map on arm_sim pile scenes: held-out PSNR, depth MAE, target IoU"};
   int seeds = 3, first_seed = 1, steps = 1000, downsample = 2, width = 320, height = 240, threads = 2;
   double voxel = 0.005;
   std::string out_dir = "out/map_bench";
-  app.add_option("--seeds", seeds, "number of pile scenes")->check(CLI::Range(1, 100));
+  app.add_option("--seeds", seeds, "number of pile scenes")->check(agdds::cli::Range(1, 100));
   app.add_option("--first-seed", first_seed, "seed of the first scene");
-  app.add_option("--steps-per-view", steps, "training steps after each new view")->check(CLI::Range(0, 100000));
-  app.add_option("--downsample", downsample, "train at 1/N of the camera resolution")->check(CLI::Range(1, 8));
-  app.add_option("--width", width, "camera width (px)")->check(CLI::Range(16, 1024));
-  app.add_option("--height", height, "camera height (px)")->check(CLI::Range(16, 1024));
-  app.add_option("--threads", threads, "renderer threads")->check(CLI::Range(1, 64));
-  app.add_option("--voxel-m", voxel, "initialisation voxel size (m)")->check(CLI::Range(0.001, 0.1));
+  app.add_option("--steps-per-view", steps, "training steps after each new view")->check(agdds::cli::Range(0, 100000));
+  app.add_option("--downsample", downsample, "train at 1/N of the camera resolution")->check(agdds::cli::Range(1, 8));
+  app.add_option("--width", width, "camera width (px)")->check(agdds::cli::Range(16, 1024));
+  app.add_option("--height", height, "camera height (px)")->check(agdds::cli::Range(16, 1024));
+  app.add_option("--threads", threads, "renderer threads")->check(agdds::cli::Range(1, 64));
+  app.add_option("--voxel-m", voxel, "initialisation voxel size (m)")->check(agdds::cli::Range(0.001, 0.1));
   app.add_option("--out-dir", out_dir, "where results.json and the PNGs go");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   std::filesystem::create_directories(out_dir);
 
   const camera::PinholeCamera camera = camera::PinholeCamera::from_horizontal_fov(width, height, M_PI / 2);

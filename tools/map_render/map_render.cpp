@@ -2,7 +2,7 @@
 // and the target probability, side by side in one PNG.
 //   agdds_map_render map.ply --eye 0.5,-0.4,0.4 --look-at 0.5,0,0 -o view.png
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,20 +17,20 @@
 
 int main(int argc, char** argv) {
   using namespace agdds;
-  CLI::App app{"Render a 3DGS .ply from a camera pose to a PNG (rgb | depth | target probability)"};
+  agdds::cli::App app{"Render a 3DGS .ply from a camera pose to a PNG (rgb | depth | target probability)"};
   std::string ply, out = "map_render.png";
   std::vector<double> eye{0.5, -0.45, 0.45}, look{0.5, 0.0, 0.0};
   int width = 320, height = 240, threads = 2;
   double hfov_deg = 90.0;
-  app.add_option("ply", ply, "map file (.ply)")->required()->check(CLI::ExistingFile);
+  app.add_option("ply", ply, "map file (.ply)")->required()->check(agdds::cli::ExistingFile);
   app.add_option("--eye", eye, "camera position x,y,z (m, world)")->delimiter(',')->expected(3);
   app.add_option("--look-at", look, "point the optical axis passes through x,y,z (m)")->delimiter(',')->expected(3);
-  app.add_option("--width", width)->check(CLI::Range(8, 4096));
-  app.add_option("--height", height)->check(CLI::Range(8, 4096));
-  app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(CLI::Range(5.0, 170.0));
-  app.add_option("--threads", threads)->check(CLI::Range(1, 64));
+  app.add_option("--width", width)->check(agdds::cli::Range(8, 4096));
+  app.add_option("--height", height)->check(agdds::cli::Range(8, 4096));
+  app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(agdds::cli::Range(5.0, 170.0));
+  app.add_option("--threads", threads)->check(agdds::cli::Range(1, 64));
   app.add_option("-o,--out", out, "PNG to write (its folder is created if missing)");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   try {
     // The PNG's folder is made before the render, so a typo in -o costs nothing and writes where it says.
     if (const std::filesystem::path parent = std::filesystem::path(out).parent_path(); !parent.empty()) {

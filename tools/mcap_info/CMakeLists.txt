@@ -9,4 +9,4 @@ target_link_libraries(agdds_mcap_inspect PUBLIC agdds_mcap PRIVATE agdds_dds_opa
                       agdds_image_io agdds_splat agdds_base64 Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 add_executable(agdds_mcap_info agdds_mcap_info.cpp)
-target_link_libraries(agdds_mcap_info PRIVATE agdds_mcap_inspect CLI11::CLI11)
+target_link_libraries(agdds_mcap_info PRIVATE agdds_mcap_inspect agdds_cli)

@@ -18,7 +18,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 
 #include "agdds/mcap/recording_files.hpp"
 #include "foxglove_export.hpp"
@@ -29,7 +29,7 @@ namespace agdds {
 namespace {
 
 int run(int argc, char** argv) {
-  CLI::App app("Summarise an MCAP recording and export its images (PNG), depth (16-bit PNG in mm), cameras "
+  agdds::cli::App app("Summarise an MCAP recording and export its images (PNG), depth (16-bit PNG in mm), cameras "
                "(nerfstudio transforms.json) and maps (3DGS .ply)");
   std::vector<std::string> inputs, include, exclude;
   std::string export_dir, foxglove_file, foxglove_compression = "zstd";
@@ -41,7 +41,7 @@ int run(int argc, char** argv) {
       "write into DIR (created if missing): per RgbdFrame the colour, a depth colour map, the depth in mm "
       "(16-bit PNG, 0 = none) and the mask as PNG, one transforms.json (nerfstudio) over the frames, and "
       "GaussianMap messages as .ply");
-  CLI::Option* foxglove_option = app.add_option(
+  agdds::cli::Option* foxglove_option = app.add_option(
       "--foxglove", foxglove_file,
       "write FILE: the recording converted to Foxglove's well-known schemas (JSON): per RgbdFrame topic T "
       "T/rgb, T/depth (32FC1 m), T/mask (RawImage), T/calibration and /tf (world -> camera); per map topic "
@@ -49,17 +49,13 @@ int run(int argc, char** argv) {
       "executed grasp as SceneUpdate arrows coloured by p_S");
   app.add_option("--foxglove-compression", foxglove_compression, "with --foxglove: chunk compression none|zstd|lz4")
       ->needs(foxglove_option)
-      ->check(CLI::IsMember({"none", "zstd", "lz4"}));
+      ->check(agdds::cli::IsMember({"none", "zstd", "lz4"}));
   // A filter without --export or --foxglove would silently do nothing: refused below (exit 2).
-  CLI::Option* include_option =
+  agdds::cli::Option* include_option =
       app.add_option("--include", include, "with --export/--foxglove: glob of topics to convert (repeatable; default: all)");
-  CLI::Option* exclude_option =
+  agdds::cli::Option* exclude_option =
       app.add_option("--exclude", exclude, "with --export/--foxglove: glob of topics not to convert (repeatable)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; every usage error is 2
-  }
+  if (const auto code = app.parse(argc, argv)) return *code == 0 ? 0 : 2;  // --help is 0; every usage error is 2
   if ((include_option->count() || exclude_option->count()) && export_dir.empty() && foxglove_file.empty()) {
     std::fprintf(stderr, "agdds_mcap_info: --include/--exclude select topics for --export or --foxglove; give one of them\n");
     return 2;

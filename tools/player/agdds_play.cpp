@@ -209,7 +209,7 @@ bool sleep_until(Clock::time_point target, const Control& control) {
 int run(int argc, char** argv) {
   dds::install_shutdown_signals();
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  CLI::App app("Replay an MCAP recording (agdds_record) onto DDS with its original timing");
+  agdds::cli::App app("Replay an MCAP recording (agdds_record) onto DDS with its original timing");
   dds::DdsOptions dds_options;
   dds::add_dds_cli_options(app, dds_options);
   std::vector<std::string> paths;
@@ -218,16 +218,16 @@ int run(int argc, char** argv) {
   bool loop = false, start_paused = false, force = false, include_status = false;
   app.add_option("files", paths, "MCAP files or directories of one recording (the parts of a split recording)")
       ->required()
-      ->check(CLI::ExistingPath);
-  app.add_option("--rate", rate, "playback speed factor (2 = twice as fast)")->check(CLI::Range(1e-3, 1e3));
+      ->check(agdds::cli::ExistingPath);
+  app.add_option("--rate", rate, "playback speed factor (2 = twice as fast)")->check(agdds::cli::Range(1e-3, 1e3));
   app.add_option("--include", include, "glob of topics to play (repeatable; default: all)")->allow_extra_args(false);
   app.add_option("--exclude", exclude, "glob of topics not to play (repeatable)")->allow_extra_args(false);
-  app.add_option("--start-offset", start_offset_s, "skip the first S seconds of the recording")->check(CLI::NonNegativeNumber);
+  app.add_option("--start-offset", start_offset_s, "skip the first S seconds of the recording")->check(agdds::cli::NonNegativeNumber);
   app.add_flag("--loop", loop, "start again from the offset at the end, until SIGINT");
   app.add_flag("--start-paused", start_paused,
                "start paused; read s/space (step), p (pause/resume), q from stdin (at its end: play the rest)");
   app.add_option("--wait-readers-s", wait_readers_s,
-                 "wait up to this long for every played topic to have a matched reader")->check(CLI::NonNegativeNumber);
+                 "wait up to this long for every played topic to have a matched reader")->check(agdds::cli::NonNegativeNumber);
   app.add_flag("--force", force,
                "play even when services of ours are live on the domain (their heartbeats are heard); without it "
                "the player names them and exits with code 3 (at a terminal it asks first)");
@@ -236,8 +236,8 @@ int run(int argc, char** argv) {
                "which are not replayed by default");
   app.add_option("--live-check-s", live_check_s,
                  "listen this long for heartbeats of live services before playing (0: no check)")
-      ->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+      ->check(agdds::cli::NonNegativeNumber);
+  AGDDS_CLI_PARSE(app, argc, argv);
   dds::setup_logging("agdds_play", dds_options.log_level);
 
   // Selected channels (by topic, across all files), then their messages in log-time order (file

@@ -50,7 +50,7 @@ void log_resource_use() {
 
 int run(int argc, char** argv) {
   dds::install_shutdown_signals();
-  CLI::App app("Record DDS topics of the catalogue into an MCAP file");
+  agdds::cli::App app("Record DDS topics of the catalogue into an MCAP file");
   dds::DdsOptions dds_options;
   dds::add_dds_cli_options(app, dds_options);
   recorder::RecorderOptions options;
@@ -64,17 +64,17 @@ int run(int argc, char** argv) {
                  "./recording_<YYYYmmdd_HHMMSS>.mcap in the current folder, local time");
   app.add_option("--include", include, "glob of topics to record (repeatable; default: all)");
   app.add_option("--exclude", exclude, "glob of topics not to record (repeatable)");
-  app.add_option("--compression", compression, "chunk compression")->check(CLI::IsMember({"none", "zstd", "lz4"}));
-  app.add_option("--chunk-size-mb", chunk_mb, "close a chunk once it holds this much")->check(CLI::Range(0.01, 1024.0));
-  app.add_option("--flush-interval-s", flush_interval_s, "write a chunk out at least this often")->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--compression", compression, "chunk compression")->check(agdds::cli::IsMember({"none", "zstd", "lz4"}));
+  app.add_option("--chunk-size-mb", chunk_mb, "close a chunk once it holds this much")->check(agdds::cli::Range(0.01, 1024.0));
+  app.add_option("--flush-interval-s", flush_interval_s, "write a chunk out at least this often")->check(agdds::cli::Range(0.01, 3600.0));
   app.add_option("--split-size-mb", split_mb, "start a new file once one holds this much (0: never)")
-      ->check(CLI::Range(0.0, 1048576.0));
+      ->check(agdds::cli::Range(0.0, 1048576.0));
   app.add_option("--split-duration-s", split_s, "start a new file once one spans this long (0: never)")
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(agdds::cli::Range(0.0, 1e7));
   app.add_option("--max-queue-mb", queue_mb, "samples waiting to be written may hold this much; more are dropped")
-      ->check(CLI::Range(1.0, 65536.0));
+      ->check(agdds::cli::Range(1.0, 65536.0));
   app.add_flag("--list", list, "print the topics that would be recorded and exit");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   dds::setup_logging("agdds_record", dds_options.log_level);
   options.compression = mcap::parse_compression(compression);
   options.chunk_size_bytes = static_cast<uint64_t>(chunk_mb * 1048576.0);

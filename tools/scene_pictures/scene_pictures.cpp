@@ -3,7 +3,7 @@
 // that sees the robot looking at the clutter). For each: <view>_rgb.png, <view>_depth.png
 // (colour map, black = no return) and <view>_target_mask.png.
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -36,21 +36,21 @@ void write_frame(const arm_sim::RgbdFrame& f, const std::string& prefix) {
 }  // namespace
 
 int run(int argc, char** argv) {
-  CLI::App app{"PNG pictures of an arm_sim scene"};
+  agdds::cli::App app{"PNG pictures of an arm_sim scene"};
   std::uint64_t seed = 1;
   std::string kind = "pile", out = ".";
   int width = 320, height = 240;
   double radius_m = 0.4, polar_deg = 45.0, azimuth_deg = 180.0, noise = 0.0;
   app.add_option("--seed", seed);
-  app.add_option("--kind", kind)->check(CLI::IsMember({"pile", "packed"}));
+  app.add_option("--kind", kind)->check(agdds::cli::IsMember({"pile", "packed"}));
   app.add_option("--out", out, "output folder (created if missing)");
-  app.add_option("--width", width)->check(CLI::PositiveNumber);
-  app.add_option("--height", height)->check(CLI::PositiveNumber);
+  app.add_option("--width", width)->check(agdds::cli::PositiveNumber);
+  app.add_option("--height", height)->check(agdds::cli::PositiveNumber);
   app.add_option("--radius", radius_m, "wrist camera distance from the target, m");
   app.add_option("--polar", polar_deg, "wrist view angle from vertical, deg");
   app.add_option("--azimuth", azimuth_deg, "wrist view azimuth about the target, deg (180 = from the robot's side)");
   app.add_option("--noise", noise, "depth noise std at 1 m, m");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   // Before the settling (seconds): a folder that cannot be made fails now, not after the work.
   std::error_code ec;
   std::filesystem::create_directories(out, ec);

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 #include <Eigen/Dense>
 
 namespace {
@@ -62,12 +62,12 @@ std::string cpu_model() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Machine-speed probe for the figures in docs/"};
+  agdds::cli::App app{"Machine-speed probe for the figures in docs/"};
   int runs = 3;
   bool json = false;
-  app.add_option("--runs", runs, "runs per thread count (the best one counts)")->check(CLI::PositiveNumber);
+  app.add_option("--runs", runs, "runs per thread count (the best one counts)")->check(agdds::cli::PositiveNumber);
   app.add_flag("--json", json, "print one JSON object instead of the line");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
 
   double one = 1e9, two = 1e9;
   for (int r = 0; r < runs; ++r) {

@@ -4,7 +4,7 @@
 // candidate-view Fisher diagonal. Configurations run interleaved (round-robin) and the table reports medians,
 // because the benchmark machines throttle by ~1.4x at times.
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -144,7 +144,7 @@ GaussianMap perturbed(const GaussianMap& map, unsigned seed) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"CPU Gaussian splatting speed benchmark (prints a markdown table)"};
+  agdds::cli::App app{"CPU Gaussian splatting speed benchmark (prints a markdown table)"};
   int rounds = 5;
   int steps = 10;
   int fisher_calls = 5;
@@ -152,13 +152,13 @@ int main(int argc, char** argv) {
   bool quick = false;
   bool train = true;
   app.add_option("--rounds", rounds, "interleaved rounds over all configurations (medians over rounds)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--steps", steps, "forward+backward steps per configuration per round")->check(CLI::PositiveNumber);
-  app.add_option("--fisher-calls", fisher_calls, "Fisher calls per round")->check(CLI::PositiveNumber);
+      ->check(agdds::cli::PositiveNumber);
+  app.add_option("--steps", steps, "forward+backward steps per configuration per round")->check(agdds::cli::PositiveNumber);
+  app.add_option("--fisher-calls", fisher_calls, "Fisher calls per round")->check(agdds::cli::PositiveNumber);
   app.add_option("--seed", seed, "scene seed");
   app.add_flag("--quick", quick, "only 160x160 with 20000 Gaussians (the mapping goal)");
   app.add_flag("!--no-train", train, "skip the whole training step (loss, Adam) columns");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
 
   const std::vector<std::pair<int, int>> sizes =
       quick ? std::vector<std::pair<int, int>>{{160, 160}} : std::vector<std::pair<int, int>>{{160, 160}, {320, 240}};

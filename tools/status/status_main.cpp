@@ -115,21 +115,21 @@ int send_command(dds::Node& node, const std::string& command,
 
 int status_main(int argc, char** argv) {
   dds::install_shutdown_signals();
-  CLI::App app{"Services on a DDS domain: status table and lifecycle commands"};
+  agdds::cli::App app{"Services on a DDS domain: status table and lifecycle commands"};
   dds::DdsOptions options;
   dds::add_dds_cli_options(app, options);
   double listen_s = 2.5, command_listen_s = 2.0, timeout_s = 5.0;
   std::string command, service = "*";
   app.add_option("--listen-s", listen_s, "table: how long to listen for heartbeats");
-  CLI::Option* command_option =
+  agdds::cli::Option* command_option =
       app.add_option("--command", command, "send a lifecycle command to every addressed service and print each reply")
-          ->check(CLI::IsMember({"ping", "describe", "shutdown"}));
+          ->check(agdds::cli::IsMember({"ping", "describe", "shutdown"}));
   // Without --command, --service would be ignored and the table of every service printed.
   app.add_option("--service", service, "with --command: the service it is for ('*' = every service heard)")->needs(command_option);
   app.add_option("--discover-s", command_listen_s, "with --command: how long to listen for the services' heartbeats first")
       ->needs(command_option);
   app.add_option("--timeout-s", timeout_s, "with --command: how long to wait for the replies")->needs(command_option);
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   dds::setup_logging("status", options.log_level);
   dds::Node node("agdds_status", options);
   if (!command.empty()) return send_command(node, command, service, command_listen_s, timeout_s);

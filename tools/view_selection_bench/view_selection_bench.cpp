@@ -3,7 +3,7 @@
 // 320 x 240, 90 degree camera). Configurations run interleaved (round-robin); the table reports
 // medians. See docs/view_selection.md.
 
-#include <CLI/CLI.hpp>
+#include "agdds/cli/cli.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -92,20 +92,20 @@ double parallel_speedup_probe() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"View selection speed benchmark (prints a markdown table)"};
+  agdds::cli::App app{"View selection speed benchmark (prints a markdown table)"};
   int rounds = 5, gaussians = 25000, candidates = 192, width = 160, height = 120;
   std::vector<int> thread_counts = {1, 2};
   std::vector<std::string> method_names = {"activegrasp", "activegrasp_full", "fisherrf", "breyer", "random"};
   bool quick = false;
-  app.add_option("--rounds", rounds, "interleaved rounds per configuration")->check(CLI::PositiveNumber);
-  app.add_option("--gaussians", gaussians, "Gaussians in the synthetic map")->check(CLI::PositiveNumber);
-  app.add_option("--candidates", candidates, "candidate views per selection")->check(CLI::PositiveNumber);
-  app.add_option("--width", width, "H_v image width (90 degree horizontal field of view)")->check(CLI::PositiveNumber);
-  app.add_option("--height", height, "H_v image height")->check(CLI::PositiveNumber);
-  app.add_option("--threads", thread_counts, "thread counts")->check(CLI::PositiveNumber);
+  app.add_option("--rounds", rounds, "interleaved rounds per configuration")->check(agdds::cli::PositiveNumber);
+  app.add_option("--gaussians", gaussians, "Gaussians in the synthetic map")->check(agdds::cli::PositiveNumber);
+  app.add_option("--candidates", candidates, "candidate views per selection")->check(agdds::cli::PositiveNumber);
+  app.add_option("--width", width, "H_v image width (90 degree horizontal field of view)")->check(agdds::cli::PositiveNumber);
+  app.add_option("--height", height, "H_v image height")->check(agdds::cli::PositiveNumber);
+  app.add_option("--threads", thread_counts, "thread counts")->check(agdds::cli::PositiveNumber);
   app.add_option("--methods", method_names, "methods (activegrasp_full: activegrasp without the support crop)");
   app.add_flag("--quick", quick, "1 round, 5000 Gaussians, 48 candidates (smoke run)");
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   if (quick) {
     rounds = 1;
     gaussians = 5000;

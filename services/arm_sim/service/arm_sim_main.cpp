@@ -9,17 +9,17 @@
 
 int main(int argc, char** argv) {
   agdds::dds::install_shutdown_signals();
-  CLI::App app{"arm_sim: Simbody arm, seeded tabletop scenes and a wrist RGB-D camera over DDS"};
+  agdds::cli::App app{"arm_sim: Simbody arm, seeded tabletop scenes and a wrist RGB-D camera over DDS"};
   agdds::dds::DdsOptions dds_options;
   agdds::dds::add_dds_cli_options(app, dds_options);
   agdds::arm_sim::WorldConfig config;
   config.urdf_path = std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf";
   int width = 320, height = 240;
   double hfov_deg = 90.0;
-  app.add_option("--urdf", config.urdf_path, "robot model")->check(CLI::ExistingFile);
-  app.add_option("--width", width, "camera image width (px)")->check(CLI::Range(8, 1024));
-  app.add_option("--height", height, "camera image height (px)")->check(CLI::Range(8, 1024));
-  app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(CLI::Range(10.0, 150.0));
+  app.add_option("--urdf", config.urdf_path, "robot model")->check(agdds::cli::ExistingFile);
+  app.add_option("--width", width, "camera image width (px)")->check(agdds::cli::Range(8, 1024));
+  app.add_option("--height", height, "camera image height (px)")->check(agdds::cli::Range(8, 1024));
+  app.add_option("--hfov-deg", hfov_deg, "horizontal field of view")->check(agdds::cli::Range(10.0, 150.0));
   app.add_option("--depth-noise", config.depth_noise.std_at_1m_m, "depth noise std at 1 m (m), grows with z^2");
   app.add_flag("!--no-robot-in-view", config.render_robot, "do not draw the arm in its own images");
   app.add_option("--scene-cache", config.scene_cache_size, "settled scenes kept in memory for a reset to the same seed (0: none)");
@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
                  "folder of settled scenes shared by every process on this machine ('off': settle every time; default "
                  "$AGDDS_SCENE_CACHE, else ~/.cache/agdds/scenes)")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  AGDDS_CLI_PARSE(app, argc, argv);
   config.scene_cache_dir = cache_dir == "off" ? std::string() : cache_dir;
   agdds::dds::setup_logging("arm_sim", dds_options.log_level);
   config.camera = agdds::camera::PinholeCamera::from_horizontal_fov(width, height, hfov_deg * M_PI / 180.0);

@@ -6,14 +6,14 @@
 
 int main(int argc, char** argv) {
   agdds::dds::install_shutdown_signals();
-  CLI::App app{"inference: samples grasps from the calibrated energy-based grasp model over DDS"};
+  agdds::cli::App app{"inference: samples grasps from the calibrated energy-based grasp model over DDS"};
   agdds::dds::DdsOptions dds_options;
   agdds::dds::add_dds_cli_options(app, dds_options);
   agdds::inference::InferenceServiceConfig config;
   config.model_path = std::string(AGDDS_INFERENCE_MODELS_DIR) + "/grasp_model.agdds-grasp-model";
   app.add_option("--model", config.model_path, "grasp model weights file");
-  app.add_option("--threads", config.threads, "sampling threads")->check(CLI::Range(1, 64));
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--threads", config.threads, "sampling threads")->check(agdds::cli::Range(1, 64));
+  AGDDS_CLI_PARSE(app, argc, argv);
   agdds::dds::setup_logging("inference", dds_options.log_level);
   try {
     agdds::dds::ServiceRuntime runtime("inference", dds_options);
