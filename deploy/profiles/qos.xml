@@ -71,11 +71,15 @@
          the reader has not taken yet, and Fast DDS 2.9 does so with KEEP_ALL too; frames are one per
          camera move, far below that rate (docs/benchmarks.md has the measurements). -->
     <data_writer profile_name="large.writer">
+      <!-- 32 samples: a reader that falls behind (the recorder opening its file fell 20 samples
+           behind a 2 MiB writer at 80 Hz) repairs from this history; with 4 it lost them.
+           Memory: slots are allocated as they fill, so up to 32 samples (64 MiB at 2 MiB) while a
+           reader is that far behind; a volatile writer drops what every reader has acknowledged. -->
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>4</max_samples><max_instances>1</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance><allocated_samples>1</allocated_samples>
+          <max_samples>32</max_samples><max_instances>1</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance><allocated_samples>1</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>

@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -229,41 +230,115 @@ main().catch((e) => { console.error("mcap_check: " + e.message); process.exit(1)
 }
 
 
-// A recorder started before `dds_bench run` (its own responder process, 1 MB pings at 10 Hz and
-// their echoes) holds every ping and every echo from the first, in ten runs out of ten. The
-// benchmark's writers wait for two matched readers (--readers 2: the benchmark's own and the
-// recorder's), because DDS gives a volatile writer's samples only to the readers matched when it
-// writes; what this shows is that nothing is lost once matched, at 10 MB/s, from the first sample.
+// One run: a recorder of ag/bench/* started, then `dds_bench run` (its own responder process) whose
+// writers wait for two matched readers (--readers 2: the benchmark's own and the recorder's),
+// because DDS gives a volatile writer's samples only to the readers matched when it writes. Then
+// free-running at `rate_hz`, without waiting for acknowledgments. Returns the pings and echoes in
+// the file; a failure of the run itself is a fatal assertion.
+struct RunCounts {
+  uint64_t pings = 0, echoes = 0;
+  std::string recorder_log;
+};
+
+void record_bench_run(int domain, const std::string& file, const std::string& name, int size_mb, int rate_hz, int count,
+                      RunCounts* out) {
+  testing::ServiceProcess rec(AGDDS_BIN_AGDDS_RECORD, "recorder_" + name, domain, {"-o", file, "--include", "ag/bench/*"});
+  ASSERT_TRUE(testing::wait_for_log(rec.child(), "recorder: recording", Millis(20000))) << rec.log_tail();
+  testing::ServiceProcess bench(AGDDS_BIN_DDS_BENCH, "dds_bench_run_" + name, domain,
+                                {"run", "--sizes-mb", std::to_string(size_mb), "--rate-hz", std::to_string(rate_hz),
+                                 "--count", std::to_string(count), "--readers", "2"});
+  const auto rc = bench.child().wait(Millis(90000));
+  ASSERT_TRUE(rc.has_value()) << "dds_bench run did not end; log:\n" << bench.log_tail();
+  ASSERT_EQ(*rc, 0) << "dds_bench run lost samples itself; log:\n" << bench.log_tail();
+  std::this_thread::sleep_for(Millis(300));  // the last echo reaches the recorder's queue
+  rec.child().signal(SIGINT);
+  const auto rec_rc = rec.child().wait(Millis(15000));
+  ASSERT_TRUE(rec_rc && *rec_rc == 0) << rec.log_tail();
+
+  const mcap::Reader r(file);
+  const mcap::Channel* ping = channel_of(r, dds::topics::bench_ping().name);
+  const mcap::Channel* echo = channel_of(r, dds::topics::bench_echo().name);
+  ASSERT_TRUE(ping && echo) << name;
+  std::map<uint16_t, uint64_t> counts;
+  r.for_each_message([&](const mcap::Message& m) { ++counts[m.channel_id]; });
+  out->pings = counts[ping->id];
+  out->echoes = counts[echo->id];
+  out->recorder_log = rec.log_tail();
+}
+
+// Nothing is lost once matched, at 10 MB/s, from the first sample: ten runs out of ten.
 TEST(RecorderFromTheFirstSample, RecordsEveryPingAndEchoOfDdsBenchRunTenTimesInARow) {
   constexpr int kRuns = 10, kCount = 40;
   testing::DomainLease domain;
   const std::string dir = testing::make_temp_dir("recorder_first_sample");
   for (int run = 0; run < kRuns; ++run) {
+    RunCounts c;
+    ASSERT_NO_FATAL_FAILURE(record_bench_run(domain.id(), dir + "/run" + std::to_string(run) + ".mcap",
+                                             "first_" + std::to_string(run), 1, 10, kCount, &c));
+    EXPECT_EQ(c.pings, static_cast<uint64_t>(kCount)) << "run " << run << ": pings recorded; recorder log:\n" << c.recorder_log;
+    EXPECT_EQ(c.echoes, static_cast<uint64_t>(kCount)) << "run " << run << ": echoes recorded; recorder log:\n" << c.recorder_log;
+  }
+}
+
+// The sequence numbers of the BenchSamples on `topic` in `file`.
+std::vector<uint64_t> bench_seqs(const std::string& file) {
+  const mcap::Reader r(file);
+  const mcap::Channel* ping = channel_of(r, dds::topics::bench_ping().name);
+  std::vector<uint64_t> seqs;
+  if (!ping) return seqs;
+  r.for_each_message([&](const mcap::Message& m) {
+    if (m.channel_id != ping->id) return;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.data.size()));
+    std::memcpy(payload.data, m.data.data(), m.data.size());
+    payload.length = static_cast<uint32_t>(m.data.size());
+    msg::BenchSamplePubSubType type;
+    msg::BenchSample s;
+    if (type.deserialize(&payload, &s)) seqs.push_back(s.seq());
+  });
+  return seqs;
+}
+
+// A recorder joining a free-running writer of 2 MiB samples at 80 Hz (160 MiB/s) mid-stream: from
+// its first sample to the writer's last, nothing is missing. With the `large` class's writer
+// history of 4 it lost up to 24 samples in the first 0.5 s after matching, while it was still
+// setting up (docs/recording.md); its history of 32 lets the recorder catch up by repair. Two runs
+// here; `contract_recorder --gtest_filter='RecorderFreeRunning.*' --gtest_repeat=10` runs more.
+TEST(RecorderFreeRunning, ARecorderJoiningA2MiBWriterAt80HzMissesNoSampleAfterItsFirst) {
+  constexpr int kRuns = 2, kCount = 400;  // 5 s of writing
+  testing::DomainLease domain;
+  const std::string dir = testing::make_temp_dir("recorder_80hz");
+  for (int run = 0; run < kRuns; ++run) {
+    SCOPED_TRACE("run " + std::to_string(run));
     const std::string file = dir + "/run" + std::to_string(run) + ".mcap";
-    testing::ServiceProcess rec(AGDDS_BIN_AGDDS_RECORD, "recorder_first_" + std::to_string(run), domain.id(),
-                                {"-o", file, "--include", "ag/bench/*"});
-    ASSERT_TRUE(testing::wait_for_log(rec.child(), "recorder: recording", Millis(20000))) << rec.log_tail();
-    testing::ServiceProcess bench(AGDDS_BIN_DDS_BENCH, "dds_bench_run_" + std::to_string(run), domain.id(),
-                                  {"run", "--sizes-mb", "1", "--rate-hz", "10", "--count", std::to_string(kCount), "--readers",
-                                   "2"});
-    const auto rc = bench.child().wait(Millis(90000));
+    testing::ServiceProcess bench(AGDDS_BIN_DDS_BENCH, "dds_bench_80hz_" + std::to_string(run), domain.id(),
+                                  {"run", "--sizes-mb", "2", "--rate-hz", "80", "--count", std::to_string(kCount)});
+    // The benchmark writes about 1.5 s after it starts (its responder's discovery); the recorder
+    // joins after that, mid-stream.
+    std::this_thread::sleep_for(Millis(2000));
+    testing::ServiceProcess rec(AGDDS_BIN_AGDDS_RECORD, "recorder_80hz_" + std::to_string(run), domain.id(),
+                                {"-o", file, "--include", "ag/bench/ping"});
+    const auto rc = bench.child().wait(Millis(60000));
     ASSERT_TRUE(rc.has_value()) << "dds_bench run did not end; log:\n" << bench.log_tail();
     ASSERT_EQ(*rc, 0) << "dds_bench run lost samples itself; log:\n" << bench.log_tail();
-    std::this_thread::sleep_for(Millis(300));  // the last echo reaches the recorder's queue
     rec.child().signal(SIGINT);
     const auto rec_rc = rec.child().wait(Millis(15000));
     ASSERT_TRUE(rec_rc && *rec_rc == 0) << rec.log_tail();
 
-    const mcap::Reader r(file);
-    const mcap::Channel* ping = channel_of(r, dds::topics::bench_ping().name);
-    const mcap::Channel* echo = channel_of(r, dds::topics::bench_echo().name);
-    ASSERT_TRUE(ping && echo) << "run " << run;
-    std::map<uint16_t, uint64_t> counts;
-    r.for_each_message([&](const mcap::Message& m) { ++counts[m.channel_id]; });
-    EXPECT_EQ(counts[ping->id], static_cast<uint64_t>(kCount)) << "run " << run << ": pings recorded; recorder log:\n"
-                                                               << rec.log_tail();
-    EXPECT_EQ(counts[echo->id], static_cast<uint64_t>(kCount)) << "run " << run << ": echoes recorded; recorder log:\n"
-                                                               << rec.log_tail();
+    std::vector<uint64_t> seqs = bench_seqs(file);
+    std::sort(seqs.begin(), seqs.end());
+    ASSERT_FALSE(seqs.empty()) << "the recorder got nothing; log:\n" << rec.log_tail();
+    std::vector<uint64_t> missing;
+    for (uint64_t q = seqs.front(), k = 0; q <= static_cast<uint64_t>(kCount); ++q) {
+      while (k < seqs.size() && seqs[k] < q) ++k;
+      if (k == seqs.size() || seqs[k] != q) missing.push_back(q);
+    }
+    std::printf("[ figures  ] run %d: recorded seq %llu..%llu of 1..%d, %zu missing after the first\n", run,
+                static_cast<unsigned long long>(seqs.front()), static_cast<unsigned long long>(seqs.back()), kCount,
+                missing.size());
+    EXPECT_GT(seqs.front(), 1u) << "the recorder should join mid-stream, or this shows nothing";
+    EXPECT_GE(seqs.size(), 80u) << "less than 1 s recorded";
+    EXPECT_TRUE(missing.empty()) << missing.size() << " missing, the first " << (missing.empty() ? 0 : missing.front())
+                                 << "; recorder log:\n" << rec.log_tail();
   }
 }
 
