@@ -2,7 +2,9 @@
 //
 //   dds_bench run  [--sizes-mb 0.1,1,2,4] [--rate-hz 10 | 0 = closed loop] [--count 200] [--delivery auto|shm]
 //                  [--readers N]
-//   dds_bench echo                       (the responder; `run` starts it as a child process)
+//                  [--responder-elsewhere]
+//   dds_bench echo                       (the responder; `run` starts it as a child process, unless
+//                                         --responder-elsewhere: one started on another host)
 //
 // --readers N: both writers (ping, echo) wait until N readers have matched before their first
 // sample, so a further reader started before the benchmark (agdds_record, N = 2) is sure to be
@@ -18,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <map>
 #include <sstream>
 
@@ -76,12 +79,13 @@ double percentile(std::vector<double> v, double p) {
 }
 
 int run_bench(const dds::DdsOptions& options, const std::vector<double>& sizes_mb, double rate_hz, int count,
-              const std::string& delivery, int readers, const std::string& self) {
+              const std::string& delivery, int readers, const std::string& self, bool responder_elsewhere) {
   const int domain = dds::resolve_domain_id(options);
   std::vector<std::string> args{"echo", "--domain", std::to_string(domain), "--delivery", delivery,
                                 "--readers", std::to_string(readers), "--log-level", "warn"};
   if (!options.profile_file.empty()) args.insert(args.end(), {"--dds-profile", options.profile_file});
-  process::ChildProcess responder({self, args, {}, ""});
+  std::optional<process::ChildProcess> responder;
+  if (!responder_elsewhere) responder.emplace(process::ChildSpec{self, args, {}, ""});
 
   dds::Node node("dds_bench", options);
   dds::Writer<msg::BenchSample> ping(node, dds::topics::bench_ping(),
@@ -155,7 +159,7 @@ int run_bench(const dds::DdsOptions& options, const std::vector<double>& sizes_m
                 delivery == "shm" ? "SHM transport" : "data-sharing", (unsigned long)r.sent,
                 (unsigned long)r.received, (unsigned long)lost, r.p50_ms, r.p99_ms, r.max_ms, r.mb_per_s);
   }
-  responder.stop();
+  if (responder) responder->stop();
   return all_delivered ? 0 : 2;
 }
 
@@ -198,6 +202,9 @@ int dds_bench_main(int argc, char** argv) {
   run_cmd->add_option("--sizes-mb", sizes, "comma-separated payload sizes in MiB (<= 4)");
   run_cmd->add_option("--rate-hz", rate_hz, "publish rate; 0 = closed loop (each sample waits for the previous one's acknowledgment)");
   run_cmd->add_option("--count", count, "samples per size")->check(agdds::cli::PositiveNumber);
+  bool responder_elsewhere = false;
+  run_cmd->add_flag("--responder-elsewhere", responder_elsewhere,
+                    "do not start a responder: measure against a `dds_bench echo` started elsewhere (another host)");
   echo_cmd->fallthrough();
   run_cmd->fallthrough();
   AGDDS_CLI_PARSE(app, argc, argv);
@@ -205,7 +212,7 @@ int dds_bench_main(int argc, char** argv) {
   try {
     if (echo_cmd->parsed()) return run_echo(options, delivery, echo_name, readers);
     const std::string self = std::filesystem::canonical("/proc/self/exe").string();
-    return run_bench(options, parse_sizes(sizes), rate_hz, count, delivery, readers, self);
+    return run_bench(options, parse_sizes(sizes), rate_hz, count, delivery, readers, self, responder_elsewhere);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_bench: %s\n", e.what());
     return 1;

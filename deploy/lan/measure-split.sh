@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# Figures of the three-host deployment of docs/deploy.md, on one machine: three network namespaces
+# joined by veth links to a bridge (as contract_multi_host), the LAN profiles of make-profile.sh, a
+# discovery server on host A. Prints
+#   1. time from start to every service READY: arm_sim on A, mapping + inference on B,
+#      view_selection on C, the three launchers started at once (as after a power-up);
+#   2. one-way latency of 2 MiB samples at 10 Hz, A -> B over the veth (UDP), against one host
+#      (both processes in A's namespace with the built-in loopback profile: SHM);
+#   3. the discovery server's CPU time and peak RSS over all of it.
+# Needs root (ip netns). Usage: deploy/lan/measure-split.sh BUILD_DIR [COUNT=200] [DOMAIN=195]
+set -euo pipefail
+build=$(cd "${1:?usage: measure-split.sh BUILD_DIR [COUNT] [DOMAIN]}" && pwd)
+count=${2:-200}
+domain=${3:-195}
+here=$(cd "$(dirname "$0")" && pwd)
+bin=$build/bin
+[ "$(id -u)" -eq 0 ] || { echo "measure-split.sh: needs root (network namespaces)" >&2; exit 2; }
+pre=agddsm$$ net=10.79.$(( $$ % 200 + 20 ))
+dir=$(mktemp -d)
+ns() { echo "$pre-$1"; }
+ip_of() { case $1 in a) echo "$net.1" ;; b) echo "$net.2" ;; c) echo "$net.3" ;; esac; }
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2> /dev/null || true; done
+  sleep 2
+  for h in a b c; do ip netns delete "$(ns $h)" 2> /dev/null || true; done
+}
+trap cleanup EXIT
+
+for h in a b c; do ip netns add "$(ns $h)"; ip -n "$(ns $h)" link set lo up; done
+ip -n "$(ns a)" link add br0 type bridge
+ip -n "$(ns a)" link set br0 up
+ip -n "$(ns a)" addr add "$(ip_of a)/24" dev br0
+for h in b c; do
+  ip -n "$(ns a)" link add "v$h" type veth peer name eth0 netns "$(ns $h)"
+  ip -n "$(ns a)" link set "v$h" master br0 up
+  ip -n "$(ns $h)" link set eth0 up
+  ip -n "$(ns $h)" addr add "$(ip_of $h)/24" dev eth0
+done
+for h in a b c; do bash "$here/make-profile.sh" "$(ip_of a):11811" "$(ip_of $h)" > "$dir/profile-$h.xml"; done
+# Runs a command on host h with h's profile.
+in_host() { local h=$1; shift; env AGDDS_DDS_PROFILE="$dir/profile-$h.xml" ip netns exec "$(ns "$h")" "$@"; }
+
+(cd "$dir" && exec ip netns exec "$(ns a)" fast-discovery-server -i 0 -l "$(ip_of a)" -p 11811 > "$dir/server.log" 2>&1) &
+server=$!
+pids+=("$server")
+for _ in $(seq 100); do grep -q "Server is running" "$dir/server.log" && break; sleep 0.1; done
+
+cat > "$dir/a.yaml" << 'EOF'
+name: measure_a
+services:
+  - name: arm_sim
+    executable: arm_sim_service
+EOF
+cat > "$dir/b.yaml" << 'EOF'
+name: measure_b
+services:
+  - name: mapping
+    executable: mapping_service
+  - name: inference
+    executable: inference_service
+EOF
+cat > "$dir/c.yaml" << 'EOF'
+name: measure_c
+services:
+  - name: view_selection
+    executable: view_selection_service
+EOF
+t0=$(date +%s.%N)
+for h in a b c; do
+  env AGDDS_DDS_PROFILE="$dir/profile-$h.xml" ip netns exec "$(ns $h)" \
+    "$bin/agdds_launch" "$dir/$h.yaml" --bin-dir "$bin" --run-dir "$dir/run-$h" --domain "$domain" > "$dir/launch-$h.log" 2>&1 &
+  pids+=("$!")
+done
+for h in a b c; do
+  for _ in $(seq 1200); do grep -q "all services READY" "$dir/launch-$h.log" && break; sleep 0.05; done
+  grep -q "all services READY" "$dir/launch-$h.log" || { echo "host $h not READY in 60 s:"; cat "$dir/launch-$h.log"; exit 1; }
+done
+t_ready=$(date +%s.%N)
+in_host a "$bin/agdds_status" --domain "$domain" --command ping --service '*' > "$dir/status.log" 2>&1 || true
+answered=$(grep -c "READY OK" "$dir/status.log" || true)
+t_status=$(date +%s.%N)
+echo "## time to healthy (3 hosts, 4 services, one discovery server)"
+awk -v a="$t0" -v b="$t_ready" -v c="$t_status" -v n="$answered" 'BEGIN {
+  printf "every launcher reported all its services READY %.1f s after the start; agdds_status ping * on A: %d of 4 answered, %.1f s\n", b - a, n, c - b }'
+grep -h "READY  pid" "$dir"/launch-*.log | sed 's/^/  /'
+for p in "${pids[@]:1}"; do kill -TERM "$p" 2> /dev/null || true; done
+for p in "${pids[@]:1}"; do wait "$p" 2> /dev/null || true; done
+pids=("$server")
+
+echo "## 2 MiB at 10 Hz, $count samples: one-way latency"
+env AGDDS_DDS_PROFILE="$dir/profile-b.xml" ip netns exec "$(ns b)" "$bin/dds_bench" --domain "$domain" echo > "$dir/echo-b.log" 2>&1 &
+echo_b=$!
+pids+=("$echo_b")
+rx() { ip netns exec "$(ns b)" cat /sys/class/net/eth0/statistics/rx_bytes; }
+rx0=$(rx)
+in_host a "$bin/dds_bench" --domain "$domain" run --sizes-mb 2 --rate-hz 10 --count "$count" --responder-elsewhere > "$dir/bench-ab.log" 2>&1
+echo "A -> B (over the veth: $(( ($(rx) - rx0) / 1048576 )) MiB received by B's link; the delivery column is the QoS asked for):"
+grep -E "^\| (size|---|2.0)" "$dir/bench-ab.log" | sed 's/^/  /'
+kill -TERM "$echo_b"; wait "$echo_b" 2> /dev/null || true
+ip netns exec "$(ns a)" "$bin/dds_bench" --domain "$domain" run --sizes-mb 2 --rate-hz 10 --count "$count" > "$dir/bench-a.log" 2>&1
+echo "one host (A, built-in loopback profile):"
+grep -E "^\| 2.0" "$dir/bench-a.log" | sed 's/^/  /'
+
+echo "## discovery server"
+awk -v hz="$(getconf CLK_TCK)" '{ printf "CPU (user+sys) %.2f s over the run\n", ($14 + $15) / hz }' "/proc/$server/stat"
+awk '/VmHWM/ { printf "peak RSS %.1f MiB\n", $2 / 1024 }' "/proc/$server/status"
+awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "(%.0f s since the services started)\n", b - a }'
