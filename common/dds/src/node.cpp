@@ -72,6 +72,15 @@ class SpdlogConsumer : public fdds::LogConsumer {
       spdlog::debug("fastdds {}: {} (the key exchange of a new match is under way)", category, e.message);
       return;
     }
+    // A participant that stops unlocks its SHM lock file, then removes it; in between, another
+    // participant starting on this host may take the unlocked file for a dead process's and remove
+    // it first (Fast DDS's zombie clean-up). The file is gone either way (RobustExclusiveLock,
+    // Fast DDS 2.9); seen when contract tests start and stop services side by side.
+    if (category == std::string("RTPS_TRANSPORT_SHM") && e.message.rfind("Failed to remove ", 0) == 0 &&
+        e.message.size() > 3 && e.message.compare(e.message.size() - 3, 3, "_el") == 0) {
+      spdlog::debug("fastdds {}: {} (removed already by another participant's clean-up)", category, e.message);
+      return;
+    }
     switch (e.kind) {
       case fdds::Log::Kind::Error:
         spdlog::error("fastdds {}: {}", category, e.message);
