@@ -115,18 +115,30 @@ TEST_F(NetworkIsolation, ServicesOnThisHostSendNothingOutOfExternalInterfaces) {
     dds::Writer<msg::BenchSample> ping(node, dds::topics::bench_ping());
     dds::Reader<msg::BenchEcho> echo(node, dds::topics::bench_echo());
     ASSERT_TRUE(ping.wait_for_readers(2, Millis(10000)));
-    // Both responders' echo writers matched to this reader too, or the first echoes go to nobody
-    // (seen under load, with other tests beside this one).
     ASSERT_TRUE(echo.wait_for_writers(2, Millis(10000)));
+    // This writer seeing a responder's reader is not the reader seeing this writer: until it does,
+    // it drops what arrives, and being volatile it does not ask for it again (19 of 20 echoes,
+    // seen under load). So warm-up pings (seq 1000 + k) go until one is echoed by both.
     msg::BenchSample s;
     s.payload().assign(1 << 20, 7);
+    bool both_live = false;
+    for (int k = 0; k < 50 && !both_live; ++k) {
+      s.seq(1000 + k);
+      ping.write(s);
+      int heard = 0;
+      while (auto e = echo.take(Millis(200)))
+        if (e->seq() == s.seq()) ++heard;
+      both_live = heard == 2;
+    }
+    ASSERT_TRUE(both_live) << "the responders did not both echo a warm-up ping within 50 tries";
     for (int i = 0; i < 10; ++i) {
       s.seq(i + 1);
       ping.write(s);
       std::this_thread::sleep_for(Millis(100));
     }
     int echoes = 0;
-    while (echo.take(Millis(2000))) ++echoes;
+    while (auto e = echo.take(Millis(2000)))
+      if (e->seq() <= 10) ++echoes;
     EXPECT_EQ(echoes, 20) << "both responders should echo every sample";
     std::this_thread::sleep_for(Millis(2500));  // cover a discovery announcement period
   }
