@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -114,6 +115,17 @@ const mcap::Channel* channel_of(const mcap::Reader& r, const std::string& topic)
   return nullptr;
 }
 
+// A recorded message's bytes as the BenchSample they carry, or nothing if they are not its CDR.
+std::optional<msg::BenchSample> decode_bench_sample(const mcap::Message& m) {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.data.size()));
+  std::memcpy(payload.data, m.data.data(), m.data.size());
+  payload.length = static_cast<uint32_t>(m.data.size());
+  msg::BenchSamplePubSubType type;
+  msg::BenchSample s;
+  if (!type.deserialize(&payload, &s)) return std::nullopt;
+  return s;
+}
+
 // Checks the bench topics of a recording: counts, schema, encodings, QoS metadata, timestamps,
 // and that every ping payload is the CDR of the sample that was sent.
 void expect_bench_topics(const mcap::Reader& r) {
@@ -139,15 +151,11 @@ void expect_bench_topics(const mcap::Reader& r) {
     EXPECT_GE(m.log_time_ns + 1000000, m.publish_time_ns) << "received before it was sent (beyond 1 ms)";
     if (m.channel_id == echo->id) ++echoes;
     if (m.channel_id != ping->id) return;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.data.size()));
-    std::memcpy(payload.data, m.data.data(), m.data.size());
-    payload.length = static_cast<uint32_t>(m.data.size());
-    msg::BenchSamplePubSubType type;
-    msg::BenchSample s;
-    ASSERT_TRUE(type.deserialize(&payload, &s)) << "recorded bytes are not a BenchSample's CDR";
-    EXPECT_EQ(s.payload().size(), kPayloadBytes);
-    EXPECT_EQ(s.payload()[4096], static_cast<uint8_t>(s.seq()));
-    seqs.insert(s.seq());
+    const std::optional<msg::BenchSample> s = decode_bench_sample(m);
+    ASSERT_TRUE(s) << "recorded bytes are not a BenchSample's CDR";
+    EXPECT_EQ(s->payload().size(), kPayloadBytes);
+    EXPECT_EQ(s->payload()[4096], static_cast<uint8_t>(s->seq()));
+    seqs.insert(s->seq());
   });
   EXPECT_EQ(seqs.size(), static_cast<size_t>(kSamples));
   EXPECT_EQ(*seqs.begin(), 1u);
@@ -280,7 +288,7 @@ TEST(RecorderFromTheFirstSample, RecordsEveryPingAndEchoOfDdsBenchRunTenTimesInA
   }
 }
 
-// The sequence numbers of the BenchSamples on `topic` in `file`.
+// The sequence numbers of the BenchSamples of ag/bench/ping in `file`.
 std::vector<uint64_t> bench_seqs(const std::string& file) {
   const mcap::Reader r(file);
   const mcap::Channel* ping = channel_of(r, dds::topics::bench_ping().name);
@@ -288,12 +296,7 @@ std::vector<uint64_t> bench_seqs(const std::string& file) {
   if (!ping) return seqs;
   r.for_each_message([&](const mcap::Message& m) {
     if (m.channel_id != ping->id) return;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.data.size()));
-    std::memcpy(payload.data, m.data.data(), m.data.size());
-    payload.length = static_cast<uint32_t>(m.data.size());
-    msg::BenchSamplePubSubType type;
-    msg::BenchSample s;
-    if (type.deserialize(&payload, &s)) seqs.push_back(s.seq());
+    if (const auto s = decode_bench_sample(m)) seqs.push_back(s->seq());
   });
   return seqs;
 }
