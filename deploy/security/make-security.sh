@@ -10,32 +10,52 @@
 #                               signed grants (which topics it may publish and subscribe), and a
 #                               participant profile for --dds-profile: the base profile (default
 #                               deploy/profiles/loopback.xml) plus the security plugins' properties
-# Usage: bash deploy/security/make-security.sh OUT_DIR [--base-profile FILE] [--days N] [--force]
-#   --force  replace an OUT_DIR that holds a CA already (all identities are then re-issued)
+# Usage: bash deploy/security/make-security.sh OUT_DIR [--base-profile FILE] [--ca CA_DIR]
+#          [--identities ID,ID,...] [--install-dir PATH] [--days N] [--force]
+#   --ca CA_DIR       sign with the CA made before in CA_DIR (ca.key, ca.pem, governance.p7s) instead
+#                     of making one; OUT_DIR gets ca.pem and the governance, never ca.key: the folder
+#                     for one host of a deployment (docs/deploy.md)
+#   --identities      only these identities (default: every role)
+#   --install-dir     where OUT_DIR will be on the host that uses it (the profiles name their files
+#                     by this absolute path; default OUT_DIR itself)
+#   --force           replace an OUT_DIR that holds another CA already (its identities are re-issued)
 # The private keys are written mode 0600; keep OUT_DIR off shared disks. docs/deploy.md says how to
 # hand each host only its own identities.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-out="" base="$here/../profiles/loopback.xml" days=3650 force=0
+out="" base="$here/../profiles/loopback.xml" days=3650 force=0 ca_dir="" only="" install=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --base-profile) base="$2"; shift 2 ;;
+    --ca) ca_dir="$2"; shift 2 ;;
+    --identities) only="$2"; shift 2 ;;
+    --install-dir) install="$2"; shift 2 ;;
     --days) days="$2"; shift 2 ;;
     --force) force=1; shift ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     -*) echo "make-security: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) [ -z "$out" ] || { echo "make-security: one OUT_DIR only" >&2; exit 2; }; out="$1"; shift ;;
   esac
 done
-[ -n "$out" ] || { echo "usage: make-security.sh OUT_DIR [--base-profile FILE] [--days N] [--force]" >&2; exit 2; }
+[ -n "$out" ] || { echo "usage: make-security.sh OUT_DIR [--base-profile FILE] [--ca CA_DIR] [--identities ID,...] [--install-dir PATH] [--days N] [--force]" >&2; exit 2; }
 [ -f "$base" ] || { echo "make-security: base profile $base does not exist" >&2; exit 2; }
 grep -q 'profile_name="agdds_participant"' "$base" || { echo "make-security: $base has no participant profile agdds_participant" >&2; exit 2; }
 command -v openssl > /dev/null || { echo "make-security: openssl is not installed (apt-get install openssl)" >&2; exit 1; }
-if [ -f "$out/ca.pem" ] && [ $force -eq 0 ]; then
-  echo "make-security: $out holds a CA already; --force replaces it (and every identity)" >&2; exit 1
+if [ -n "$ca_dir" ]; then
+  for f in ca.key ca.pem governance.xml governance.p7s; do
+    [ -f "$ca_dir/$f" ] || { echo "make-security: --ca $ca_dir has no $f (make the CA with make-security.sh $ca_dir first)" >&2; exit 2; }
+  done
+  ca_dir="$(cd "$ca_dir" && pwd)"
 fi
+replace_all=0  # OUT_DIR holds another CA: its identities would not authenticate with the new one
+if [ -f "$out/ca.pem" ] && { [ -z "$ca_dir" ] || ! cmp -s "$out/ca.pem" "$ca_dir/ca.pem"; }; then
+  [ $force -eq 1 ] || { echo "make-security: $out holds a CA already; --force replaces it (and every identity)" >&2; exit 1; }
+  replace_all=1
+fi
+[ -z "$install" ] || [[ $install == /* ]] || { echo "make-security: --install-dir must be an absolute path" >&2; exit 2; }
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
+at="${install:-$out}"  # the folder's path on the host that uses it
 umask 077
 org="ActiveGrasp-DDS"
 set -f  # the topic patterns below hold '*': never expand them against files
@@ -73,9 +93,26 @@ SUB[bench]="$svc_sub ag/bench/*"
 PUB[viewer]=""
 SUB[viewer]="$all"
 IDENTITIES=(arm_sim mapping inference view_selection orchestrator tools recorder player bench viewer)
+if [ -n "$only" ]; then
+  IFS=, read -r -a wanted <<< "$only"
+  for id in "${wanted[@]}"; do
+    [ -n "${SUB[$id]+set}" ] || { echo "make-security: unknown identity '$id' (the roles: ${IDENTITIES[*]})" >&2; exit 2; }
+  done
+  IDENTITIES=("${wanted[@]}")
+fi
 
-openssl ecparam -name prime256v1 -genkey -noout -out "$out/ca.key" 2> /dev/null
-openssl req -x509 -new -key "$out/ca.key" -sha256 -days "$days" -subj "/O=$org/CN=$org CA" -out "$out/ca.pem"
+if [ $replace_all -eq 1 ]; then
+  for id in "${!SUB[@]}"; do rm -rf "${out:?}/$id"; done
+  rm -f "$out/ca.key"
+fi
+if [ -n "$ca_dir" ]; then
+  ca_key="$ca_dir/ca.key"
+  [ "$ca_dir" = "$out" ] || cp "$ca_dir/ca.pem" "$ca_dir/governance.xml" "$ca_dir/governance.p7s" "$out/"
+else
+  ca_key="$out/ca.key"
+  openssl ecparam -name prime256v1 -genkey -noout -out "$ca_key" 2> /dev/null
+  openssl req -x509 -new -key "$ca_key" -sha256 -days "$days" -subj "/O=$org/CN=$org CA" -out "$out/ca.pem"
+fi
 
 not_before=$(date -u +%Y-%m-%dT%H:%M:%S)
 not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
@@ -85,7 +122,7 @@ topics_xml() {  # the <topic> elements of a space-separated list
   for t in $1; do printf '              <topic>%s</topic>\n' "$t"; done
 }
 
-cat > "$out/governance.xml" <<GOV
+[ -n "$ca_dir" ] || cat > "$out/governance.xml" <<GOV
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- ActiveGrasp-DDS governance (deploy/security/make-security.sh): every domain. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -116,15 +153,15 @@ done)
   </domain_access_rules>
 </dds>
 GOV
-openssl smime -sign -text -in "$out/governance.xml" -out "$out/governance.p7s" -signer "$out/ca.pem" -inkey "$out/ca.key"
+[ -n "$ca_dir" ] || openssl smime -sign -text -in "$out/governance.xml" -out "$out/governance.p7s" -signer "$out/ca.pem" -inkey "$ca_key"
 
 for id in "${IDENTITIES[@]}"; do
   d="$out/$id"
   mkdir -p "$d"
   openssl ecparam -name prime256v1 -genkey -noout -out "$d/key.pem" 2> /dev/null
   openssl req -new -key "$d/key.pem" -subj "/O=$org/CN=$id" -out "$d/cert.csr"
-  openssl x509 -req -in "$d/cert.csr" -CA "$out/ca.pem" -CAkey "$out/ca.key" -CAcreateserial -days "$days" -sha256 \
-    -out "$d/cert.pem" 2> /dev/null
+  openssl x509 -req -in "$d/cert.csr" -CA "$out/ca.pem" -CAkey "$ca_key" -CAserial "$out/ca.srl" -CAcreateserial \
+    -days "$days" -sha256 -out "$d/cert.pem" 2> /dev/null
   rm -f "$d/cert.csr"
   {
     cat <<PERM
@@ -153,19 +190,19 @@ PERM
 </dds>
 PERM
   } > "$d/permissions.xml"
-  openssl smime -sign -text -in "$d/permissions.xml" -out "$d/permissions.p7s" -signer "$out/ca.pem" -inkey "$out/ca.key"
+  openssl smime -sign -text -in "$d/permissions.xml" -out "$d/permissions.p7s" -signer "$out/ca.pem" -inkey "$ca_key"
 
   # The base profile with the security properties added to the participant's <rtps>.
   props="        <propertiesPolicy>\n          <properties>"
   for kv in \
     "dds.sec.auth.plugin=builtin.PKI-DH" \
-    "dds.sec.auth.builtin.PKI-DH.identity_ca=file://$out/ca.pem" \
-    "dds.sec.auth.builtin.PKI-DH.identity_certificate=file://$d/cert.pem" \
-    "dds.sec.auth.builtin.PKI-DH.private_key=file://$d/key.pem" \
+    "dds.sec.auth.builtin.PKI-DH.identity_ca=file://$at/ca.pem" \
+    "dds.sec.auth.builtin.PKI-DH.identity_certificate=file://$at/$id/cert.pem" \
+    "dds.sec.auth.builtin.PKI-DH.private_key=file://$at/$id/key.pem" \
     "dds.sec.access.plugin=builtin.Access-Permissions" \
-    "dds.sec.access.builtin.Access-Permissions.permissions_ca=file://$out/ca.pem" \
-    "dds.sec.access.builtin.Access-Permissions.governance=file://$out/governance.p7s" \
-    "dds.sec.access.builtin.Access-Permissions.permissions=file://$d/permissions.p7s" \
+    "dds.sec.access.builtin.Access-Permissions.permissions_ca=file://$at/ca.pem" \
+    "dds.sec.access.builtin.Access-Permissions.governance=file://$at/governance.p7s" \
+    "dds.sec.access.builtin.Access-Permissions.permissions=file://$at/$id/permissions.p7s" \
     "dds.sec.crypto.plugin=builtin.AES-GCM-GMAC"; do
     props="$props\n            <property><name>${kv%%=*}</name><value>${kv#*=}</value></property>"
   done
@@ -180,5 +217,7 @@ done
 set +f
 chmod 0644 "$out/ca.pem" "$out"/governance.* "$out"/*/cert.pem "$out"/*/permissions.* "$out"/*/profile.xml
 rm -f "$out/ca.srl"
-echo "make-security: CA, governance and ${#IDENTITIES[@]} identities (${IDENTITIES[*]}) in $out"
-echo "make-security: e.g. build/bin/arm_sim_service --dds-profile $out/arm_sim/profile.xml"
+made="CA, governance and"
+[ -z "$ca_dir" ] || made="the CA and governance of $ca_dir and"
+echo "make-security: $made ${#IDENTITIES[@]} identities (${IDENTITIES[*]}) in $out${install:+, profiles naming $install}"
+echo "make-security: e.g. --dds-profile $at/${IDENTITIES[0]}/profile.xml"

@@ -79,11 +79,13 @@ agdds_contract_test(NAME contract_launcher_episode SOURCES test_launcher_episode
                     LIBS nlohmann_json::nlohmann_json SERVICES agdds_launch arm_sim_service mapping_service inference_service view_selection_service orchestrator
                     TIMEOUT 400)
 # Three "hosts" (network namespaces the test creates, joined by veth links), a discovery server and
-# the LAN profiles of deploy/lan: one episode across them. Skipped without root.
+# the LAN profiles of deploy/lan: one episode across them, faults, and the same split secured (each
+# host with its own identities of deploy/security/make-security.sh). Skipped without root.
 agdds_contract_test(NAME contract_multi_host SOURCES test_multi_host.cpp
-                    LIBS nlohmann_json::nlohmann_json
-                    SERVICES agdds_launch agdds_status arm_sim_service mapping_service inference_service view_selection_service orchestrator
-                    TIMEOUT 400)
+                    LIBS agdds_mcap nlohmann_json::nlohmann_json
+                    SERVICES agdds_launch agdds_status agdds_record dds_bench arm_sim_service mapping_service inference_service
+                             view_selection_service orchestrator
+                    TIMEOUT 500)
 target_compile_definitions(contract_multi_host PRIVATE AGDDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # agdds_status as fresh processes against the four services: '*' and named commands, a restart, shutdown '*'.
 agdds_contract_test(NAME contract_status_commands SOURCES test_status_commands.cpp

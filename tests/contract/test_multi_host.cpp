@@ -4,7 +4,8 @@
 // Host A runs arm_sim and the episode (agdds_launch, job orchestrator), host B mapping and
 // inference, host C view_selection: a whole episode crosses the links. Nothing is sent outside the
 // namespaces (the CI network guard watches the real interfaces). Needs root (ip netns); skipped
-// with the reason otherwise.
+// with the reason otherwise. SecuredMultiHost runs the same split with DDS Security: each host holds
+// only its own identities, signed by one CA, and discovery goes by peer list (no server).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -23,6 +24,7 @@
 #include <memory>
 #include <vector>
 
+#include "agdds/mcap/reader.hpp"
 #include "agdds/testing/contract_harness.hpp"
 
 namespace agdds {
@@ -121,26 +123,43 @@ job:
          "--out", "${RUN_DIR}/episode", "--results", "${RUN_DIR}/episodes.jsonl"]
 )";
 
-// The three hosts, their profiles, the discovery server on A and the services of B and C, READY.
-class MultiHost : public ::testing::Test {
+// The three hosts, their profiles and the services of B and C, READY. Unsecured: discovery through a
+// server on A. Secured: discovery by peer list (Fast DDS 2.9 cannot pass secured discovery through a
+// server) and per host a folder of its own identities, made with the CA of the "trusted machine".
+class ThreeHosts : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void start(bool secured) {
     if (::geteuid() != 0) GTEST_SKIP() << "needs root to create network namespaces (ip netns)";
     if (const std::string failed = hosts_.create(); !failed.empty())
       GTEST_SKIP() << "cannot create the test's network namespaces here (" << failed << "); run as root with ip netns";
-    dir_ = testing::make_temp_dir("multi_host");
-    const std::string server = hosts_.ip("a") + ":11811";
+    dir_ = testing::make_temp_dir(secured ? "secured_multi_host" : "multi_host");
+    const std::string discovery = secured ? "--peers " + hosts_.ip("a") + "," + hosts_.ip("b") + "," + hosts_.ip("c")
+                                          : hosts_.ip("a") + ":11811";
     for (const char* h : {"a", "b", "c"}) {
       profile_[h] = dir_ + "/profile-" + h + ".xml";
-      const std::string make = std::string(AGDDS_SOURCE_DIR) + "/deploy/lan/make-profile.sh " + server + " " + hosts_.ip(h);
+      const std::string make = std::string(AGDDS_SOURCE_DIR) + "/deploy/lan/make-profile.sh " + discovery + " " + hosts_.ip(h);
       ASSERT_EQ(std::system((make + " > " + profile_[h]).c_str()), 0) << make;
+    }
+    if (secured) {
+      const std::string script = std::string(AGDDS_SOURCE_DIR) + "/deploy/security/make-security.sh ";
+      const std::string ca = dir_ + "/pki-ca";
+      ASSERT_EQ(std::system((script + ca + " --identities viewer > " + dir_ + "/pki.log 2>&1").c_str()), 0)
+          << testing::read_text(dir_ + "/pki.log");
+      const std::map<std::string, std::string> identities{
+          {"a", "arm_sim,orchestrator,tools"}, {"b", "mapping,inference,tools"}, {"c", "view_selection,tools"}};
+      for (const auto& [h, ids] : identities) {
+        pki_[h] = dir_ + "/pki-" + h;
+        const std::string make = script + pki_[h] + " --ca " + ca + " --identities " + ids + " --base-profile " + profile_[h];
+        ASSERT_EQ(std::system((make + " >> " + dir_ + "/pki.log 2>&1").c_str()), 0) << make << "\n" << testing::read_text(dir_ + "/pki.log");
+        ASSERT_FALSE(fs::exists(pki_[h] + "/ca.key")) << "a host's folder never holds the CA key";
+      }
     }
     std::ofstream(dir_ + "/b.yaml") << kServicesB;
     std::ofstream(dir_ + "/c.yaml") << kServicesC;
     std::ofstream(dir_ + "/a.yaml") << kEpisodeA;
     bytes_b0_ = hosts_.link_bytes("b");
     bytes_c0_ = hosts_.link_bytes("c");
-    start_discovery_server();
+    if (!secured) start_discovery_server();
     host_b_ = launch("b", dir_ + "/b.yaml");
     host_c_ = launch("c", dir_ + "/c.yaml");
     ASSERT_TRUE(testing::wait_for_log(*host_b_, "inference        READY", Millis(60000))) << host_b_->log_tail();
@@ -167,12 +186,44 @@ class MultiHost : public ::testing::Test {
                                                 std::vector<std::string> job_args = {}) {
     const std::string bin_dir = fs::path(AGDDS_BIN_AGDDS_LAUNCH).parent_path().string();
     std::vector<std::string> args{spec, "--bin-dir", bin_dir, "--run-dir", dir_ + "/run-" + h, "--domain", std::to_string(domain_.id())};
+    if (pki_.count(h)) args.insert(args.end(), {"--security-dir", pki_.at(h)});
     if (!job_args.empty()) {
       args.push_back("--");
       args.insert(args.end(), job_args.begin(), job_args.end());
     }
     return std::make_unique<process::ChildProcess>(in_host(hosts_, h, AGDDS_BIN_AGDDS_LAUNCH, args, profile_[h],
                                                            dir_ + "/launch-" + h + ".log"));
+  }
+  // Host A's launcher runs one episode: exit 0, the episode completed with its four views, the data
+  // crossed both links, and no service logged a Fast DDS warning.
+  void run_one_episode_on_a() {
+    auto host_a = launch("a", dir_ + "/a.yaml");
+    const auto code = host_a->wait(Millis(300000));
+    ASSERT_TRUE(code) << "the episode did not end within 300 s\n" << host_a->log_tail();
+    EXPECT_EQ(*code, 0) << host_a->log_tail(20000) << "\nhost B:\n" << host_b_->log_tail() << "\nhost C:\n" << host_c_->log_tail();
+    const auto episodes = results();
+    ASSERT_EQ(episodes.size(), 1u) << host_a->log_tail(20000);
+    const auto& j = episodes[0];
+    EXPECT_TRUE(j.at("completed").get<bool>()) << j.dump();
+    const std::string outcome = j.at("outcome");
+    EXPECT_TRUE(outcome == "success" || outcome == "drop" || outcome == "fail") << j.dump();
+    std::ifstream report_file(dir_ + "/run-a/episode/report.json");  // one episode: --out is its folder
+    ASSERT_TRUE(report_file) << j.dump();
+    const auto report = nlohmann::json::parse(report_file);
+    EXPECT_EQ(report.at("views").size(), 4u) << "2 fixed views and 2 chosen by view_selection on host C";
+
+    // The frames (A -> B, C), the maps (B -> A, C) and the replies crossed the links.
+    const double mb_b = (hosts_.link_bytes("b") - bytes_b0_) / 1e6, mb_c = (hosts_.link_bytes("c") - bytes_c0_) / 1e6;
+    std::printf("[ figures  ] the episode moved %.1f MB over host B's link and %.1f MB over host C's%s\n", mb_b, mb_c,
+                pki_.empty() ? "" : " (secured)");
+    EXPECT_GT(mb_b, 1.0);
+    EXPECT_GT(mb_c, 1.0);
+    // Nothing alarming on any host: no Fast DDS warning in any service's log.
+    for (const char* h : {"a", "b", "c"})
+      for (const auto& entry : fs::directory_iterator(dir_ + "/run-" + h + "/logs")) {
+        const std::string text = testing::read_text(entry.path().string());
+        EXPECT_EQ(text.find("fastdds RTPS"), std::string::npos) << entry.path() << "\n" << text;
+      }
   }
   std::vector<nlohmann::json> results() const {
     std::vector<nlohmann::json> out;
@@ -184,10 +235,20 @@ class MultiHost : public ::testing::Test {
   Hosts hosts_;
   testing::DomainLease domain_;  // SHM is shared between namespaces: keep the domain apart from other tests
   std::string dir_;
-  std::map<std::string, std::string> profile_;
+  std::map<std::string, std::string> profile_;  // each host's LAN profile (the base of its secured ones)
+  std::map<std::string, std::string> pki_;      // secured: each host's folder of identities
   long long bytes_b0_ = 0, bytes_c0_ = 0;
   int servers_started_ = 0;
   std::unique_ptr<process::ChildProcess> discovery_, host_b_, host_c_;
+};
+
+class MultiHost : public ThreeHosts {
+ protected:
+  void SetUp() override { start(false); }
+};
+class SecuredMultiHost : public ThreeHosts {
+ protected:
+  void SetUp() override { start(true); }
 };
 
 TEST_F(MultiHost, AnEpisodeRunsWithItsServicesOnThreeHostsThroughADiscoveryServer) {
@@ -199,33 +260,50 @@ TEST_F(MultiHost, AnEpisodeRunsWithItsServicesOnThreeHostsThroughADiscoveryServe
   for (const char* service : {"| mapping |", "| inference |", "| view_selection |"})
     EXPECT_NE(table.find(service), std::string::npos) << service << " not heard from host A:\n" << table;
 
-  auto host_a = launch("a", dir_ + "/a.yaml");
-  const auto code = host_a->wait(Millis(300000));
-  ASSERT_TRUE(code) << "the episode did not end within 300 s\n" << host_a->log_tail();
-  EXPECT_EQ(*code, 0) << host_a->log_tail(20000) << "\nhost B:\n" << host_b_->log_tail() << "\nhost C:\n" << host_c_->log_tail();
-  const auto episodes = results();
-  ASSERT_EQ(episodes.size(), 1u) << host_a->log_tail(20000);
-  const auto& j = episodes[0];
-  EXPECT_TRUE(j.at("completed").get<bool>()) << j.dump();
-  const std::string outcome = j.at("outcome");
-  EXPECT_TRUE(outcome == "success" || outcome == "drop" || outcome == "fail") << j.dump();
-  std::ifstream report_file(dir_ + "/run-a/episode/report.json");  // one episode: --out is its folder
-  ASSERT_TRUE(report_file) << j.dump();
-  const auto report = nlohmann::json::parse(report_file);
-  EXPECT_EQ(report.at("views").size(), 4u) << "2 fixed views and 2 chosen by view_selection on host C";
+  run_one_episode_on_a();
+}
 
-  // The frames (A -> B, C), the maps (B -> A, C) and the replies crossed the links.
-  const double mb_b = (hosts_.link_bytes("b") - bytes_b0_) / 1e6, mb_c = (hosts_.link_bytes("c") - bytes_c0_) / 1e6;
-  std::printf("[ figures  ] the episode moved %.1f MB over host B's link and %.1f MB over host C's\n", mb_b, mb_c);
-  EXPECT_GT(mb_b, 1.0);
-  EXPECT_GT(mb_c, 1.0);
-  // Nothing alarming on any host: no Fast DDS warning in any service's log.
-  for (const char* h : {"a", "b", "c"})
-    for (const auto& entry : fs::directory_iterator(dir_ + "/run-" + h + "/logs")) {
-      std::ifstream in(entry.path());
-      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      EXPECT_EQ(text.find("fastdds RTPS"), std::string::npos) << entry.path() << "\n" << text;
-    }
+// DDS Security across the hosts: each host holds only its own identities (never the CA key) and its
+// profiles are made from its LAN profile. agdds_status on A, with the tools identity, lists the
+// services of B and C; an episode completes; a participant without a certificate on host C (its LAN
+// profile, no security) records nothing of it, though it does hear an unsecured responder on A.
+TEST_F(SecuredMultiHost, ASecuredEpisodeRunsAcrossThreeHostsAndAParticipantWithoutACertificateOnTheLanHearsNothing) {
+  const std::string domain = std::to_string(domain_.id());
+  const std::string recording = dir_ + "/outsider.mcap";
+  process::ChildProcess outsider(in_host(hosts_, "c", AGDDS_BIN_AGDDS_RECORD,
+                                         {"--domain", domain, "-o", recording, "--include", "ag/arm_sim/rgbd", "--include",
+                                          "ag/mapping/map", "--include", "ag/service/status"},
+                                         profile_["c"], dir_ + "/outsider.log"));
+  ASSERT_TRUE(testing::wait_for_log(outsider, "recorder: recording", Millis(30000))) << outsider.log_tail();
+
+  process::ChildProcess status(in_host(hosts_, "a", AGDDS_BIN_AGDDS_STATUS,
+                                       {"--domain", domain, "--listen-s", "6", "--dds-profile", pki_["a"] + "/tools/profile.xml"},
+                                       profile_["a"], dir_ + "/status.log"));
+  ASSERT_TRUE(status.wait(Millis(30000)));
+  const std::string table = status.log_tail();
+  for (const char* service : {"| mapping |", "| inference |", "| view_selection |"})
+    EXPECT_NE(table.find(service), std::string::npos) << service << " not heard from host A:\n" << table;
+
+  run_one_episode_on_a();
+  EXPECT_EQ(outsider.log_tail(100000).find("matched"), std::string::npos)
+      << "a secured writer matched the participant without a certificate:\n" << outsider.log_tail();
+
+  // The outsider's ears work: an unsecured responder on host A is heard on host C.
+  process::ChildProcess plain(in_host(hosts_, "a", AGDDS_BIN_DDS_BENCH, {"--domain", domain, "echo"}, profile_["a"],
+                                      dir_ + "/plain_echo.log"));
+  EXPECT_TRUE(testing::wait_for_log(outsider, "ag/service/status matched 1", Millis(30000))) << outsider.log_tail();
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // a heartbeat or two of the plain responder
+  plain.signal(SIGTERM);
+  EXPECT_TRUE(plain.wait(Millis(15000)));
+  outsider.signal(SIGINT);
+  const auto rc = outsider.wait(Millis(15000));
+  ASSERT_TRUE(rc && *rc == 0) << outsider.log_tail();
+  const mcap::Reader r(recording);
+  std::map<std::string, uint64_t> per_topic;
+  r.for_each_message([&](const mcap::Message& m) { ++per_topic[r.channels().at(m.channel_id).topic]; });
+  EXPECT_EQ(per_topic["ag/arm_sim/rgbd"], 0u) << "frames reached the participant without a certificate";
+  EXPECT_EQ(per_topic["ag/mapping/map"], 0u) << "maps reached the participant without a certificate";
+  EXPECT_GT(per_topic["ag/service/status"], 0u) << "the outsider hears no unsecured responder either: its silence proves nothing";
 }
 
 // Faults across hosts: the discovery server is killed and a new one started (it resumes from its
