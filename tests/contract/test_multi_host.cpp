@@ -148,10 +148,15 @@ class ThreeHosts : public ::testing::Test {
       const std::map<std::string, std::string> identities{
           {"a", "arm_sim,orchestrator,tools"}, {"b", "mapping,inference,tools"}, {"c", "view_selection,tools"}};
       for (const auto& [h, ids] : identities) {
+        // As docs/deploy.md: made on the trusted machine for the path it will have on the host,
+        // then copied there.
         pki_[h] = dir_ + "/pki-" + h;
-        const std::string make = script + pki_[h] + " --ca " + ca + " --identities " + ids + " --base-profile " + profile_[h];
+        const std::string made = dir_ + "/made-" + h;
+        const std::string make = script + made + " --ca " + ca + " --identities " + ids + " --base-profile " + profile_[h] +
+                                 " --install-dir " + pki_[h];
         ASSERT_EQ(std::system((make + " >> " + dir_ + "/pki.log 2>&1").c_str()), 0) << make << "\n" << testing::read_text(dir_ + "/pki.log");
-        ASSERT_FALSE(fs::exists(pki_[h] + "/ca.key")) << "a host's folder never holds the CA key";
+        ASSERT_FALSE(fs::exists(made + "/ca.key")) << "a host's folder never holds the CA key";
+        ASSERT_TRUE(run("cp -a " + made + " " + pki_[h] + " && rm -r " + made));
       }
     }
     std::ofstream(dir_ + "/b.yaml") << kServicesB;
