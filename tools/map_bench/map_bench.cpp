@@ -5,11 +5,15 @@
 // each); after 2 and after 4 views the map is compared with a held-out view never trained on, at
 // the camera's resolution (the table; results.json also has the training resolution): PSNR of rgb
 // (all pixels but ignored ones), depth mean absolute error on pixels with an observed return, IoU
-// of rendered target probability > 0.5 against the target mask.
+// of rendered target probability > 0.5 against the target mask. After 2, 3 and 4 views it also
+// measures the target's fidelity against its true mesh (target_fidelity.hpp): target Gaussians to
+// the surface and the seen surface to the target Gaussians, median and 90th percentile, and the
+// target's pixels in each view; the last table is the summary over the seeds (docs/benchmarks.md).
 
 #include "agdds/cli/cli.hpp"
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +29,7 @@
 #include "agdds/mapping/mapping_session.hpp"
 #include "agdds/msg_convert/frame_convert.hpp"
 #include "agdds/views/candidate_views.hpp"
+#include "target_fidelity.hpp"
 
 namespace agdds {
 namespace {
@@ -67,6 +72,19 @@ Quality evaluate(const splat::GaussianMap& map, const mapping::TrainingFrame& he
   return q;
 }
 
+int target_pixels(const std::vector<std::uint8_t>& mask) {
+  return static_cast<int>(std::count_if(mask.begin(), mask.end(), [](std::uint8_t m) { return m != 0; }));
+}
+int target_pixels(const std::vector<float>& mask) {
+  return static_cast<int>(std::count_if(mask.begin(), mask.end(), [](float m) { return m > 0.5f; }));
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
 }  // namespace agdds
 
@@ -97,33 +115,49 @@ int main(int argc, char** argv) {
   conv.downsample = downsample;
 
   nlohmann::json results = nlohmann::json::array();
-  std::printf("| seed | views | Gaussians | held-out PSNR (dB) | depth MAE (mm) | target IoU | training (s) | steps/s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| seed | views | Gaussians | target px, newest view (camera / training) | held-out PSNR (dB) | depth MAE (mm) "
+              "| target IoU | target Gaussians | to surface p50 / p90 (mm) | surface to map p50 / p90 (mm) | training (s) | steps/s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
+  struct Row { int views; double psnr, to_surface_p50, to_surface_p90, to_map_p50, to_map_p90, camera_px, training_px; };
+  std::vector<Row> rows;
   for (int s = first_seed; s < first_seed + seeds; ++s) {
     arm_sim::SceneOptions so;
     so.cache_dir = arm_sim::default_scene_cache_dir();
     const arm_sim::Scene scene = arm_sim::generate_pile_scene(static_cast<std::uint64_t>(s), so);
-    const Eigen::Vector3d centre = scene.object(scene.target_id).world_T_object.translation();
+    const arm_sim::SceneObject& target = scene.object(scene.target_id);
+    const Eigen::Vector3d centre = target.world_T_object.translation();
+    robot::TriangleMesh target_mesh;  // the true surface, in the world frame
+    target_mesh.append(target.model.render_mesh, target.world_T_object);
     // The orchestrator's fixed views, two more from the other sides, and a held-out view between.
     std::vector<geometry::Pose> poses = views::fixed_views(centre, 0.40, 35 * M_PI / 180, {M_PI / 2, 3 * M_PI / 2});
     poses.push_back(views::sphere_view(centre, 0.45, 45 * M_PI / 180, M_PI));
     poses.push_back(views::sphere_view(centre, 0.35, 30 * M_PI / 180, 0.25 * M_PI));
     const geometry::Pose held_out_pose = views::sphere_view(centre, 0.42, 40 * M_PI / 180, 1.25 * M_PI);
-    auto convert = [&](const geometry::Pose& pose, const msg_convert::FrameConversionSettings& how) {
-      const msg::RgbdFrame m = msg_convert::to_frame_msg(arm_sim::render_scene(scene, camera, pose), camera, pose);
+    auto convert = [&](const frames::RgbdFrame& frame, const geometry::Pose& pose,
+                       const msg_convert::FrameConversionSettings& how) {
+      const msg::RgbdFrame m = msg_convert::to_frame_msg(frame, camera, pose);
       return msg_convert::to_training_frame(m, how).value();  // throws with the reason
     };
     // The held-out view at the camera's own resolution (what a user compares with) and at the
     // training resolution.
     msg_convert::FrameConversionSettings full = conv;
     full.downsample = 1;
-    const mapping::TrainingFrame held_out = convert(held_out_pose, full), held_out_train = convert(held_out_pose, conv);
+    const frames::RgbdFrame held_out_frame = arm_sim::render_scene(scene, camera, held_out_pose);
+    const mapping::TrainingFrame held_out = convert(held_out_frame, held_out_pose, full),
+                                 held_out_train = convert(held_out_frame, held_out_pose, conv);
     mapping::MappingSession session("bench", ms);
     double train_s = 0;
     splat::RenderImages img;
+    std::vector<frames::RgbdFrame> seen_frames;
+    seen_frames.reserve(poses.size());  // SeenView keeps pointers into it
+    std::vector<map_bench::SeenView> seen;
     for (std::size_t v = 0; v < poses.size(); ++v) {
-      const std::string why = session.add_view(static_cast<std::uint32_t>(v), convert(poses[v], conv));
+      seen_frames.push_back(arm_sim::render_scene(scene, camera, poses[v]));
+      seen.push_back({camera, poses[v], &seen_frames.back()});
+      const mapping::TrainingFrame frame = convert(seen_frames.back(), poses[v], conv);
+      const int camera_px = target_pixels(seen_frames.back().target_mask), training_px = target_pixels(frame.target_mask);
+      const std::string why = session.add_view(static_cast<std::uint32_t>(v), frame);
       if (!why.empty()) throw std::runtime_error("view refused: " + why);
       if (!session.ready_to_train()) continue;
       const auto t0 = Clock::now();
@@ -133,25 +167,64 @@ int main(int argc, char** argv) {
       });
       train_s += std::chrono::duration<double>(Clock::now() - t0).count();
       const int views = static_cast<int>(v + 1);
-      if (views != 2 && views != 4) continue;
       const Quality at_train = evaluate(version->map, held_out_train, threads, img);
       Quality q = evaluate(version->map, held_out, threads, img);
       q.train_s = train_s;
       q.steps = version->total_steps;
-      std::printf("| %d | %d | %d | %.2f | %.2f | %.3f | %.1f | %.0f |\n", s, views, q.gaussians, q.psnr_db,
-                  1000 * q.depth_mae_m, q.target_iou, q.train_s, q.steps / std::max(1e-9, q.train_s));
+      const std::vector<Eigen::Vector3d> surface =
+          map_bench::seen_surface_points(target_mesh, seen, 20000, static_cast<std::uint64_t>(s));
+      const map_bench::TargetFidelity f = map_bench::target_fidelity(version->map, target_mesh, surface);
+      std::printf("| %d | %d | %d | %d / %d | %.2f | %.2f | %.3f | %d | %.1f / %.1f | %.1f / %.1f | %.1f | %.0f |\n", s, views,
+                  q.gaussians, camera_px, training_px, q.psnr_db, 1000 * q.depth_mae_m, q.target_iou, f.target_gaussians,
+                  1000 * f.map_to_surface.median_m, 1000 * f.map_to_surface.p90_m, 1000 * f.surface_to_map.median_m,
+                  1000 * f.surface_to_map.p90_m, q.train_s, q.steps / std::max(1e-9, q.train_s));
       std::fflush(stdout);
+      rows.push_back({views, q.psnr_db, f.map_to_surface.median_m, f.map_to_surface.p90_m, f.surface_to_map.median_m,
+                      f.surface_to_map.p90_m, static_cast<double>(camera_px), static_cast<double>(training_px)});
+      auto stats_json = [](const map_bench::DistanceStats& d) {
+        return nlohmann::json{{"count", d.count}, {"median_m", d.median_m}, {"p90_m", d.p90_m}};
+      };
       results.push_back({{"seed", s}, {"views", views}, {"gaussians", q.gaussians}, {"psnr_db", q.psnr_db},
                          {"depth_mae_m", q.depth_mae_m}, {"target_iou", q.target_iou}, {"train_s", q.train_s},
                          {"steps", q.steps}, {"width", held_out.camera.width}, {"height", held_out.camera.height},
+                         {"newest_view_target_pixels", {{"camera", camera_px}, {"training", training_px}}},
+                         {"target_fidelity",
+                          {{"target_gaussians", f.target_gaussians}, {"seen_surface_points", f.visible_surface_points},
+                           {"map_to_surface", stats_json(f.map_to_surface)}, {"surface_to_map", stats_json(f.surface_to_map)}}},
                          {"at_training_resolution",
                           {{"width", held_out_train.camera.width}, {"height", held_out_train.camera.height},
                            {"psnr_db", at_train.psnr_db}, {"depth_mae_m", at_train.depth_mae_m},
                            {"target_iou", at_train.target_iou}}}});
+      if (views != 2 && views != 4) continue;
       const image_io::RgbImage row = frames::camera_vs_map_row(held_out, img, "held-out");
       image_io::write_png(out_dir + "/seed" + std::to_string(s) + "_views" + std::to_string(views) + ".png", row);
     }
   }
+  // Over the seeds: the median of each seed's figure, per number of views.
+  std::printf("\nSummary over %d seeds (camera %dx%d, training 1/%d, %d steps per view): median over the seeds\n\n", seeds, width,
+              height, downsample, steps);
+  std::printf("| views | target px per view (camera / training) | held-out PSNR (dB) | to surface p50 / p90 (mm) | surface to map p50 / p90 (mm) |\n");
+  std::printf("|---|---|---|---|---|\n");
+  nlohmann::json summary = nlohmann::json::array();
+  for (int views = 2; views <= static_cast<int>(4); ++views) {
+    auto med = [&](double Row::*field) {
+      std::vector<double> v;
+      for (const Row& r : rows)
+        if (r.views == views) v.push_back(r.*field);
+      return median_of(v);
+    };
+    std::printf("| %d | %.0f / %.0f | %.2f | %.1f / %.1f | %.1f / %.1f |\n", views, med(&Row::camera_px), med(&Row::training_px),
+                med(&Row::psnr), 1000 * med(&Row::to_surface_p50), 1000 * med(&Row::to_surface_p90),
+                1000 * med(&Row::to_map_p50), 1000 * med(&Row::to_map_p90));
+    summary.push_back({{"views", views}, {"target_pixels_camera", med(&Row::camera_px)},
+                       {"target_pixels_training", med(&Row::training_px)}, {"psnr_db", med(&Row::psnr)},
+                       {"map_to_surface_median_m", med(&Row::to_surface_p50)}, {"map_to_surface_p90_m", med(&Row::to_surface_p90)},
+                       {"surface_to_map_median_m", med(&Row::to_map_p50)}, {"surface_to_map_p90_m", med(&Row::to_map_p90)}});
+  }
+  results = {{"settings", {{"width", width}, {"height", height}, {"downsample", downsample}, {"steps_per_view", steps},
+                           {"first_seed", first_seed}, {"seeds", seeds}}},
+             {"episodes", results},
+             {"summary", summary}};
   std::ofstream(out_dir + "/results.json") << results.dump(2) << "\n";
   std::fprintf(stderr, "wrote %s/results.json and PNGs\n", out_dir.c_str());
   return 0;
