@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
   using namespace agdds;
   agdds::cli::App app{"Quality of the 3DGS map on arm_sim pile scenes: held-out PSNR, depth MAE, target IoU"};
   int seeds = 3, first_seed = 1, steps = 1000, downsample = 2, width = 320, height = 240, threads = 2;
-  double voxel = 0.005;
+  double voxel = 0.005, hfov_deg = 90, split_sigma_mm = 0;
   std::string out_dir = "out/map_bench";
   app.add_option("--seeds", seeds, "number of pile scenes")->check(agdds::cli::Range(1, 100));
   app.add_option("--first-seed", first_seed, "seed of the first scene");
@@ -100,27 +101,34 @@ int main(int argc, char** argv) {
   app.add_option("--downsample", downsample, "train at 1/N of the camera resolution")->check(agdds::cli::Range(1, 8));
   app.add_option("--width", width, "camera width (px)")->check(agdds::cli::Range(16, 1024));
   app.add_option("--height", height, "camera height (px)")->check(agdds::cli::Range(16, 1024));
+  app.add_option("--hfov-deg", hfov_deg, "camera horizontal field of view (degrees; arm_sim's default camera: 90)")
+      ->check(agdds::cli::Range(20.0, 120.0));
   app.add_option("--threads", threads, "renderer threads")->check(agdds::cli::Range(1, 64));
   app.add_option("--voxel-m", voxel, "initialisation voxel size (m)")->check(agdds::cli::Range(0.001, 0.1));
+  app.add_option("--split-sigma-mm", split_sigma_mm,
+                 "densification splits (rather than clones) Gaussians larger than this sigma (mm); 0: never (the default)")
+      ->check(agdds::cli::Range(0.0, 100.0));
   app.add_option("--out-dir", out_dir, "where results.json and the PNGs go");
   AGDDS_CLI_PARSE(app, argc, argv);
   std::filesystem::create_directories(out_dir);
 
-  const camera::PinholeCamera camera = camera::PinholeCamera::from_horizontal_fov(width, height, M_PI / 2);
+  const camera::PinholeCamera camera = camera::PinholeCamera::from_horizontal_fov(width, height, hfov_deg * M_PI / 180);
   mapping::MappingSettings ms;
   ms.steps_per_view = steps;
   ms.trainer.thread_count = threads;
   ms.init.voxel_size_m = voxel;
+  ms.trainer.split_sigma_m = split_sigma_mm / 1000;
   msg_convert::FrameConversionSettings conv;
   conv.downsample = downsample;
 
   nlohmann::json results = nlohmann::json::array();
   std::printf("| seed | views | Gaussians | target px, newest view (camera / training) | held-out PSNR (dB) | depth MAE (mm) "
-              "| target IoU | target Gaussians | to surface p50 / p90 (mm) | surface to map p50 / p90 (mm) | training (s) | steps/s |\n");
+              "| target IoU | target Gaussians (median sigma, mm) | to surface p50 / p90 (mm) | surface to map p50 / p90 (mm) | training (s) | steps/s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   struct Row { int views; double psnr, to_surface_p50, to_surface_p90, to_map_p50, to_map_p90, camera_px, training_px; };
   std::vector<Row> rows;
+  int holding_views = 0, holding_candidates = 0, total_views = 0, total_candidates = 0;
   for (int s = first_seed; s < first_seed + seeds; ++s) {
     arm_sim::SceneOptions so;
     so.cache_dir = arm_sim::default_scene_cache_dir();
@@ -134,6 +142,28 @@ int main(int argc, char** argv) {
     poses.push_back(views::sphere_view(centre, 0.45, 45 * M_PI / 180, M_PI));
     poses.push_back(views::sphere_view(centre, 0.35, 30 * M_PI / 180, 0.25 * M_PI));
     const geometry::Pose held_out_pose = views::sphere_view(centre, 0.42, 40 * M_PI / 180, 1.25 * M_PI);
+    // Does the camera hold the target and every object within 10 cm of it, whole? In the views
+    // trained on and in the reference candidate views (what view selection chooses from).
+    std::vector<robot::TriangleMesh> near_target;
+    for (const arm_sim::SceneObject& o : scene.objects)
+      if ((o.world_T_object.translation() - centre).norm() <= 0.10) {
+        near_target.emplace_back();
+        near_target.back().append(o.model.render_mesh, o.world_T_object);
+      }
+    auto holds_neighbourhood = [&](const geometry::Pose& pose) {
+      return std::all_of(near_target.begin(), near_target.end(),
+                         [&](const robot::TriangleMesh& m) { return map_bench::mesh_in_frame(m, camera, pose); });
+    };
+    std::mt19937 candidate_rng(static_cast<std::uint32_t>(s));
+    const std::vector<geometry::Pose> candidates = views::sample_candidate_views(centre, 192, candidate_rng);
+    const int views_holding = static_cast<int>(std::count_if(poses.begin(), poses.end(), holds_neighbourhood));
+    const int candidates_holding = static_cast<int>(std::count_if(candidates.begin(), candidates.end(), holds_neighbourhood));
+    holding_views += views_holding;
+    holding_candidates += candidates_holding;
+    total_views += static_cast<int>(poses.size());
+    total_candidates += static_cast<int>(candidates.size());
+    std::fprintf(stderr, "seed %d: %zu objects within 10 cm of the target; wholly in frame in %d of %zu views, %d of %zu candidates\n",
+                 s, near_target.size(), views_holding, poses.size(), candidates_holding, candidates.size());
     auto convert = [&](const frames::RgbdFrame& frame, const geometry::Pose& pose,
                        const msg_convert::FrameConversionSettings& how) {
       const msg::RgbdFrame m = msg_convert::to_frame_msg(frame, camera, pose);
@@ -174,8 +204,9 @@ int main(int argc, char** argv) {
       const std::vector<Eigen::Vector3d> surface =
           map_bench::seen_surface_points(target_mesh, seen, 20000, static_cast<std::uint64_t>(s));
       const map_bench::TargetFidelity f = map_bench::target_fidelity(version->map, target_mesh, surface);
-      std::printf("| %d | %d | %d | %d / %d | %.2f | %.2f | %.3f | %d | %.1f / %.1f | %.1f / %.1f | %.1f | %.0f |\n", s, views,
+      std::printf("| %d | %d | %d | %d / %d | %.2f | %.2f | %.3f | %d (%.1f) | %.1f / %.1f | %.1f / %.1f | %.1f | %.0f |\n", s, views,
                   q.gaussians, camera_px, training_px, q.psnr_db, 1000 * q.depth_mae_m, q.target_iou, f.target_gaussians,
+                  1000 * f.target_sigma_median_m,
                   1000 * f.map_to_surface.median_m, 1000 * f.map_to_surface.p90_m, 1000 * f.surface_to_map.median_m,
                   1000 * f.surface_to_map.p90_m, q.train_s, q.steps / std::max(1e-9, q.train_s));
       std::fflush(stdout);
@@ -189,7 +220,8 @@ int main(int argc, char** argv) {
                          {"steps", q.steps}, {"width", held_out.camera.width}, {"height", held_out.camera.height},
                          {"newest_view_target_pixels", {{"camera", camera_px}, {"training", training_px}}},
                          {"target_fidelity",
-                          {{"target_gaussians", f.target_gaussians}, {"seen_surface_points", f.visible_surface_points},
+                          {{"target_gaussians", f.target_gaussians}, {"target_sigma_median_m", f.target_sigma_median_m},
+                           {"seen_surface_points", f.visible_surface_points},
                            {"map_to_surface", stats_json(f.map_to_surface)}, {"surface_to_map", stats_json(f.surface_to_map)}}},
                          {"at_training_resolution",
                           {{"width", held_out_train.camera.width}, {"height", held_out_train.camera.height},
@@ -201,8 +233,9 @@ int main(int argc, char** argv) {
     }
   }
   // Over the seeds: the median of each seed's figure, per number of views.
-  std::printf("\nSummary over %d seeds (camera %dx%d, training 1/%d, %d steps per view): median over the seeds\n\n", seeds, width,
-              height, downsample, steps);
+  std::printf("\nSummary over %d seeds (camera %dx%d, %.0f deg, training 1/%d, %d steps per view, split above %.1f mm): median "
+              "over the seeds\n\n",
+              seeds, width, height, hfov_deg, downsample, steps, split_sigma_mm);
   std::printf("| views | target px per view (camera / training) | held-out PSNR (dB) | to surface p50 / p90 (mm) | surface to map p50 / p90 (mm) |\n");
   std::printf("|---|---|---|---|---|\n");
   nlohmann::json summary = nlohmann::json::array();
@@ -221,10 +254,15 @@ int main(int argc, char** argv) {
                        {"map_to_surface_median_m", med(&Row::to_surface_p50)}, {"map_to_surface_p90_m", med(&Row::to_surface_p90)},
                        {"surface_to_map_median_m", med(&Row::to_map_p50)}, {"surface_to_map_p90_m", med(&Row::to_map_p90)}});
   }
-  results = {{"settings", {{"width", width}, {"height", height}, {"downsample", downsample}, {"steps_per_view", steps},
+  std::printf("\nThe target and every object within 10 cm of it wholly in the frame: %d of %d training views, %d of %d "
+              "candidate views (192 per seed)\n",
+              holding_views, total_views, holding_candidates, total_candidates);
+  results = {{"settings", {{"width", width}, {"height", height}, {"hfov_deg", hfov_deg}, {"downsample", downsample}, {"split_sigma_mm", split_sigma_mm}, {"steps_per_view", steps},
                            {"first_seed", first_seed}, {"seeds", seeds}}},
              {"episodes", results},
-             {"summary", summary}};
+             {"summary", summary},
+             {"neighbourhood_in_frame", {{"training_views", holding_views}, {"of_training_views", total_views},
+                                         {"candidate_views", holding_candidates}, {"of_candidate_views", total_candidates}}}};
   std::ofstream(out_dir + "/results.json") << results.dump(2) << "\n";
   std::fprintf(stderr, "wrote %s/results.json and PNGs\n", out_dir.c_str());
   return 0;

@@ -108,12 +108,16 @@ DistanceStats distance_stats(std::vector<double>& values) {
 TargetFidelity target_fidelity(const splat::GaussianMap& map, const robot::TriangleMesh& world_mesh,
                                const std::vector<Eigen::Vector3d>& seen_points, const TargetSelection& selection) {
   std::vector<Eigen::Vector3d> target;
+  std::vector<double> sigmas;
   for (int i = 0; i < map.size(); ++i)
     if (sigmoid(map.target_logits[i]) > selection.min_target_probability &&
-        sigmoid(map.opacity_logits[i]) > selection.min_opacity)
+        sigmoid(map.opacity_logits[i]) > selection.min_opacity) {
       target.push_back(map.means.row(i).transpose().cast<double>());
+      sigmas.push_back(std::exp(static_cast<double>(map.log_scales[i])));
+    }
   TargetFidelity f;
   f.target_gaussians = static_cast<int>(target.size());
+  f.target_sigma_median_m = distance_stats(sigmas).median_m;
   f.visible_surface_points = static_cast<int>(seen_points.size());
   std::vector<double> d;
   d.reserve(target.size());
@@ -128,6 +132,18 @@ TargetFidelity target_fidelity(const splat::GaussianMap& map, const robot::Trian
     }
   f.surface_to_map = distance_stats(d);
   return f;
+}
+
+bool mesh_in_frame(const robot::TriangleMesh& world_mesh, const camera::PinholeCamera& camera,
+                   const geometry::Pose& world_T_camera) {
+  const geometry::Pose camera_T_world = world_T_camera.inverse();
+  for (const Eigen::Vector3d& v : world_mesh.vertices) {
+    const Eigen::Vector3d pc = camera_T_world * v;
+    if (pc.z() <= camera.near_m) return false;
+    const Eigen::Vector2d uv = camera.project(pc);
+    if (!(uv.x() >= 0 && uv.y() >= 0 && uv.x() <= camera.width && uv.y() <= camera.height)) return false;
+  }
+  return true;
 }
 
 }  // namespace agdds::map_bench

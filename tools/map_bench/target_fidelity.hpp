@@ -37,6 +37,7 @@ struct DistanceStats {
 
 struct TargetFidelity {
   int target_gaussians = 0;
+  double target_sigma_median_m = 0.0;  ///< median size (isotropic sigma) of the target Gaussians
   int visible_surface_points = 0;
   DistanceStats map_to_surface;  ///< each target Gaussian's mean to the nearest point of the mesh
   DistanceStats surface_to_map;  ///< each seen surface point to the nearest target Gaussian mean
@@ -63,5 +64,10 @@ DistanceStats distance_stats(std::vector<double>& values);
 /// surface points the views saw (seen_surface_points).
 TargetFidelity target_fidelity(const splat::GaussianMap& map, const robot::TriangleMesh& world_mesh,
                                const std::vector<Eigen::Vector3d>& seen_points, const TargetSelection& selection = {});
+
+/// Whether the camera images the whole mesh: every vertex in front of it (beyond near_m) and
+/// inside the image (occlusion aside). The check that a view holds the target and its neighbours.
+bool mesh_in_frame(const robot::TriangleMesh& world_mesh, const camera::PinholeCamera& camera,
+                   const geometry::Pose& world_T_camera);
 
 }  // namespace agdds::map_bench

@@ -35,6 +35,7 @@ std::string MapTrainerSettings::validate() const {
   if (!finite_nonneg(densify_grad_threshold)) return "densify_grad_threshold must be finite and >= 0";
   if (!(densify_top_fraction >= 0.0 && densify_top_fraction <= 1.0)) return "densify_top_fraction must be in [0, 1]";
   if (!finite_nonneg(clone_offset_sigmas)) return "clone_offset_sigmas must be finite and >= 0";
+  if (!finite_nonneg(split_sigma_m)) return "split_sigma_m must be finite and >= 0";
   if (max_gaussians < 0) return "max_gaussians must be >= 0";
   return {};
 }
@@ -163,6 +164,10 @@ RefineStats MapTrainer::refine() {
     copy_row(static_cast<int>(r), survivors[r]);
     source_row[r] = survivors[r];
   }
+  // Row of each survivor in `next` (a split also changes the survivor's own row).
+  std::vector<int> next_row(static_cast<std::size_t>(n), -1);
+  for (std::size_t r = 0; r < survivors.size(); ++r) next_row[static_cast<std::size_t>(survivors[r])] = static_cast<int>(r);
+  const float split_log_shrink = static_cast<float>(std::log(1.6));
   for (std::size_t k = 0; k < clones.size(); ++k) {
     const int dst = static_cast<int>(survivors.size() + k);
     const int src = clones[k];
@@ -170,11 +175,24 @@ RefineStats MapTrainer::refine() {
     const std::size_t s3 = 3 * static_cast<std::size_t>(src);
     const double dx = grad_dir_sum_[s3], dy = grad_dir_sum_[s3 + 1], dz = grad_dir_sum_[s3 + 2];
     const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double sigma = std::exp(static_cast<double>(map_.log_scales[src]));
+    const bool split = settings_.split_sigma_m > 0.0 && sigma > settings_.split_sigma_m;
     if (len > 0.0) {
-      const double step = settings_.clone_offset_sigmas * std::exp(static_cast<double>(map_.log_scales[src])) / len;
+      const double step = settings_.clone_offset_sigmas * sigma / len;
       next.means(dst, 0) = static_cast<float>(map_.means(src, 0) - step * dx);
       next.means(dst, 1) = static_cast<float>(map_.means(src, 1) - step * dy);
       next.means(dst, 2) = static_cast<float>(map_.means(src, 2) - step * dz);
+      if (split) {  // the other half goes the other way
+        const int own = next_row[static_cast<std::size_t>(src)];
+        next.means(own, 0) = static_cast<float>(map_.means(src, 0) + step * dx);
+        next.means(own, 1) = static_cast<float>(map_.means(src, 1) + step * dy);
+        next.means(own, 2) = static_cast<float>(map_.means(src, 2) + step * dz);
+      }
+    }
+    if (split) {
+      next.log_scales[dst] -= split_log_shrink;
+      next.log_scales[next_row[static_cast<std::size_t>(src)]] -= split_log_shrink;
+      ++stats.split;
     }
   }
   map_ = std::move(next);
@@ -186,6 +204,7 @@ RefineStats MapTrainer::refine() {
   grad_dir_sum_.assign(3 * sz, 0.0);
   totals_.pruned += stats.pruned;
   totals_.duplicated += stats.duplicated;
+  totals_.split += stats.split;
   return stats;
 }
 

@@ -97,12 +97,14 @@ TEST(TargetFidelity, BothDirectionsOfAMapAtAKnownOffset) {
   all.resize(map.size() + 2);
   all.means << map.means, background.means, faint.means;
   all.log_scales.setZero();
+  all.log_scales.tail(2).setConstant(3.0f);
   all.colors.setZero();
   all.target_logits << map.target_logits, background.target_logits, faint.target_logits;
   all.opacity_logits << map.opacity_logits, background.opacity_logits, faint.opacity_logits;
 
   const TargetFidelity f = target_fidelity(all, s.cube, seen);
   EXPECT_EQ(f.target_gaussians, 64);
+  EXPECT_DOUBLE_EQ(f.target_sigma_median_m, 1.0) << "log scale 0: sigma 1 (the floater's and the faint one's left out)";
   EXPECT_EQ(f.visible_surface_points, static_cast<int>(seen.size()));
   EXPECT_NEAR(f.map_to_surface.median_m, 0.002, 1e-6);
   EXPECT_NEAR(f.map_to_surface.p90_m, 0.002, 1e-6);
@@ -117,6 +119,19 @@ TEST(TargetFidelity, BothDirectionsOfAMapAtAKnownOffset) {
   EXPECT_EQ(none.target_gaussians, 0);
   EXPECT_EQ(none.map_to_surface.count, 0);
   EXPECT_EQ(none.surface_to_map.count, 0);
+}
+
+TEST(TargetFidelity, MeshInFrameWhenEveryVertexIsImaged) {
+  const CubeFromAbove s;
+  EXPECT_TRUE(mesh_in_frame(s.cube, s.camera, s.world_T_camera));
+  // At 0.3 m a 90 degree camera sees +-0.3 m across: a cube 0.28 m off-centre pokes out.
+  robot::TriangleMesh off;
+  off.append(s.cube, geometry::Pose(Eigen::Translation3d(0.0, 0.28, 0.0)));
+  EXPECT_FALSE(mesh_in_frame(off, s.camera, s.world_T_camera));
+  const geometry::Pose away = geometry::look_at({0, 0, 0.3}, {0, 0, 1}, Eigen::Vector3d::UnitX());
+  EXPECT_FALSE(mesh_in_frame(s.cube, s.camera, away)) << "behind the camera";
+  EXPECT_FALSE(mesh_in_frame(s.cube, camera::PinholeCamera::from_horizontal_fov(160, 120, 0.05), s.world_T_camera))
+      << "a narrow lens sees the middle of the top face only";
 }
 
 TEST(TargetFidelity, DistanceStatsMedianAndP90) {

@@ -189,6 +189,55 @@ TEST(MapTrainer, DuplicationAppendsOffsetClonesWithZeroMoments) {
   }
 }
 
+TEST(MapTrainer, LargeGaussiansAreSplitInTwoSmallerHalvesInsteadOfCloned) {
+  const Scene scene = make_scene();
+  splat::GaussianMap map = ground_truth();
+  map.colors.setZero();
+  MapTrainerSettings s = test_settings();
+  s.refine_every = 1000;
+  s.densify_top_fraction = 0.1;  // 3 chosen
+  s.clone_offset_sigmas = 0.5;
+  s.split_sigma_m = 1e-6;  // every chosen one is larger: all split
+  MapTrainer trainer(map, s);
+  trainer.add_frame(scene.train[0]);
+  trainer.train(4);
+  const splat::GaussianMap before = trainer.map();
+  const RefineStats st = trainer.refine();
+  ASSERT_EQ(st.duplicated, 3);
+  EXPECT_EQ(st.split, 3);
+  EXPECT_EQ(trainer.refine_totals().split, 3);
+  const splat::GaussianMap& after = trainer.map();
+  ASSERT_EQ(after.size(), 39);
+  const float shrink = std::log(1.6f);
+  int halves = 0;
+  for (int r = 36; r < 39; ++r) {
+    // The new half and its original's row: sigma / 1.6 each, one sigma apart, centred on the old mean.
+    for (int i = 0; i < 36; ++i) {
+      if (after.colors.row(r) != before.colors.row(i) || after.means.row(i) == before.means.row(i)) continue;
+      const double old_sigma = std::exp(before.log_scales[i]);
+      EXPECT_NEAR(after.log_scales[r], before.log_scales[i] - shrink, 1e-6);
+      EXPECT_NEAR(after.log_scales[i], before.log_scales[i] - shrink, 1e-6);
+      EXPECT_NEAR((after.means.row(r) - after.means.row(i)).norm(), old_sigma, 1e-5);
+      EXPECT_LT((0.5f * (after.means.row(r) + after.means.row(i)) - before.means.row(i)).norm(), 1e-6);
+      ++halves;
+    }
+  }
+  EXPECT_EQ(halves, 3);
+  // The untouched ones keep their size.
+  int unchanged = 0;
+  for (int i = 0; i < 36; ++i) unchanged += after.log_scales[i] == before.log_scales[i];
+  EXPECT_EQ(unchanged, 33);
+
+  // Above every sigma: no split, the clones of before.
+  s.split_sigma_m = 10.0;
+  MapTrainer cloning(map, s);
+  cloning.add_frame(scene.train[0]);
+  cloning.train(4);
+  EXPECT_EQ(cloning.refine().split, 0);
+  s.split_sigma_m = -1.0;
+  EXPECT_THROW(MapTrainer(map, s), std::invalid_argument);
+}
+
 TEST(MapTrainer, InvalidUseThrows) {
   MapTrainerSettings s;
   s.refine_every = 0;

@@ -9,8 +9,10 @@
 //     of the survivors (largest norms first, ties to the lower row). The clone copies every
 //     parameter and is moved by clone_offset_sigmas x its sigma against the mean accumulated
 //     gradient direction (the descent direction), so the pair separates where the map is
-//     under-fitted. This is a simplified 3DGS densification (no split of large Gaussians, no
-//     view-space gradient, no opacity reset).
+//     under-fitted. With split_sigma_m > 0 a chosen Gaussian larger than that (sigma) is split
+//     instead, as 3DGS splits large ones: both halves take sigma / 1.6 and sit +- clone_offset_sigmas
+//     x the old sigma along that direction (deterministic, no sampling). This is a simplified 3DGS
+//     densification (no view-space gradient, no opacity reset).
 // Survivors keep their order and their Adam moments, clones are appended after them with zero
 // moments (GaussianAdam::remap_rows); the gradient statistics restart after each refinement.
 // Pixels a frame marks as ignored count as observing exactly what the map renders there.
@@ -42,6 +44,7 @@ struct MapTrainerSettings {
   double densify_grad_threshold = 2e-4;  ///< duplicate above this mean ||dL/d mean||, >= 0
   double densify_top_fraction = 0.05;    ///< at most this fraction of survivors duplicated, in [0, 1]
   double clone_offset_sigmas = 0.5;      ///< clone offset in units of the Gaussian's sigma, >= 0
+  double split_sigma_m = 0.0;            ///< split rather than clone above this sigma (m); 0 = never
   int max_gaussians = 1000000;           ///< no duplication beyond this count, >= 0
   std::uint64_t seed = 0;                ///< frame order
 
@@ -52,7 +55,8 @@ struct MapTrainerSettings {
 /// What one refinement did.
 struct RefineStats {
   int pruned = 0;
-  int duplicated = 0;
+  int duplicated = 0;  ///< clones and splits (each adds one Gaussian)
+  int split = 0;       ///< of those, splits
 };
 
 class MapTrainer {
