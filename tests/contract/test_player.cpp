@@ -17,6 +17,7 @@
 
 #include "agdds/dds/time.hpp"
 #include "agdds/mcap/writer.hpp"
+#include "agdds/dds/cdr.hpp"
 #include "agdds/testing/contract_harness.hpp"
 
 namespace agdds {
@@ -31,13 +32,6 @@ constexpr uint64_t kEchoIntervalNs = 200'000'000;
 constexpr size_t kPayloadBytes = 1000;
 constexpr uint64_t kBaseNs = 1'700'000'000'000'000'000ull;  // log time of the first message
 
-template <class Type, class T>
-std::vector<uint8_t> serialize(const T& sample) {
-  Type type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<T*>(&sample))());
-  EXPECT_TRUE(type.serialize(const_cast<T*>(&sample), &payload));
-  return std::vector<uint8_t>(payload.data, payload.data + payload.length);
-}
 
 uint8_t payload_byte(uint64_t seq, size_t k) { return static_cast<uint8_t>(seq * 31 + k); }
 
@@ -60,13 +54,13 @@ std::string write_recording(const std::string& dir) {
     s.send_time_ns(i);
     s.payload().resize(kPayloadBytes);
     for (size_t k = 0; k < kPayloadBytes; ++k) s.payload()[k] = payload_byte(s.seq(), k);
-    msgs.push_back({kBaseNs + (i - 1) * kIntervalNs, {ping, serialize<msg::BenchSamplePubSubType>(s)}});
+    msgs.push_back({kBaseNs + (i - 1) * kIntervalNs, {ping, dds::to_cdr<msg::BenchSamplePubSubType>(s)}});
   }
   for (int i = 1; i <= kEchoes; ++i) {
     msg::BenchEcho e;
     e.seq(static_cast<uint64_t>(i));
     e.payload_bytes(7);
-    msgs.push_back({kBaseNs + (i - 1) * kEchoIntervalNs + 1, {echo, serialize<msg::BenchEchoPubSubType>(e)}});
+    msgs.push_back({kBaseNs + (i - 1) * kEchoIntervalNs + 1, {echo, dds::to_cdr<msg::BenchEchoPubSubType>(e)}});
   }
   std::stable_sort(msgs.begin(), msgs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   uint32_t seq[2] = {0, 0};
@@ -104,25 +98,25 @@ std::string write_lifecycle_recording(const std::string& dir) {
     st.state(msg::SERVICE_READY);
     st.heartbeat_seq(i);
     st.pid(4242);
-    put(status, i, serialize<msg::ServiceStatusPubSubType>(st));
+    put(status, i, dds::to_cdr<msg::ServiceStatusPubSubType>(st));
   }
   msg::ServiceCommandRequest cmd;
   cmd.request().client_id("recorded-client");
   cmd.request().request_id(1);
   cmd.service_name("recorded_svc");
   cmd.command(msg::COMMAND_PING);
-  put(request, 0, serialize<msg::ServiceCommandRequestPubSubType>(cmd));
+  put(request, 0, dds::to_cdr<msg::ServiceCommandRequestPubSubType>(cmd));
   msg::ServiceCommandReply rep;
   rep.reply().client_id("recorded-client");
   rep.reply().request_id(1);
   rep.service_name("recorded_svc");
-  put(reply, 0, serialize<msg::ServiceCommandReplyPubSubType>(rep));
+  put(reply, 0, dds::to_cdr<msg::ServiceCommandReplyPubSubType>(rep));
   for (uint32_t i = 1; i <= 5; ++i) {
     msg::BenchSample b;
     b.seq(i);
     b.payload().resize(kPayloadBytes);
     for (size_t k = 0; k < kPayloadBytes; ++k) b.payload()[k] = payload_byte(i, k);
-    put(ping, i - 1, serialize<msg::BenchSamplePubSubType>(b));
+    put(ping, i - 1, dds::to_cdr<msg::BenchSamplePubSubType>(b));
   }
   w.close();
   return path;

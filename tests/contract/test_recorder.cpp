@@ -21,6 +21,7 @@
 
 #include "agdds/dds/time.hpp"
 #include "agdds/mcap/reader.hpp"
+#include "agdds/dds/cdr.hpp"
 #include "agdds/testing/contract_harness.hpp"
 
 namespace agdds {
@@ -117,12 +118,8 @@ const mcap::Channel* channel_of(const mcap::Reader& r, const std::string& topic)
 
 // A recorded message's bytes as the BenchSample they carry, or nothing if they are not its CDR.
 std::optional<msg::BenchSample> decode_bench_sample(const mcap::Message& m) {
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.data.size()));
-  std::memcpy(payload.data, m.data.data(), m.data.size());
-  payload.length = static_cast<uint32_t>(m.data.size());
-  msg::BenchSamplePubSubType type;
   msg::BenchSample s;
-  if (!type.deserialize(&payload, &s)) return std::nullopt;
+  if (!dds::from_cdr<msg::BenchSamplePubSubType>(m.data, s)) return std::nullopt;
   return s;
 }
 
@@ -342,6 +339,8 @@ TEST(RecorderFreeRunning, ARecorderJoiningA2MiBWriterAt80HzMissesNoSampleAfterIt
     EXPECT_GE(seqs.size(), 80u) << "less than 1 s recorded";
     EXPECT_TRUE(missing.empty()) << missing.size() << " missing, the first " << (missing.empty() ? 0 : missing.front())
                                  << "; recorder log:\n" << rec.log_tail();
+    // About 600 MB per run: kept only when the run failed.
+    if (!::testing::Test::HasFailure()) fs::remove(file);
   }
 }
 

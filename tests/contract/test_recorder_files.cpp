@@ -28,6 +28,7 @@
 #include "agdds/dds/time.hpp"
 #include "agdds/mcap/reader.hpp"
 #include "agdds/mcap/recording_files.hpp"
+#include "agdds/dds/cdr.hpp"
 #include "agdds/testing/contract_harness.hpp"
 
 namespace agdds {
@@ -50,12 +51,8 @@ msg::BenchSample sample(int seq) {
 
 // The seq of a recorded ping; fails the test when the bytes are not the CDR of what was sent.
 uint64_t ping_seq(const mcap::Message& m) {
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.data.size()));
-  std::memcpy(payload.data, m.data.data(), m.data.size());
-  payload.length = static_cast<uint32_t>(m.data.size());
-  msg::BenchSamplePubSubType type;
   msg::BenchSample s;
-  EXPECT_TRUE(type.deserialize(&payload, &s)) << "recorded bytes are not a BenchSample's CDR";
+  EXPECT_TRUE(dds::from_cdr<msg::BenchSamplePubSubType>(m.data, s)) << "recorded bytes are not a BenchSample's CDR";
   EXPECT_EQ(s.payload().size(), kPayloadBytes);
   EXPECT_EQ(s.payload()[4096], static_cast<uint8_t>(s.seq()));
   return s.seq();

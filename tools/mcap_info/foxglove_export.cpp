@@ -21,6 +21,7 @@
 #include "agdds/msg_convert/validate.hpp"
 #include "agdds/splat/gaussian_map.hpp"
 #include "foxglove_schemas.hpp"
+#include "agdds/dds/cdr.hpp"
 #include "recorded_messages.hpp"
 #include "recording_export.hpp"
 #include "topic_filter.hpp"
@@ -288,21 +289,21 @@ FoxgloveResult export_foxglove(const std::vector<std::string>& files, const Foxg
         const std::string where = topic + " message " + std::to_string(index_of_topic[topic]++) + " (" + path + ")";
         const uint64_t t = m.log_time_ns;
         if (type == kRgbdFrameType) {
-          if (!deserialize_recorded<msg::RgbdFramePubSubType>(m.data, frame))
+          if (!dds::from_cdr<msg::RgbdFramePubSubType>(m.data, frame))
             return result.skipped.push_back(where + ": not the CDR of an RgbdFrame");
           if (const std::string why = msg_convert::validate_rgbd_frame(frame); !why.empty())
             return result.skipped.push_back(where + ": " + why);
           convert_frame(out, out_topic, t, frame);
           ++result.frames;
         } else if (type == kGaussianMapType) {
-          if (!deserialize_recorded<msg::GaussianMapPubSubType>(m.data, map))
+          if (!dds::from_cdr<msg::GaussianMapPubSubType>(m.data, map))
             return result.skipped.push_back(where + ": not the CDR of a GaussianMap");
           if (const std::string why = msg_convert::validate_gaussian_map(map); !why.empty())
             return result.skipped.push_back(where + ": " + why);
           convert_map(out, out_topic, t, map);
           ++result.maps;
         } else if (type == kGraspSetType) {
-          if (!deserialize_recorded<msg::GraspSetPubSubType>(m.data, grasps))
+          if (!dds::from_cdr<msg::GraspSetPubSubType>(m.data, grasps))
             return result.skipped.push_back(where + ": not the CDR of a GraspSet");
           if (grasps.reply().status() != msg::STATUS_OK) return;  // an error reply carries no grasps
           for (const msg::Grasp& g : grasps.grasps())
@@ -310,7 +311,7 @@ FoxgloveResult export_foxglove(const std::vector<std::string>& files, const Foxg
           convert_grasps(out, out_topic, t, grasps);
           ++result.grasp_sets;
         } else {
-          if (!deserialize_recorded<msg::GraspOutcomePubSubType>(m.data, outcome))
+          if (!dds::from_cdr<msg::GraspOutcomePubSubType>(m.data, outcome))
             return result.skipped.push_back(where + ": not the CDR of a GraspOutcome");
           if (outcome.reply().status() != msg::STATUS_OK) return;
           if (outcome.executed_index() >= 0)

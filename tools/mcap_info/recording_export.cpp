@@ -18,6 +18,7 @@
 #include "agdds/msg_convert/map_convert.hpp"
 #include "agdds/msg_convert/validate.hpp"
 #include "agdds/splat/ply_io.hpp"
+#include "agdds/dds/cdr.hpp"
 #include "recorded_messages.hpp"
 #include "topic_filter.hpp"
 
@@ -99,7 +100,7 @@ ExportResult export_recording(const std::vector<std::string>& files, const Expor
       fs::create_directories(dir);
       const std::string where = topic + " message " + std::to_string(k) + " (" + path + ")";
       if (type == kRgbdFrameType) {
-        if (!deserialize_recorded<msg::RgbdFramePubSubType>(m.data, frame)) {
+        if (!dds::from_cdr<msg::RgbdFramePubSubType>(m.data, frame)) {
           result.skipped.push_back(where + ": not the CDR of an RgbdFrame");
           return;
         }
@@ -135,7 +136,7 @@ ExportResult export_recording(const std::vector<std::string>& files, const Expor
         if (std::find(result.episodes.begin(), result.episodes.end(), episode) == result.episodes.end())
           result.episodes.push_back(episode);
       } else {
-        if (!deserialize_recorded<msg::GaussianMapPubSubType>(m.data, map)) {
+        if (!dds::from_cdr<msg::GaussianMapPubSubType>(m.data, map)) {
           result.skipped.push_back(where + ": not the CDR of a GaussianMap");
           return;
         }

@@ -11,8 +11,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 # installed) with @mcap/core and validated against the published @foxglove/schemas.
 agdds_unit_test(NAME test_mcap_export
   SOURCES test_export.cpp test_foxglove_export.cpp
-  LIBS agdds_mcap agdds_msgs agdds_splat agdds_geometry agdds_base64 Eigen3::Eigen nlohmann_json::nlohmann_json opencv_core
-       opencv_imgcodecs
+  LIBS agdds_mcap agdds_msgs agdds_dds agdds_splat agdds_geometry agdds_base64 Eigen3::Eigen nlohmann_json::nlohmann_json
+       opencv_core opencv_imgcodecs
   LABELS mcap)
 target_include_directories(test_mcap_export PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(test_mcap_export PRIVATE AGDDS_BIN_AGDDS_MCAP_INFO="$<TARGET_FILE:agdds_mcap_info>"

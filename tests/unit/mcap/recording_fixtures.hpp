@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "agdds/dds/cdr.hpp"  // dds::to_cdr: a message as its recorded bytes
 #include "agdds/mcap/writer.hpp"
 #include "agdds/msg/cameraPubSubTypes.h"
 #include "agdds/msg/mapPubSubTypes.h"
@@ -36,14 +37,6 @@ inline std::string read_text(const fs::path& p) {
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
-}
-
-template <class PubSubType, class T>
-std::vector<uint8_t> serialize(T& msg) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&msg)());
-  EXPECT_TRUE(type.serialize(&msg, &payload));
-  return std::vector<uint8_t>(payload.data, payload.data + payload.length);
 }
 
 inline msg::RgbdFrame make_frame(uint32_t view_id) {

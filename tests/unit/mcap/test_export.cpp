@@ -42,7 +42,7 @@ TEST(McapExport, FramesToPngAndMapsToPlyAcrossParts) {
     const Recording ch = add_channels(w);
     for (uint32_t v : {0u, 1u}) {
       msg::RgbdFrame f = make_frame(v);
-      const auto bytes = serialize<msg::RgbdFramePubSubType>(f);
+      const auto bytes = dds::to_cdr<msg::RgbdFramePubSubType>(f);
       w.write(ch.frames, v, next_t(), t, bytes.data(), bytes.size());
     }
     const uint8_t junk[8] = {0, 1, 0, 0, 1, 2, 3, 4};
@@ -54,13 +54,13 @@ TEST(McapExport, FramesToPngAndMapsToPlyAcrossParts) {
     const Recording ch = add_channels(w);
     msg::RgbdFrame bad = make_frame(9);
     bad.depth_m().resize(3);
-    auto bytes = serialize<msg::RgbdFramePubSubType>(bad);
+    auto bytes = dds::to_cdr<msg::RgbdFramePubSubType>(bad);
     w.write(ch.frames, 2, next_t(), t, bytes.data(), bytes.size());
     msg::GaussianMap m = make_map();
-    bytes = serialize<msg::GaussianMapPubSubType>(m);
+    bytes = dds::to_cdr<msg::GaussianMapPubSubType>(m);
     w.write(ch.map, 0, next_t(), t, bytes.data(), bytes.size());
     msg::RgbdFrame f = make_frame(2);
-    bytes = serialize<msg::RgbdFramePubSubType>(f);
+    bytes = dds::to_cdr<msg::RgbdFramePubSubType>(f);
     w.write(ch.frames, 3, next_t(), t, bytes.data(), bytes.size());
     w.close();
   }
@@ -181,7 +181,7 @@ TEST(McapExport, MetricDepthAndNerfstudioTransformsReadBackLikeAnotherTool) {
     const Recording ch = add_channels(w);
     uint64_t t = 1'700'000'000'000'000'000ull;
     for (uint32_t i = 0; i < frames.size(); ++i) {
-      const auto bytes = serialize<msg::RgbdFramePubSubType>(frames[i]);
+      const auto bytes = dds::to_cdr<msg::RgbdFramePubSubType>(frames[i]);
       t += 1000;
       w.write(ch.frames, i, t, t, bytes.data(), bytes.size());
     }

@@ -96,20 +96,20 @@ void write_episode(const fs::path& file) {
     const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3 * v, Eigen::Vector3d::UnitX()));
     f.camera_pose().orientation().w(q.w());
     f.camera_pose().orientation().x(q.x());
-    const auto bytes = serialize<msg::RgbdFramePubSubType>(f);
+    const auto bytes = dds::to_cdr<msg::RgbdFramePubSubType>(f);
     w.write(ch.base.frames, v, t, t, bytes.data(), bytes.size());
     t += 1'000'000;
   }
   msg::GaussianMap m = make_map();
-  const auto map_bytes = serialize<msg::GaussianMapPubSubType>(m);
+  const auto map_bytes = dds::to_cdr<msg::GaussianMapPubSubType>(m);
   w.write(ch.base.map, 0, t, t, map_bytes.data(), map_bytes.size());
   t += 1'000'000;
   msg::GraspSet gs = make_grasp_set();
-  const auto gs_bytes = serialize<msg::GraspSetPubSubType>(gs);
+  const auto gs_bytes = dds::to_cdr<msg::GraspSetPubSubType>(gs);
   w.write(ch.grasps, 0, t, t, gs_bytes.data(), gs_bytes.size());
   t += 1'000'000;
   msg::GraspOutcome go = make_outcome();
-  const auto go_bytes = serialize<msg::GraspOutcomePubSubType>(go);
+  const auto go_bytes = dds::to_cdr<msg::GraspOutcomePubSubType>(go);
   w.write(ch.outcome, 0, t, t, go_bytes.data(), go_bytes.size());
   const uint8_t junk[8] = {0, 1, 0, 0, 1, 2, 3, 4};
   w.write(ch.base.other, 0, t, t, junk, sizeof(junk));
@@ -303,10 +303,10 @@ TEST(FoxgloveExport, ABadGraspSetIsSkippedWithItsReasonAndFiltersSelectTopics) {
     const Channels ch = add_all_channels(w);
     msg::GraspSet gs = make_grasp_set();
     gs.grasps()[1].pose().position().y(std::nan(""));
-    const auto bytes = serialize<msg::GraspSetPubSubType>(gs);
+    const auto bytes = dds::to_cdr<msg::GraspSetPubSubType>(gs);
     w.write(ch.grasps, 0, kT0, kT0, bytes.data(), bytes.size());
     msg::RgbdFrame f = make_frame(1);
-    const auto fb = serialize<msg::RgbdFramePubSubType>(f);
+    const auto fb = dds::to_cdr<msg::RgbdFramePubSubType>(f);
     w.write(ch.base.frames, 0, kT0 + 1, kT0 + 1, fb.data(), fb.size());
     w.close();
   }
