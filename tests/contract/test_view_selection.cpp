@@ -325,6 +325,21 @@ TEST_F(ViewSelectionContract, BadRequestsAreRefusedWithTheirReasonsAndTheService
   EXPECT_TRUE(service_->child().running());
 }
 
+// Frames of a camera with another field of view than the service's H_v camera: the service says so
+// once for that episode, naming the flag; frames that match (ep1 above) say nothing.
+TEST_F(ViewSelectionContract, FramesOfAnotherFieldOfViewAreReportedWithTheFlagToSet) {
+  const std::string before = service_->log_tail();
+  EXPECT_EQ(before.find("degree camera"), std::string::npos) << before;
+  msg::RgbdFrame f = frame_msg(map_, "narrow", 0);
+  f.intrinsics(msg_convert::to_msg(camera::PinholeCamera::from_horizontal_fov(160, 120, 65 * M_PI / 180)));
+  ASSERT_TRUE(frames_->write(f));
+  EXPECT_TRUE(testing::wait_for_log(service_->child(), "come from a 65.0 degree camera, H_v uses 90.0 degrees: start "
+                                                       "view_selection with --hfov-deg 65.0",
+                                    dds::Millis(10000)))
+      << service_->log_tail();
+  EXPECT_TRUE(service_->child().running());
+}
+
 // The figures of docs/view_selection.md: one selection of 192 candidates per method on a map of
 // 10000 Gaussians (2000 on the target), J on 1024 of them, H_D and depth from the two fixed views;
 // the service's own log line per selection splits the time into reachability and scoring.
