@@ -199,6 +199,17 @@ class ThreeHosts : public ::testing::Test {
     return std::make_unique<process::ChildProcess>(in_host(hosts_, h, AGDDS_BIN_AGDDS_LAUNCH, args, profile_[h],
                                                            dir_ + "/launch-" + h + ".log"));
   }
+  // agdds_status on host A hears the services of hosts B and C (secured: with A's tools identity,
+  // listening longer for the handshakes).
+  void expect_status_on_a_lists_b_and_c() {
+    std::vector<std::string> args{"--domain", std::to_string(domain_.id())};
+    if (pki_.count("a")) args.insert(args.end(), {"--listen-s", "6", "--dds-profile", pki_.at("a") + "/tools/profile.xml"});
+    process::ChildProcess status(in_host(hosts_, "a", AGDDS_BIN_AGDDS_STATUS, args, profile_["a"], dir_ + "/status.log"));
+    ASSERT_TRUE(status.wait(Millis(30000)));
+    const std::string table = status.log_tail();
+    for (const char* service : {"| mapping |", "| inference |", "| view_selection |"})
+      EXPECT_NE(table.find(service), std::string::npos) << service << " not heard from host A:\n" << table;
+  }
   // Host A's launcher runs one episode: exit 0, the episode completed with its four views, the data
   // crossed both links, and no service logged a Fast DDS warning.
   void run_one_episode_on_a() {
@@ -257,14 +268,7 @@ class SecuredMultiHost : public ThreeHosts {
 };
 
 TEST_F(MultiHost, AnEpisodeRunsWithItsServicesOnThreeHostsThroughADiscoveryServer) {
-  // agdds_status on host A sees the services of hosts B and C through the server.
-  process::ChildProcess status(in_host(hosts_, "a", AGDDS_BIN_AGDDS_STATUS, {"--domain", std::to_string(domain_.id())},
-                                       profile_["a"], dir_ + "/status.log"));
-  ASSERT_TRUE(status.wait(Millis(30000)));
-  const std::string table = status.log_tail();
-  for (const char* service : {"| mapping |", "| inference |", "| view_selection |"})
-    EXPECT_NE(table.find(service), std::string::npos) << service << " not heard from host A:\n" << table;
-
+  expect_status_on_a_lists_b_and_c();  // through the server
   run_one_episode_on_a();
 }
 
@@ -281,14 +285,7 @@ TEST_F(SecuredMultiHost, ASecuredEpisodeRunsAcrossThreeHostsAndAParticipantWitho
                                          profile_["c"], dir_ + "/outsider.log"));
   ASSERT_TRUE(testing::wait_for_log(outsider, "recorder: recording", Millis(30000))) << outsider.log_tail();
 
-  process::ChildProcess status(in_host(hosts_, "a", AGDDS_BIN_AGDDS_STATUS,
-                                       {"--domain", domain, "--listen-s", "6", "--dds-profile", pki_["a"] + "/tools/profile.xml"},
-                                       profile_["a"], dir_ + "/status.log"));
-  ASSERT_TRUE(status.wait(Millis(30000)));
-  const std::string table = status.log_tail();
-  for (const char* service : {"| mapping |", "| inference |", "| view_selection |"})
-    EXPECT_NE(table.find(service), std::string::npos) << service << " not heard from host A:\n" << table;
-
+  expect_status_on_a_lists_b_and_c();  // with the tools identity
   run_one_episode_on_a();
   EXPECT_EQ(outsider.log_tail(100000).find("matched"), std::string::npos)
       << "a secured writer matched the participant without a certificate:\n" << outsider.log_tail();

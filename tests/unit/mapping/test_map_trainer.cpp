@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <utility>
 #include <stdexcept>
 #include <vector>
@@ -156,17 +157,27 @@ TEST(MapTrainer, RefinementPrunesATransparentGaussianAndKeepsTheSurvivorsMoments
   for (int r = 0; r < scheduled.map().size(); ++r) EXPECT_GT(scheduled.map().opacity_logits[r], -7.0f) << r;
 }
 
-TEST(MapTrainer, DuplicationAppendsOffsetClonesWithZeroMoments) {
-  const Scene scene = make_scene();
-  splat::GaussianMap map = ground_truth();
-  map.colors.setZero();
+// Refinement by hand on the 36-Gaussian ground truth (black) after 4 steps on one view: 3 chosen
+// for duplication (floor(0.1 x 36)), moved by half a sigma.
+MapTrainerSettings three_chosen_settings() {
   MapTrainerSettings s = test_settings();
   s.refine_every = 1000;
-  s.densify_top_fraction = 0.1;  // floor(0.1 x 36) = 3 clones
+  s.densify_top_fraction = 0.1;
   s.clone_offset_sigmas = 0.5;
-  MapTrainer trainer(map, s);
-  trainer.add_frame(scene.train[0]);
-  trainer.train(4);
+  return s;
+}
+std::unique_ptr<MapTrainer> trainer_after_four_steps(const MapTrainerSettings& s) {
+  splat::GaussianMap map = ground_truth();
+  map.colors.setZero();
+  auto trainer = std::make_unique<MapTrainer>(map, s);
+  trainer->add_frame(make_scene().train[0]);
+  trainer->train(4);
+  return trainer;
+}
+
+TEST(MapTrainer, DuplicationAppendsOffsetClonesWithZeroMoments) {
+  auto owned = trainer_after_four_steps(three_chosen_settings());
+  MapTrainer& trainer = *owned;
   const splat::GaussianMap before = trainer.map();
   const RefineStats st = trainer.refine();
   EXPECT_EQ(st.pruned, 0);
@@ -190,17 +201,10 @@ TEST(MapTrainer, DuplicationAppendsOffsetClonesWithZeroMoments) {
 }
 
 TEST(MapTrainer, LargeGaussiansAreSplitInTwoSmallerHalvesInsteadOfCloned) {
-  const Scene scene = make_scene();
-  splat::GaussianMap map = ground_truth();
-  map.colors.setZero();
-  MapTrainerSettings s = test_settings();
-  s.refine_every = 1000;
-  s.densify_top_fraction = 0.1;  // 3 chosen
-  s.clone_offset_sigmas = 0.5;
+  MapTrainerSettings s = three_chosen_settings();
   s.split_sigma_m = 1e-6;  // every chosen one is larger: all split
-  MapTrainer trainer(map, s);
-  trainer.add_frame(scene.train[0]);
-  trainer.train(4);
+  auto owned = trainer_after_four_steps(s);
+  MapTrainer& trainer = *owned;
   const splat::GaussianMap before = trainer.map();
   const RefineStats st = trainer.refine();
   ASSERT_EQ(st.duplicated, 3);
@@ -230,12 +234,9 @@ TEST(MapTrainer, LargeGaussiansAreSplitInTwoSmallerHalvesInsteadOfCloned) {
 
   // Above every sigma: no split, the clones of before.
   s.split_sigma_m = 10.0;
-  MapTrainer cloning(map, s);
-  cloning.add_frame(scene.train[0]);
-  cloning.train(4);
-  EXPECT_EQ(cloning.refine().split, 0);
+  EXPECT_EQ(trainer_after_four_steps(s)->refine().split, 0);
   s.split_sigma_m = -1.0;
-  EXPECT_THROW(MapTrainer(map, s), std::invalid_argument);
+  EXPECT_THROW(MapTrainer(ground_truth(), s), std::invalid_argument);
 }
 
 TEST(MapTrainer, InvalidUseThrows) {
