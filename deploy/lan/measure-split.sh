@@ -102,8 +102,13 @@ t_ready=$(date +%s.%N)
 in_host a "$bin/agdds_status" --domain "$domain" $(identity a tools) --command ping --service '*' > "$dir/status.log" 2>&1 || true
 answered=$(grep -c "READY OK" "$dir/status.log" || true)
 t_status=$(date +%s.%N)
-link_b() { ip netns exec "$(ns b)" awk '{ s += $1 } END { print s }' /sys/class/net/eth0/statistics/rx_bytes /sys/class/net/eth0/statistics/tx_bytes; }
-idle0=$(link_b); sleep 10; idle1=$(link_b)
+# Sum of the named counters of B's link (rx_bytes, tx_bytes).
+link_b() {
+  local files=() c
+  for c in "$@"; do files+=("/sys/class/net/eth0/statistics/$c"); done
+  ip netns exec "$(ns b)" awk '{ s += $1 } END { print s }' "${files[@]}"
+}
+idle0=$(link_b rx_bytes tx_bytes); sleep 10; idle1=$(link_b rx_bytes tx_bytes)
 if [ $secured -eq 1 ]; then
   echo "## time to healthy (3 hosts, 4 services, DDS Security, peer-list discovery)"
 else
@@ -121,10 +126,9 @@ echo "## 2 MiB at 10 Hz, $count samples: one-way latency"
 in_host b "$bin/dds_bench" --domain "$domain" $(identity b bench) echo > "$dir/echo-b.log" 2>&1 &
 echo_b=$!
 pids+=("$echo_b")
-rx() { ip netns exec "$(ns b)" cat /sys/class/net/eth0/statistics/rx_bytes; }
-rx0=$(rx)
+rx0=$(link_b rx_bytes)
 in_host a "$bin/dds_bench" --domain "$domain" $(identity a bench) run --sizes-mb 2 --rate-hz 10 --count "$count" --responder-elsewhere > "$dir/bench-ab.log" 2>&1
-echo "A -> B (over the veth: $(( ($(rx) - rx0) / 1048576 )) MiB received by B's link; the delivery column is the QoS asked for):"
+echo "A -> B (over the veth: $(( ($(link_b rx_bytes) - rx0) / 1048576 )) MiB received by B's link; the delivery column is the QoS asked for):"
 grep -E "^\| (size|---|2.0)" "$dir/bench-ab.log" | sed 's/^/  /'
 kill -TERM "$echo_b"; wait "$echo_b" 2> /dev/null || true
 if [ $secured -eq 1 ]; then

@@ -122,7 +122,8 @@ topics_xml() {  # the <topic> elements of a space-separated list
   for t in $1; do printf '              <topic>%s</topic>\n' "$t"; done
 }
 
-[ -n "$ca_dir" ] || cat > "$out/governance.xml" <<GOV
+if [ -z "$ca_dir" ]; then  # with --ca, the CA's governance was copied above
+cat > "$out/governance.xml" <<GOV
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- ActiveGrasp-DDS governance (deploy/security/make-security.sh): every domain. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -153,7 +154,8 @@ done)
   </domain_access_rules>
 </dds>
 GOV
-[ -n "$ca_dir" ] || openssl smime -sign -text -in "$out/governance.xml" -out "$out/governance.p7s" -signer "$out/ca.pem" -inkey "$ca_key"
+openssl smime -sign -text -in "$out/governance.xml" -out "$out/governance.p7s" -signer "$out/ca.pem" -inkey "$ca_key"
+fi
 
 for id in "${IDENTITIES[@]}"; do
   d="$out/$id"

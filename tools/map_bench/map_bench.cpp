@@ -8,7 +8,7 @@
 // of rendered target probability > 0.5 against the target mask. After 2, 3 and 4 views it also
 // measures the target's fidelity against its true mesh (target_fidelity.hpp): target Gaussians to
 // the surface and the seen surface to the target Gaussians, median and 90th percentile, and the
-// target's pixels in each view; the last table is the summary over the seeds (docs/benchmarks.md).
+// target's pixels in each view; the last table is the summary over the seeds (docs/mapping.md).
 
 #include "agdds/cli/cli.hpp"
 #include <nlohmann/json.hpp>
@@ -78,12 +78,6 @@ int target_pixels(const std::vector<std::uint8_t>& mask) {
 }
 int target_pixels(const std::vector<float>& mask) {
   return static_cast<int>(std::count_if(mask.begin(), mask.end(), [](float m) { return m > 0.5f; }));
-}
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace
@@ -244,7 +238,7 @@ int main(int argc, char** argv) {
       std::vector<double> v;
       for (const Row& r : rows)
         if (r.views == views) v.push_back(r.*field);
-      return median_of(v);
+      return map_bench::distance_stats(v).median_m;
     };
     std::printf("| %d | %.0f / %.0f | %.2f | %.1f / %.1f | %.1f / %.1f |\n", views, med(&Row::camera_px), med(&Row::training_px),
                 med(&Row::psnr), 1000 * med(&Row::to_surface_p50), 1000 * med(&Row::to_surface_p90),
