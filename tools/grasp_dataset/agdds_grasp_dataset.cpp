@@ -87,11 +87,26 @@ int run(int argc, char** argv) {
     std::filesystem::create_directories(std::filesystem::path(out_file).parent_path());
   }
 
-  const json header = {{"type", "header"}, {"tool", "agdds_grasp_dataset"}, {"format", 1},
-                       {"seeds", {first, end}}, {"settings", s.to_json()}};
+  json header = {{"type", "header"}, {"tool", "agdds_grasp_dataset"}, {"format", 1},
+                 {"seeds", {first, end}}, {"settings", s.to_json()}};
   std::set<std::uint64_t> done;
   if (std::filesystem::exists(out_file) && std::filesystem::file_size(out_file) > 0) {
     const auto records = grasp_dataset::read_shard(out_file, true);
+    // A shard resumes with the settings it was started with unless some were given here: the
+    // defaults may have changed since, and one shard must not mix two kinds of scene.
+    const bool settings_given = quick || app.count("--antipodal") || app.count("--perturbed") ||
+                                app.count("--random") || app.count("--steps-per-view");
+    if (!settings_given && !records.empty() && records[0].contains("settings") && records[0] != header) {
+      const json theirs = records[0]["settings"];
+      try {
+        const int threads = s.threads;
+        s = grasp_dataset::SceneSettings::from_json(theirs);
+        s.threads = threads;
+        header["settings"] = s.to_json();
+        std::fprintf(stderr, "resuming with the shard's own settings: %s\n", theirs.dump().c_str());
+      } catch (const json::exception&) {  // an older header without some field: refused below
+      }
+    }
     if (records.empty() || records[0] != header)
       throw std::runtime_error(out_file + " was written with other seeds or settings (header there: " +
                                (records.empty() ? std::string("none") : records[0].dump()) + ", here: " + header.dump() +

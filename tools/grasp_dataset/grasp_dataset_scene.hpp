@@ -24,8 +24,10 @@ struct SceneSettings {
   // clear of the scene get the physics trial up to a quota, and some blocked ones are kept as
   // pre-check failures. Perturbed copies of clear antipodal grasps likewise. Random grasps near
   // the target are all kept (most are blocked).
-  int antipodal_pool = 256, antipodal = 24, antipodal_blocked = 8;
-  int perturbed_tries = 96, perturbed = 16, perturbed_blocked = 8;
+  // Quotas raised from 24 / 16 after seed 124 (shards 0-124 keep theirs: a resumed shard runs with
+  // its header's settings), so that 200 scenes reach the physics-label target.
+  int antipodal_pool = 256, antipodal = 40, antipodal_blocked = 8;
+  int perturbed_tries = 96, perturbed = 28, perturbed_blocked = 8;
   int random = 48;
   double perturb_rotation_rad = 0.25, perturb_translation_m = 0.015;
   double random_margin_m = 0.03;       ///< random grasps within the target's bounding sphere + this
@@ -42,6 +44,18 @@ struct SceneSettings {
             {"perturb_translation_m", perturb_translation_m}, {"random_margin_m", random_margin_m},
             {"candidate_view_tries", candidate_view_tries}, {"store_radius_m", store_radius_m},
             {"steps_per_view", steps_per_view}, {"opening_margin_m", opening_margin_m}};
+  }
+  /// The inverse of to_json (a shard header's settings); throws nlohmann::json errors on a missing field.
+  static SceneSettings from_json(const nlohmann::json& j) {
+    SceneSettings s;
+    j.at("antipodal_pool").get_to(s.antipodal_pool), j.at("antipodal").get_to(s.antipodal);
+    j.at("antipodal_blocked").get_to(s.antipodal_blocked), j.at("perturbed_tries").get_to(s.perturbed_tries);
+    j.at("perturbed").get_to(s.perturbed), j.at("perturbed_blocked").get_to(s.perturbed_blocked);
+    j.at("random").get_to(s.random), j.at("perturb_rotation_rad").get_to(s.perturb_rotation_rad);
+    j.at("perturb_translation_m").get_to(s.perturb_translation_m), j.at("random_margin_m").get_to(s.random_margin_m);
+    j.at("candidate_view_tries").get_to(s.candidate_view_tries), j.at("store_radius_m").get_to(s.store_radius_m);
+    j.at("steps_per_view").get_to(s.steps_per_view), j.at("opening_margin_m").get_to(s.opening_margin_m);
+    return s;
   }
 };
 

@@ -148,6 +148,9 @@ TEST_F(GraspDataset, GivenAKilledRunThenResumingGivesTheSameRecordsAsOneRun) {
   EXPECT_EQ(run_tool(args + " --out " + parts), 0) << "a complete shard: nothing to do";
   EXPECT_EQ(read_shard(parts).size(), 2u);
   EXPECT_NE(run_tool("--quick --antipodal 3 --seeds 11:12 --out " + parts), 0) << "other settings: refused";
+  // No settings given: the shard goes on with its own (the defaults are not those of --quick).
+  EXPECT_EQ(run_tool("--seeds 11:12 --out " + parts), 0);
+  EXPECT_EQ(read_shard(parts), b) << "nothing added, the header unchanged";
 }
 
 }  // namespace
