@@ -67,6 +67,7 @@ struct Options {
   int max_scenes = 0;       ///< 0 = every held-out record
   std::vector<int> views = {2, 3, 4, 5};
   int samples = 128, steps = 100, fit_steps = 50;
+  double fit_step_max = inference::LangevinSettings{}.fit_step_max, fit_step_min = inference::LangevinSettings{}.fit_step_min;
   int trials_per_map = 8;   ///< sampled grasps executed per map, besides the best one
   int threads = 2;
   std::uint64_t seed = 1;
@@ -266,6 +267,7 @@ class Evaluator {
     ls.sample_count = o_.samples;
     ls.annealed_steps = o_.steps;
     ls.fit_steps = o_.fit_steps;
+    ls.fit_step_max = o_.fit_step_max, ls.fit_step_min = o_.fit_step_min;
     ls.seed = grasp::sample_stream_seed(o_.seed, seed * 8 + static_cast<std::uint64_t>(views));
     const double sigma = inference::langevin_sigma(ls.min_phase, ls.sigma_base);
     auto to_centre = [&](Pose g) {
@@ -445,6 +447,8 @@ int run(int argc, char** argv) {
   app.add_option("--samples", o.samples, "Langevin grasps per map")->check(agdds::cli::Range(1, 100000));
   app.add_option("--steps", o.steps, "annealed Langevin steps")->check(agdds::cli::Range(1, 100000));
   app.add_option("--fit-steps", o.fit_steps, "noise-free fit steps")->check(agdds::cli::Range(0, 100000));
+  app.add_option("--fit-step-max", o.fit_step_max, "largest step c of the fit phase (its first)")->check(agdds::cli::Range(0.0, 10.0))->capture_default_str();
+  app.add_option("--fit-step-min", o.fit_step_min, "smallest step c of the fit phase")->check(agdds::cli::Range(0.0, 10.0))->capture_default_str();
   app.add_option("--trials-per-map", o.trials_per_map, "sampled grasps executed per map (the best is executed as well)")->check(agdds::cli::Range(0, 100000));
   app.add_option("--threads", o.threads, "threads (results do not depend on it)")->check(agdds::cli::Range(1, 64));
   app.add_option("--seed", o.seed, "sampling seed");

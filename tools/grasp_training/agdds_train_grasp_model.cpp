@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seed_ranges, "use only these scene seeds, e.g. 0-10,25-28 (default: every scene)");
   app.add_option("--yaw-copies", data_settings.yaw_copies, "maps turned about the vertical for augmentation (1 = none)")->check(agdds::cli::Range(1, 64))->capture_default_str();
   app.add_option("--hidden-units", architecture.hidden_units, "hidden units of both layers")->capture_default_str();
+  app.add_option("--pose-feature-scale", architecture.pose_feature_scale_m,
+                 "the TCP offset from the target centre enters as t / this, in metres (0 = not an input)")
+      ->check(agdds::cli::Range(0.0, 10.0))->capture_default_str();
   app.add_option("--head", head, "unnormalized or normalized")->check(agdds::cli::IsMember({"unnormalized", "normalized"}))->capture_default_str();
   app.add_option("--threads", threads, "threads (results do not depend on it)")->check(agdds::cli::Range(1, 256))->capture_default_str();
   AGDDS_CLI_PARSE(app, argc, argv);

@@ -8,13 +8,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 DATA="${1:-data/grasp_dataset}"
-SEEDS="0-13,25-28"
-TRAINING_SET_HASH="fnv1a64:3c4759d705e49f3a"
-EPOCHS=100
+SEEDS="0-94,100-121"
+TRAINING_SET_HASH="fnv1a64:3bb32a26f0a06b9a"
+EPOCHS=30
 BUILD_DIR="${BUILD_DIR:-build}"
 cmake --build "$BUILD_DIR" -j2 --target agdds_train_grasp_model
 "$BUILD_DIR/bin/agdds_train_grasp_model" --data "$DATA" --seeds "$SEEDS" --epochs "$EPOCHS" --seed 1 --threads 2 \
-  --decay-every 30 --checkpoint "$BUILD_DIR/grasp_training.ckpt" \
+  --decay-every 10 --checkpoint "$BUILD_DIR/grasp_training.ckpt" \
   --out services/inference/models/grasp_model.agdds-grasp-model \
   --history services/inference/models/grasp_model_training.json \
   --curves docs/images/grasp_training_curves.png

@@ -48,6 +48,7 @@ void GraspEnergyArchitecture::validate() const {
   if (noise_frequency_count < 0 || noise_frequency_count > 16) fail("noise_frequency_count must be in 0..16");
   if (hidden_units < 1 || hidden_units > 4096) fail("hidden_units must be in 1..4096");
   if (head != ProbabilityHead::kUnnormalized && head != ProbabilityHead::kNormalized) fail("unknown head");
+  if (!(pose_feature_scale_m >= 0.0) || !std::isfinite(pose_feature_scale_m)) fail("pose_feature_scale_m must be finite and >= 0");
 }
 
 std::string GraspEnergyArchitecture::first_difference(const GraspEnergyArchitecture& o) const {
@@ -60,6 +61,7 @@ std::string GraspEnergyArchitecture::first_difference(const GraspEnergyArchitect
   else if (noise_frequency_count != o.noise_frequency_count) s << "noise_frequency_count: " << noise_frequency_count << " vs " << o.noise_frequency_count;
   else if (hidden_units != o.hidden_units) s << "hidden_units: " << hidden_units << " vs " << o.hidden_units;
   else if (head != o.head) s << "head: " << to_string(head) << " vs " << to_string(o.head);
+  else if (pose_feature_scale_m != o.pose_feature_scale_m) s << "pose_feature_scale_m: " << pose_feature_scale_m << " vs " << o.pose_feature_scale_m;
   return s.str();
 }
 
@@ -143,15 +145,16 @@ GraspLogits GraspEnergyModel::forward(const ScenePointIndex& index, const Pose& 
       });
     }
   }
-  const int F = Q * 2 * R;
+  const int F = a.density_feature_count(), N = a.noise_input_offset();
   for (int f = 0; f < F; ++f) ws.input(f) = std::log1p(ws.densities(f));
   ws.input.segment<3>(F) = ws.approach;
+  if (a.has_pose_features()) ws.input.segment<3>(F + 3) = g.translation() / a.pose_feature_scale_m;
   const double log_sigma = std::log(sigma);
-  ws.input(F + 3) = log_sigma;
+  ws.input(N) = log_sigma;
   for (int k = 0; k < a.noise_frequency_count; ++k) {
     const double w = std::ldexp(1.0, k) * log_sigma;
-    ws.input(F + 4 + 2 * k) = std::sin(w);
-    ws.input(F + 5 + 2 * k) = std::cos(w);
+    ws.input(N + 1 + 2 * k) = std::sin(w);
+    ws.input(N + 2 + 2 * k) = std::cos(w);
   }
 
   const double* P = parameters_.data();
@@ -177,7 +180,7 @@ void GraspEnergyModel::backward(const ScenePointIndex& index, const Pose& g, dou
                                 GraspEnergyWorkspace& ws, const LogitGradientSinks& sinks) const {
   const GraspEnergyArchitecture& a = architecture_;
   const Layout L = layout_of(a);
-  const int Q = a.query_point_count, R = a.kernel_radius_count, F = Q * 2 * R;
+  const int Q = a.query_point_count, R = a.kernel_radius_count, F = a.density_feature_count();
   const double* P = parameters_.data();
   const Eigen::Map<const Eigen::MatrixXd> W1(P + L.w1(), L.H, L.D), W2(P + L.w2(), L.H, L.H), W3(P + L.w3(), 2, L.H);
   const Eigen::Vector2d d_out(u_s, u_f);
@@ -238,6 +241,7 @@ void GraspEnergyModel::backward(const ScenePointIndex& index, const Pose& g, dou
       d_rot += (ws.query_points.col(i) - g.translation()).cross(d_query.col(i));
     }
     d_rot += ws.approach.cross(ws.d_input.segment<3>(F));
+    if (a.has_pose_features()) d_t += ws.d_input.segment<3>(F + 3) / a.pose_feature_scale_m;
     sinks.pose->head<3>() += d_t;
     sinks.pose->tail<3>() += d_rot;
   }

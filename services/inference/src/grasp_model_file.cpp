@@ -15,7 +15,7 @@ nlohmann::json architecture_json(const GraspEnergyArchitecture& a) {
           {"kernel_radius_count", a.kernel_radius_count}, {"kernel_cutoff_factor", a.kernel_cutoff_factor},
           {"noise_frequency_count", a.noise_frequency_count}, {"hidden_units", a.hidden_units},
           {"hidden_layers", 2},                          {"activation", "silu"},
-          {"head", to_string(a.head)}};
+          {"head", to_string(a.head)},                   {"pose_feature_scale_m", a.pose_feature_scale_m}};
 }
 
 GraspEnergyArchitecture architecture_from_json(const nlohmann::json& j) {
@@ -32,6 +32,7 @@ GraspEnergyArchitecture architecture_from_json(const nlohmann::json& j) {
   if (head == "unnormalized") a.head = ProbabilityHead::kUnnormalized;
   else if (head == "normalized") a.head = ProbabilityHead::kNormalized;
   else throw std::runtime_error("unknown head '" + head + "'");
+  a.pose_feature_scale_m = j.value("pose_feature_scale_m", 0.0);  // absent in files made before it: off
   return a;
 }
 

@@ -10,6 +10,9 @@
 #include "agdds/splat/thread_pool.hpp"
 
 namespace agdds::inference {
+namespace {
+constexpr int kMaxFitHalvings = 30;  ///< 2^-30 of a step: past that the sample stays where it is
+}  // namespace
 
 void LangevinSettings::validate() const {
   auto fail = [](const std::string& why) { throw std::invalid_argument("LangevinSettings: " + why); };
@@ -45,28 +48,55 @@ LangevinResult run_langevin(const LangevinSettings& s, const LangevinEnergy& ene
     g.linear() = grasp::uniform_rotation(rng);
     g.translation() = s.initial_centre_m + s.initial_translation_sigma_m * grasp::standard_normal6(rng).head<3>();
     grasp::Vector6d gradient;
-    auto step = [&](double sigma, double c, bool noisy, int k) {
-      gradient.setZero();
-      const double e = energy(g, sigma, &gradient, thread);
-      if (!std::isfinite(e) || !gradient.allFinite())
+    auto evaluate = [&](const grasp::Pose& at, double sigma, grasp::Vector6d& grad, int k) {
+      grad.setZero();
+      const double e = energy(at, sigma, &grad, thread);
+      if (!std::isfinite(e) || !grad.allFinite())
         throw std::runtime_error("run_langevin: non-finite energy or gradient at sample " + std::to_string(i) +
                                  ", step " + std::to_string(k));
-      grasp::Vector6d delta = -0.5 * c * grasp::to_scaled_tangent(gradient, s.translation_scale);
-      if (noisy) delta += std::sqrt(c) * s.noise_scale * grasp::standard_normal6(rng);
-      g = grasp::apply_grasp_step(g, delta, s.translation_scale);
+      return e;
+    };
+    auto descent = [&](const grasp::Pose& from, const grasp::Vector6d& grad, double c) {
+      return grasp::apply_grasp_step(from, -0.5 * c * grasp::to_scaled_tangent(grad, s.translation_scale),
+                                     s.translation_scale);
     };
     for (int k = 0; k < s.annealed_steps; ++k) {
       const double phase = static_cast<double>(s.annealed_steps - k) / s.annealed_steps + s.min_phase;
       const double sigma = langevin_sigma(phase, s.sigma_base);
-      step(sigma, s.base_step * sigma * sigma / (sigma_min * sigma_min), true, k);
+      const double c = s.base_step * sigma * sigma / (sigma_min * sigma_min);
+      evaluate(g, sigma, gradient, k);
+      g = grasp::apply_grasp_step(g, -0.5 * c * grasp::to_scaled_tangent(gradient, s.translation_scale) +
+                                         std::sqrt(c) * s.noise_scale * grasp::standard_normal6(rng),
+                                  s.translation_scale);
     }
     r.annealed_grasps[i] = g;
+    if (s.fit_steps == 0) {
+      r.grasps[i] = g;
+      r.energies[i] = energy(g, sigma_min, nullptr, thread);
+      return;
+    }
+    // Fit phase: noise-free descent that never raises the energy. A step that would is retried at
+    // half the size, and the sample keeps the smaller size. The reference's c (up to 0.1) suits a
+    // soft energy, but a model trained by denoising score matching has a curvature of about
+    // 1 / sigma_min^2 (~1000 in x8 units) at the last noise level, where c/2 = 0.05 overshoots 50
+    // times over; hence the smaller default steps, and the halving as the safeguard
+    // (docs/grasp_model.md, Sampler).
+    double e = evaluate(g, sigma_min, gradient, s.annealed_steps), size = 1.0;
+    grasp::Vector6d trial_gradient;
     for (int k = 0; k < s.fit_steps; ++k) {
       const double c = std::max(s.fit_step_max * std::cos(0.5 * M_PI * k / s.fit_steps), s.fit_step_min);
-      step(sigma_min, c, false, s.annealed_steps + k);
+      for (int halvings = 0; halvings <= kMaxFitHalvings; ++halvings) {
+        const grasp::Pose trial = descent(g, gradient, c * size);
+        const double e_trial = evaluate(trial, sigma_min, trial_gradient, s.annealed_steps + k);
+        if (e_trial <= e) {
+          g = trial, e = e_trial, gradient = trial_gradient;
+          break;
+        }
+        size *= 0.5;
+      }
     }
     r.grasps[i] = g;
-    r.energies[i] = energy(g, sigma_min, nullptr, thread);
+    r.energies[i] = e;
    } catch (...) {
     errors[i] = std::current_exception();
    }

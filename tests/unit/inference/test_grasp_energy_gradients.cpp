@@ -66,6 +66,36 @@ TEST(GraspEnergyGradients, PoseGradientOfBothLogitsMatchesCentralDifferences) {
   }
 }
 
+TEST(GraspEnergyGradients, GivenAGraspFarFromEveryPointThenOnlyThePoseFeaturesGiveItAGradient) {
+  const ScenePoints s = test::synthetic_scene(128, 128);
+  Pose g = test::grasps_near_target(1).front();
+  g.translation() += Eigen::Vector3d(0.15, -0.1, 0.2);  // beyond every kernel's 30 mm
+  for (double scale : {0.0, 0.1}) {
+    GraspEnergyArchitecture a = small_architecture();
+    a.pose_feature_scale_m = scale;
+    const GraspEnergyModel m(a, 7);
+    const ScenePointIndex index = m.make_index(s);
+    GraspEnergyWorkspace ws(a);
+    const GraspEvaluation e = evaluate_grasp(m, index, g, kSigma, true, ws);
+    ASSERT_EQ(ws.pair_count(), 0);
+    const Eigen::Vector3d d_t = e.d_energy_success_d_pose.head<3>();
+    if (scale == 0.0) {
+      EXPECT_EQ(d_t.norm(), 0.0) << "without pose features nothing pulls it back";
+      continue;
+    }
+    ASSERT_GT(d_t.norm(), 0.0);
+    const double h = 1e-6;
+    for (int k = 0; k < 6; ++k) {
+      Vector6d d = Vector6d::Zero();
+      d(k) = h;
+      const double ep = evaluate_grasp(m, index, grasp::apply_grasp_step(g, d, 1.0), kSigma, false, ws).head.energy_success;
+      const double en = evaluate_grasp(m, index, grasp::apply_grasp_step(g, -d, 1.0), kSigma, false, ws).head.energy_success;
+      expect_close(e.d_energy_success_d_pose(k), (ep - en) / (2 * h), e.d_energy_success_d_pose.norm(),
+                   "pose " + std::to_string(k));
+    }
+  }
+}
+
 TEST(GraspEnergyGradients, PoseGradientOfTheSuccessEnergyMatchesCentralDifferences) {
   for (ProbabilityHead head : {ProbabilityHead::kUnnormalized, ProbabilityHead::kNormalized}) {
     GraspEnergyArchitecture a = small_architecture();

@@ -51,6 +51,33 @@ TEST(GraspModelFile, OtherArchitectureIsRefusedNamingTheSetting) {
   std::filesystem::remove(path);
 }
 
+TEST(GraspModelFile, GivenAFileFromBeforePoseFeaturesThenItLoadsWithoutThem) {
+  GraspEnergyArchitecture a;
+  a.hidden_units = 8;
+  a.pose_feature_scale_m = 0.0;
+  const std::string path = temp_path("old.bin");
+  const GraspEnergyModel m(a, 2);
+  save_grasp_model(path, m, "h", "c");
+  std::ifstream in(path, std::ios::binary);
+  std::string magic, header;
+  std::getline(in, magic);
+  std::getline(in, header);
+  const std::string payload((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const std::string field = ",\"pose_feature_scale_m\":0.0";
+  const auto at = header.find(field);
+  ASSERT_NE(at, std::string::npos) << header;
+  header.erase(at, field.size());
+  std::ofstream(path, std::ios::binary) << magic << '\n' << header << '\n' << payload;
+  const GraspModelFile f = load_grasp_model(path);
+  EXPECT_FALSE(f.model.architecture().has_pose_features());
+  EXPECT_EQ(f.model.parameters(), m.parameters());
+  GraspEnergyArchitecture with = a;
+  with.pose_feature_scale_m = 0.1;
+  EXPECT_NE(load_error(path, with).find("pose_feature_scale_m: 0 vs 0.1"), std::string::npos) << load_error(path, with);
+  std::filesystem::remove(path);
+}
+
 TEST(GraspModelFile, TruncatedOtherVersionAndForeignFilesAreRefused) {
   GraspEnergyArchitecture a;
   a.hidden_units = 8;

@@ -62,6 +62,7 @@ TEST(Langevin, SameSeedSameGraspsForAnyThreadCount) {
 
 TEST(Langevin, GivenAQuadraticEnergyThenFittedSamplesReachTheMinimum) {
   LangevinSettings s;  // reference N = 512, T = 100, T_fit = 50
+  s.fit_step_max = 0.1, s.fit_step_min = 1e-3;  // the reference's fit steps: this energy is soft
   const QuadraticEnergy e;
   splat::ThreadPool pool(2);
   const LangevinResult r = run_langevin(s, e, pool);
@@ -70,6 +71,39 @@ TEST(Langevin, GivenAQuadraticEnergyThenFittedSamplesReachTheMinimum) {
     worst_t_m = std::max(worst_t_m, (g.translation() - e.t0).norm());
     worst_rot = std::max(worst_rot, geometry::so3_log(g.linear() * e.R0.transpose()).norm());
   }
+  EXPECT_LT(worst_t_m, 2e-4);  // 0.2 mm
+  EXPECT_LT(worst_rot, 2e-3);  // 0.1 degree
+}
+
+// As stiff as an energy trained by denoising score matching: curvature 1 / sigma^2 at noise level
+// sigma (x8 units), about 1000 at the last level, where the reference's fit step c = 0.1 would
+// multiply the distance to the minimum by 1 - 0.05 * 1000 = -49 per step.
+struct ScoreMatchingStiffEnergy {
+  QuadraticEnergy quadratic;
+  double operator()(const Pose& g, double sigma, Vector6d* grad, int thread) const {
+    QuadraticEnergy q = quadratic;
+    q.k = 1.0 / (sigma * sigma);
+    return q(g, sigma, grad, thread);
+  }
+};
+
+TEST(Langevin, GivenAnEnergyAsStiffAsAScoreMatchingOneThenTheFitPhaseStillReachesTheMinimum) {
+  LangevinSettings s;  // reference schedule and fit steps: only the halving keeps them stable
+  s.fit_step_max = 0.1, s.fit_step_min = 1e-3;
+  s.sample_count = 64;
+  const ScoreMatchingStiffEnergy e;
+  splat::ThreadPool pool(2);
+  const LangevinResult r = run_langevin(s, e, pool);
+  double worst_t_m = 0.0, worst_rot = 0.0, worst_annealed_t_m = 0.0;
+  for (int i = 0; i < s.sample_count; ++i) {
+    const Pose& g = r.grasps[i];
+    worst_t_m = std::max(worst_t_m, (g.translation() - e.quadratic.t0).norm());
+    worst_rot = std::max(worst_rot, geometry::so3_log(g.linear() * e.quadratic.R0.transpose()).norm());
+    worst_annealed_t_m = std::max(worst_annealed_t_m, (r.annealed_grasps[i].translation() - e.quadratic.t0).norm());
+    EXPECT_LE(r.energies[i], e(r.annealed_grasps[i], langevin_sigma(s.min_phase, s.sigma_base), nullptr, 0))
+        << "the fit phase never raises the energy";
+  }
+  EXPECT_GT(worst_annealed_t_m, 2e-3) << "the annealed samples are spread: the fit phase has work to do";
   EXPECT_LT(worst_t_m, 2e-4);  // 0.2 mm
   EXPECT_LT(worst_rot, 2e-3);  // 0.1 degree
 }

@@ -9,8 +9,10 @@
 //      density = sum_j k_r(|q_i - p_j|^2), k_r(d2) = exp(-d2 / (2 r^2)) (1 - d2 / c_r^2)^2 for
 //      d2 < c_r^2 (c_r = 1.5 r; the taper makes k_r smooth at the cutoff), squashed
 //      with log1p. 30 x 2 x 3 = 180 features.
-//   3. The approach axis R e_z (3 features) and a noise embedding of sigma
-//      (log sigma, sin/cos(2^k log sigma), k < noise_frequency_count).
+//   3. The approach axis R e_z (3 features), the TCP's offset from the target centre t / scale
+//      (3 features, when pose_feature_scale_m > 0: the kernels see nothing beyond 30 mm, so
+//      without it a grasp farther out has no gradient towards the target), and a noise embedding
+//      of sigma (log sigma, sin/cos(2^k log sigma), k < noise_frequency_count).
 //   4. MLP: input -> hidden -> hidden -> 2 logits, SiLU activations.
 // Pose convention (the grasp tangent): g = centre_T_tcp (world_T_tcp with centre_world subtracted
 // from the translation); a pose gradient is (dL/dt in metres (3), dL/d delta_rot (3)) for the
@@ -48,8 +50,15 @@ struct GraspEnergyArchitecture {
   int noise_frequency_count = 3;         ///< sin/cos pairs of the noise embedding
   int hidden_units = 128;                ///< both hidden layers
   ProbabilityHead head = ProbabilityHead::kUnnormalized;
+  /// The TCP offset from the target centre enters as t / this (3 inputs); 0: not an input (the
+  /// models trained before it; their files have no such field).
+  double pose_feature_scale_m = 0.1;
 
-  int input_size() const { return query_point_count * 2 * kernel_radius_count + 3 + 1 + 2 * noise_frequency_count; }
+  bool has_pose_features() const { return pose_feature_scale_m > 0.0; }
+  int density_feature_count() const { return query_point_count * 2 * kernel_radius_count; }
+  /// Where the noise embedding starts in the input (after densities, approach, offset).
+  int noise_input_offset() const { return density_feature_count() + 3 + (has_pose_features() ? 3 : 0); }
+  int input_size() const { return noise_input_offset() + 1 + 2 * noise_frequency_count; }
   int parameter_count() const;
   double largest_cutoff_m() const;
   /// Throws std::invalid_argument naming the first setting out of range.

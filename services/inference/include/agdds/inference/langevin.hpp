@@ -6,8 +6,11 @@
 //   sigma(t) = sqrt((b^{2t} - 1) / (2 ln b)), b = sigma_base = 0.5
 //   annealed: for k = 0..T-1, phase t_k = (T - k)/T + min_phase, step c_k = base_step sigma(t_k)^2 / sigma(min_phase)^2
 //             delta = -(c_k / 2) grad E(g, sigma(t_k)) + sqrt(c_k) noise_scale eps,  eps ~ N(0, I_6)
-//   fit:      for k = 0..T_fit-1 at phase min_phase, c_k = max(fit_step_max cos(pi/2 k/T_fit), fit_step_min),
-//             delta = -(c_k / 2) grad E (no noise)   (the authors' fit phase)
+//   fit:      for k = 0..T_fit-1 at phase min_phase, c_k = max(fit_step_max cos(pi/2 k/T_fit), fit_step_min)
+//             (reference 0.1 and 1e-3; ours 1e-2 and 1e-4, see below),
+//             delta = -(c_k / 2) grad E (no noise)   (the authors' fit phase), except that a step
+//             which would raise E is retried at half the size and the sample keeps that size
+//             (a DSM-trained energy is too stiff at sigma_min for c = 0.1: see langevin.cpp)
 //   update:   R <- so3_exp(delta_rot) R, t <- t + delta_t / translation_scale   (grasp::apply_grasp_step)
 // grad E is the gradient in the same tangent: the energy callback returns it in metres
 // (dE/dt_m, dE/d delta_rot) and the sampler divides the translation part by translation_scale,
@@ -38,8 +41,10 @@ struct LangevinSettings {
   double min_phase = 1e-3;
   double base_step = 1e-3;
   double noise_scale = 0.5;
-  double fit_step_max = 0.1;
-  double fit_step_min = 1e-3;
+  // The reference's fit steps are 0.1 and 1e-3; ours are 10x smaller, which a score-matching
+  // energy takes at sigma_min where the halving guards (langevin.cpp, docs/grasp_model.md).
+  double fit_step_max = 1e-2;
+  double fit_step_min = 1e-4;
   double translation_scale = grasp::kReferenceTranslationScale;
   double initial_translation_sigma_m = 1.0 / grasp::kReferenceTranslationScale;
   Eigen::Vector3d initial_centre_m = Eigen::Vector3d::Zero();  ///< in the energy's frame (centre: 0)
