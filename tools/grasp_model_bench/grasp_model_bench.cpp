@@ -12,6 +12,7 @@
 #include "agdds/grasp/gripper.hpp"
 #include "agdds/grasp/se3_noise.hpp"
 #include "agdds/inference/grasp_entropy.hpp"
+#include "agdds/inference/grasp_model_file.hpp"
 #include "agdds/inference/grasp_sampling.hpp"
 #include "agdds/splat/thread_pool.hpp"
 
@@ -86,18 +87,23 @@ int main(int argc, char** argv) {
   app.add_option("--scaling", scaling, "sample counts for the growth table");
   bool no_scaling = false;
   app.add_flag("--no-scaling", no_scaling, "skip the growth table");
+  std::string model_path;
+  app.add_option("--model", model_path,
+                 "weights file (e.g. the shipped model): its samples stay on the target, unlike a random model's")
+      ->check(agdds::cli::ExistingFile);
   AGDDS_CLI_PARSE(app, argc, argv);
 
   GraspEnergyArchitecture arch;
   arch.hidden_units = hidden;
-  const GraspEnergyModel model(arch, 1);
+  const GraspEnergyModel model = model_path.empty() ? GraspEnergyModel(arch, 1) : load_grasp_model(model_path).model;
+  arch = model.architecture();
   const ScenePoints points = synthetic_scene(target_points, background_points, 7);
   auto t0 = std::chrono::steady_clock::now();
   const ScenePointIndex index = model.make_index(points);
   const double index_s = seconds_since(t0);
 
-  std::printf("# grasp_model_bench\n\nmodel: %d parameters (%d inputs, 2 x %d hidden, SiLU), head %s; points %d target + %d background; "
-              "index built in %.1f us\n\n", model.parameter_count(), arch.input_size(), arch.hidden_units,
+  std::printf("# grasp_model_bench\n\nmodel: %s, %d parameters (%d inputs, 2 x %d hidden, SiLU), head %s; points %d target + %d background; "
+              "index built in %.1f us\n\n", model_path.empty() ? "randomly initialised" : model_path.c_str(), model.parameter_count(), arch.input_size(), arch.hidden_units,
               to_string(arch.head), target_points, background_points, 1e6 * index_s);
 
   // 1. One grasp on one core: grasps at the target (every kernel busy) and at the sampler's start.
