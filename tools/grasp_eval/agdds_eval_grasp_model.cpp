@@ -72,6 +72,7 @@ struct Options {
   int threads = 2;
   std::uint64_t seed = 1;
   std::string out_dir = "out/grasp_eval";
+  std::string export_labels;  ///< shard the executed samples go to as "sampled" records ("" = none)
 };
 
 /// One held-out scene: its record, and the arm_sim scene regenerated for trials (null when the
@@ -178,6 +179,7 @@ class Evaluator {
     int done = 0;
     for (const HeldOutScene& s : scenes_) {
       const std::uint64_t seed = s.record.at("seed").get<std::uint64_t>();
+      json exported = json::array();  // the first model's executed samples, for --export-labels
       for (const json& m : s.record.at("maps")) {
         const int views = m.at("views").get<int>();
         if (!std::count(o_.views.begin(), o_.views.end(), views)) continue;
@@ -190,7 +192,8 @@ class Evaluator {
             line = "map unusable: " + points.failure().reason;
             totals_[k].maps.push_back({{"seed", seed}, {"views", views}, {"skipped", points.failure().reason}});
           } else {
-            line = evaluate_map(s, seed, views, points->points, models_[k].model, totals_[k]);
+            line = evaluate_map(s, seed, views, points->points, models_[k].model, totals_[k],
+                                k == 0 && !o_.export_labels.empty() ? &exported : nullptr);
           }
           ++done;
           const double elapsed = seconds_since(t0);
@@ -199,7 +202,24 @@ class Evaluator {
                        format_duration(elapsed).c_str(), format_duration(elapsed / done * (units - done)).c_str());
         }
       }
+      if (!exported.empty()) export_scene(s, std::move(exported));
     }
+  }
+
+  /// Appends one "sampled" record (the scene's executed samples with their labels) to
+  /// --export-labels, after a header on a new file. Training merges them into the scene of the
+  /// same seed and pose hash (docs/grasp_model.md, Training).
+  void export_scene(const HeldOutScene& s, json grasps) const {
+    if (!std::filesystem::exists(o_.export_labels) || std::filesystem::file_size(o_.export_labels) == 0)
+      grasp_dataset::append_record(o_.export_labels,
+                                   {{"type", "header"}, {"tool", "agdds_eval_grasp_model --export-labels"}, {"format", 1}});
+    grasp_dataset::append_record(
+        o_.export_labels,
+        {{"type", "sampled"}, {"seed", s.record.at("seed")}, {"split", s.record.value("split", "")},
+         {"pose_hash", s.record.value("pose_hash", "")}, {"model", totals_[0].file},
+         {"model_training_set_hash", totals_[0].training_set_hash},
+         {"sampler", {{"samples", o_.samples}, {"steps", o_.steps}, {"fit_steps", o_.fit_steps}, {"seed", o_.seed}}},
+         {"grasps", std::move(grasps)}});
   }
 
   json results() const {
@@ -261,7 +281,7 @@ class Evaluator {
 
   /// One model on one map; adds to `t` and returns the progress line.
   std::string evaluate_map(const HeldOutScene& s, std::uint64_t seed, int views, const inference::ScenePoints& points,
-                           const inference::GraspEnergyModel& model, ModelTotals& t) {
+                           const inference::GraspEnergyModel& model, ModelTotals& t, json* export_to) {
     const inference::ScenePointIndex index = model.make_index(points);
     inference::LangevinSettings ls;
     ls.sample_count = o_.samples;
@@ -320,7 +340,14 @@ class Evaluator {
       for (int j = 0; j < k; ++j) chosen.push_back(static_cast<int>(static_cast<long>(j) * n / k));
       std::map<int, bool> outcome;
       auto execute = [&](int i) {
-        if (!outcome.count(i)) outcome[i] = trial_succeeds(s, samples_world[i]);
+        if (!outcome.count(i)) {
+          json label = trial_label(s, samples_world[i]);
+          outcome[i] = label.at("outcome") == "success";
+          if (export_to) {
+            label["views"] = views, label["p_success"] = sample_eval[i].head.p_success;
+            export_to->push_back(std::move(label));
+          }
+        }
         return outcome[i];
       };
       int successes = 0;
@@ -344,11 +371,19 @@ class Evaluator {
     return line;
   }
 
-  bool trial_succeeds(const HeldOutScene& s, const Pose& world_T_tcp) const {
+  /// The executed sample as a dataset label: the hand pre-check, then the floating trial.
+  json trial_label(const HeldOutScene& s, const Pose& world_T_tcp) const {
     // The model predicts no width: the hand opens fully, as for the dataset's random grasps.
     const arm_sim::GraspCandidate c{world_T_tcp, 2 * arm_sim::kFingerStrokeM};
-    if (!s.precheck->check(c).empty()) return false;
-    return arm_sim::run_floating_grasp_trial(*s.scene, robot_, c, trial_options_).outcome == arm_sim::GraspOutcome::kSuccess;
+    json g = {{"source", "sampled"}, {"world_T_tcp", grasp_dataset::pose_json(world_T_tcp)}, {"opening_m", c.opening_m}};
+    const std::string blocked = s.precheck->check(c);
+    if (!blocked.empty()) {
+      g["by"] = "precheck", g["outcome"] = "fail", g["detail"] = blocked;
+      return g;
+    }
+    g["by"] = "physics";
+    g["outcome"] = arm_sim::outcome_name(arm_sim::run_floating_grasp_trial(*s.scene, robot_, c, trial_options_).outcome);
+    return g;
   }
 
   const Options& o_;
@@ -449,6 +484,9 @@ int run(int argc, char** argv) {
   app.add_option("--fit-steps", o.fit_steps, "noise-free fit steps")->check(agdds::cli::Range(0, 100000));
   app.add_option("--fit-step-max", o.fit_step_max, "largest step c of the fit phase (its first)")->check(agdds::cli::Range(0.0, 10.0))->capture_default_str();
   app.add_option("--fit-step-min", o.fit_step_min, "smallest step c of the fit phase")->check(agdds::cli::Range(0.0, 10.0))->capture_default_str();
+  app.add_option("--export-labels", o.export_labels,
+                 "append the first model's executed samples, labelled by the trial, to this shard as \"sampled\" records "
+                 "(extra training data: agdds_train_grasp_model --data ... FILE)");
   app.add_option("--trials-per-map", o.trials_per_map, "sampled grasps executed per map (the best is executed as well)")->check(agdds::cli::Range(0, 100000));
   app.add_option("--threads", o.threads, "threads (results do not depend on it)")->check(agdds::cli::Range(1, 64));
   app.add_option("--seed", o.seed, "sampling seed");

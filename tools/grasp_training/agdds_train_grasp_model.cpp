@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
                   data.success_count(s), data.items(s).size());
     std::printf("  skipped: %d error records, %d maps refused by the extraction, %d scenes without a usable map\n",
                 data.skipped_error_records, data.skipped_maps, data.skipped_scenes);
+    if (data.sampled_grasps || data.skipped_sampled_records)
+      std::printf("  sampled grasps (the model's own, labelled by the trial): %d merged into their scenes, %d records "
+                  "without a matching scene\n", data.sampled_grasps, data.skipped_sampled_records);
     std::fflush(stdout);
 
     GraspTrainer trainer(settings, data, std::move(model));

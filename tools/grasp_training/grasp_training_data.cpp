@@ -115,10 +115,13 @@ bool scene_from_record(const json& record, const TrainingDataSettings& settings,
 TrainingData load_training_data(const std::vector<std::string>& shard_paths, const TrainingDataSettings& settings,
                                 const inference::GraspEnergyModel& model) {
   std::map<std::uint64_t, json> by_seed;  // first record of each seed wins
+  std::vector<json> sampled;
   TrainingData data;
   for (const std::string& path : shard_paths) {
     for (json& record : grasp_dataset::read_shard(path)) {
-      if (record.value("type", "") != "scene") continue;
+      const std::string type = record.value("type", "");
+      if (type == "sampled") sampled.push_back(std::move(record));
+      if (type != "scene") continue;
       if (record.contains("error")) {
         ++data.skipped_error_records;
         continue;
@@ -130,6 +133,14 @@ TrainingData load_training_data(const std::vector<std::string>& shard_paths, con
         continue;
       by_seed.emplace(seed, std::move(record));
     }
+  }
+  for (json& extra : sampled) {  // in file order, so the merged records do not depend on anything else
+    const auto it = by_seed.find(extra.at("seed").get<std::uint64_t>());
+    if (it == by_seed.end() || it->second.value("pose_hash", "") != extra.value("pose_hash", "")) {
+      ++data.skipped_sampled_records;
+      continue;
+    }
+    for (json& g : extra.at("grasps")) it->second.at("grasps").push_back(std::move(g)), ++data.sampled_grasps;
   }
   std::uint64_t hash = 1469598103934665603ull;
   for (const auto& [seed, record] : by_seed) {
@@ -194,7 +205,8 @@ std::vector<std::string> list_shards(const std::string& directory) {
   std::vector<std::string> out;
   for (const auto& entry : std::filesystem::directory_iterator(directory)) {
     const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() && name.rfind("shard_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".zst")
+    if (entry.is_regular_file() && (name.rfind("shard_", 0) == 0 || name.rfind("sampled_", 0) == 0) && name.size() > 4 &&
+        name.substr(name.size() - 4) == ".zst")
       out.push_back(entry.path().string());
   }
   std::sort(out.begin(), out.end());

@@ -68,6 +68,8 @@ struct TrainingData {
   std::vector<std::uint64_t> seeds;   ///< seeds of `scenes`
   std::string hash;                    ///< FNV-1a 64 over the used scene records, in seed order (hex)
   int skipped_error_records = 0;       ///< records with an "error" field
+  int sampled_grasps = 0;              ///< grasps of "sampled" records merged into their scenes
+  int skipped_sampled_records = 0;     ///< "sampled" records without a scene of the same seed and pose hash
   int skipped_maps = 0;                ///< maps the extraction refused (the reason is the service's)
   int skipped_scenes = 0;              ///< scenes with no usable map or no grasp
 
@@ -85,7 +87,9 @@ bool scene_from_record(const nlohmann::json& record, const TrainingDataSettings&
                        const inference::GraspEnergyModel& model, TrainingScene* out, int* skipped_maps);
 
 /// Reads every shard (read_shard: a half-written last record is dropped), skips headers and records
-/// with an "error" field. Throws std::runtime_error on unreadable shards.
+/// with an "error" field. "sampled" records (agdds_eval_grasp_model --export-labels: the model's own
+/// samples, labelled by the trial) add their grasps to the scene of the same seed and pose hash;
+/// the training-set hash covers them. Throws std::runtime_error on unreadable shards.
 TrainingData load_training_data(const std::vector<std::string>& shard_paths, const TrainingDataSettings& settings,
                                 const inference::GraspEnergyModel& model);
 
@@ -94,7 +98,7 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> parse_seed_ranges(const std
 /// The inverse of parse_seed_ranges, with consecutive seeds merged ("0-10,25-28").
 std::string format_seed_ranges(const std::vector<std::uint64_t>& sorted_seeds);
 
-/// The shard files (shard_*.zst) of a directory, sorted by name.
+/// The shard files (shard_*.zst and sampled_*.zst) of a directory, sorted by name.
 std::vector<std::string> list_shards(const std::string& directory);
 
 }  // namespace agdds::grasp_training

@@ -152,6 +152,31 @@ TEST_F(GraspTraining, LoadsScenesMapsAndSplits) {
   EXPECT_EQ(load_training_data(list_shards(dir_->string()), {}, model).hash, data.hash);
 }
 
+TEST_F(GraspTraining, GivenSampledRecordsThenTheirGraspsJoinTheSceneOfTheSameSeedAndPoseHash) {
+  const inference::GraspEnergyModel model(small_architecture(), 1);
+  const std::filesystem::path extra_dir = *dir_ / "sampled";
+  std::filesystem::create_directories(extra_dir);
+  const std::string extra = (extra_dir / "sampled_test.zst").string();
+  grasp_dataset::append_record(extra, {{"type", "header"}, {"tool", "test"}, {"format", 1}});
+  const json drop = {{"world_T_tcp", pose_json(Pose::Identity())}, {"outcome", "drop"}, {"by", "physics"},
+                     {"source", "sampled"}, {"opening_m", 0.08}};
+  grasp_dataset::append_record(extra, {{"type", "sampled"}, {"seed", 3}, {"pose_hash", ""}, {"grasps", {drop, drop}}});
+  grasp_dataset::append_record(extra, {{"type", "sampled"}, {"seed", 99}, {"pose_hash", ""}, {"grasps", {drop}}});
+  grasp_dataset::append_record(extra, {{"type", "sampled"}, {"seed", 4}, {"pose_hash", "other"}, {"grasps", {drop}}});
+  const TrainingData plain = load_training_data(list_shards(dir_->string()), {}, model);
+  std::vector<std::string> files = list_shards(dir_->string());
+  for (const std::string& f : list_shards(extra_dir.string())) files.push_back(f);
+  const TrainingData with = load_training_data(files, {}, model);
+  EXPECT_EQ(with.sampled_grasps, 2);
+  EXPECT_EQ(with.skipped_sampled_records, 2) << "no scene of seed 99; seed 4 has another pose hash";
+  ASSERT_EQ(with.scenes.size(), plain.scenes.size());
+  EXPECT_EQ(with.scenes[3].world_T_tcp.size(), plain.scenes[3].world_T_tcp.size() + 2);
+  EXPECT_EQ(with.scenes[3].success.back(), 0);
+  EXPECT_EQ(with.scenes[4].world_T_tcp.size(), plain.scenes[4].world_T_tcp.size());
+  EXPECT_NE(with.hash, plain.hash) << "the training-set hash covers the merged grasps";
+  std::filesystem::remove_all(extra_dir);
+}
+
 TEST_F(GraspTraining, NoiseScheduleIsTheReferences) {
   EXPECT_NEAR(noise_sigma(1.0), std::sqrt(0.75 / (2.0 * std::log(2.0))), 1e-15);
   EXPECT_NEAR(noise_sigma(1e-5), std::sqrt(1e-5), 1e-7);
