@@ -30,6 +30,20 @@ void expect_close(double analytic, double numeric, double scale, const std::stri
   EXPECT_NEAR(analytic, numeric, 1e-6 * std::max(scale, 1e-3)) << what;
 }
 
+// dE_S/dpose of grasp g (from evaluate_grasp) against central differences of E_S along the grasp tangent.
+void expect_success_energy_pose_gradient_matches(const GraspEnergyModel& m, const ScenePointIndex& index, const Pose& g,
+                                                 GraspEnergyWorkspace& ws, const std::string& what) {
+  const Vector6d grad = evaluate_grasp(m, index, g, kSigma, true, ws).d_energy_success_d_pose;
+  const double h = 1e-6;
+  for (int k = 0; k < 6; ++k) {
+    Vector6d d = Vector6d::Zero();
+    d(k) = h;
+    const double ep = evaluate_grasp(m, index, grasp::apply_grasp_step(g, d, 1.0), kSigma, false, ws).head.energy_success;
+    const double en = evaluate_grasp(m, index, grasp::apply_grasp_step(g, -d, 1.0), kSigma, false, ws).head.energy_success;
+    expect_close(grad(k), (ep - en) / (2 * h), grad.norm(), what + " pose " + std::to_string(k));
+  }
+}
+
 TEST(GraspEnergyGradients, GivenGraspsTouchingTheTargetThenEveryKernelSeesPoints) {
   const GraspEnergyModel m(GraspEnergyArchitecture{}, 1);
   const ScenePoints s = test::synthetic_scene(128, 128);
@@ -84,15 +98,7 @@ TEST(GraspEnergyGradients, GivenAGraspFarFromEveryPointThenOnlyThePoseFeaturesGi
       continue;
     }
     ASSERT_GT(d_t.norm(), 0.0);
-    const double h = 1e-6;
-    for (int k = 0; k < 6; ++k) {
-      Vector6d d = Vector6d::Zero();
-      d(k) = h;
-      const double ep = evaluate_grasp(m, index, grasp::apply_grasp_step(g, d, 1.0), kSigma, false, ws).head.energy_success;
-      const double en = evaluate_grasp(m, index, grasp::apply_grasp_step(g, -d, 1.0), kSigma, false, ws).head.energy_success;
-      expect_close(e.d_energy_success_d_pose(k), (ep - en) / (2 * h), e.d_energy_success_d_pose.norm(),
-                   "pose " + std::to_string(k));
-    }
+    expect_success_energy_pose_gradient_matches(m, index, g, ws, "far grasp");
   }
 }
 
@@ -105,18 +111,8 @@ TEST(GraspEnergyGradients, PoseGradientOfTheSuccessEnergyMatchesCentralDifferenc
     const ScenePoints s = test::synthetic_scene(128, 128);
     const ScenePointIndex index = m.make_index(s);
     GraspEnergyWorkspace ws(a);
-    const double h = 1e-6;
-    for (const Pose& g : test::grasps_near_target(3, 9)) {
-      const GraspEvaluation e = evaluate_grasp(m, index, g, kSigma, true, ws);
-      for (int k = 0; k < 6; ++k) {
-        Vector6d d = Vector6d::Zero();
-        d(k) = h;
-        const double ep = evaluate_grasp(m, index, grasp::apply_grasp_step(g, d, 1.0), kSigma, false, ws).head.energy_success;
-        const double en = evaluate_grasp(m, index, grasp::apply_grasp_step(g, -d, 1.0), kSigma, false, ws).head.energy_success;
-        expect_close(e.d_energy_success_d_pose(k), (ep - en) / (2 * h), e.d_energy_success_d_pose.norm(),
-                     std::string(to_string(head)) + " pose " + std::to_string(k));
-      }
-    }
+    for (const Pose& g : test::grasps_near_target(3, 9))
+      expect_success_energy_pose_gradient_matches(m, index, g, ws, to_string(head));
   }
 }
 
