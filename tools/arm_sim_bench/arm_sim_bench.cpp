@@ -1,7 +1,8 @@
 // arm_sim_bench: render time of a 320x240 RGB-D frame of a 10-object pile (goal <= 20 ms on one
 // core), with and without the robot in view, the CPU time of settling the pile, camera-view IK and
 // the floating-gripper trial rate on sampled grasps (target alone and inside the pile), and the
-// path check and simulated arm move of camera moves.
+// path check and simulated arm move of camera moves. --piles N settles N piles (seeds seed ..
+// seed + N - 1, never from the settled-scene cache) and runs the pile trials in each, for medians.
 
 #include "agdds/cli/cli.hpp"
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <random>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "agdds/arm_sim/arm_motion.hpp"
@@ -32,22 +34,32 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   agdds::cli::App app{"arm_sim renderer and scene benchmark"};
-  int width = 320, height = 240, frames = 200, objects = 10, trials = 10;
+  int width = 320, height = 240, frames = 200, objects = 10, trials = 10, piles = 1;
   std::uint64_t seed = 1;
   app.add_option("--width", width);
   app.add_option("--height", height);
   app.add_option("--frames", frames, "frames per configuration")->check(agdds::cli::PositiveNumber);
   app.add_option("--objects", objects)->check(agdds::cli::PositiveNumber);
   app.add_option("--seed", seed);
-  app.add_option("--trials", trials, "sampled grasp candidates per trial benchmark")->check(agdds::cli::PositiveNumber);
+  app.add_option("--trials", trials, "sampled grasp candidates per trial benchmark (per pile)")->check(agdds::cli::PositiveNumber);
+  app.add_option("--piles", piles, "piles to settle and run the pile trials in (seeds --seed onwards)")->check(agdds::cli::PositiveNumber);
   AGDDS_CLI_PARSE(app, argc, argv);
 
   arm_sim::SceneOptions so;
   so.object_count = objects;
-  arm_sim::SettleReport rep;
-  const arm_sim::Scene scene = arm_sim::generate_pile_scene(seed, so, &rep);
-  std::printf("pile seed %llu: %zu objects, settled %.2f s simulated in %.2f s CPU\n", (unsigned long long)seed,
-              scene.objects.size(), rep.simulated_s, rep.cpu_s);
+  std::vector<arm_sim::Scene> pile_scenes;
+  std::vector<double> settle_cpu;
+  for (int k = 0; k < piles; ++k) {
+    arm_sim::SettleReport rep;
+    pile_scenes.push_back(arm_sim::generate_pile_scene(seed + k, so, &rep));
+    settle_cpu.push_back(rep.cpu_s);
+    std::printf("pile seed %llu: %zu objects, settled %.2f s simulated in %.2f s CPU\n", (unsigned long long)(seed + k),
+                pile_scenes.back().objects.size(), rep.simulated_s, rep.cpu_s);
+  }
+  if (piles > 1)
+    std::printf("pile settling over %d piles: median %.2f s CPU, min %.2f, max %.2f\n", piles, median(settle_cpu),
+                *std::min_element(settle_cpu.begin(), settle_cpu.end()), *std::max_element(settle_cpu.begin(), settle_cpu.end()));
+  const arm_sim::Scene& scene = pile_scenes.front();
   size_t tris = 0;
   for (const auto& o : scene.objects) tris += o.model.render_mesh.triangles.size();
   std::printf("object triangles: %zu\n", tris);
@@ -122,26 +134,37 @@ int main(int argc, char** argv) {
   // Floating-gripper trials on sampled antipodal candidates (what agdds_label_grasps runs): the
   // pile's target alone on the table, then inside the pile (target free, touching neighbours
   // fixed: GraspTrialOptions::Clutter::kTargetOnly).
-  auto time_trials = [&](const arm_sim::Scene& s, const char* what) {
+  // Returns each trial's CPU seconds.
+  auto time_trials = [&](const arm_sim::Scene& s, std::uint64_t sampling_seed, const char* what) {
     arm_sim::GraspSamplingOptions so;
     so.count = trials;
-    so.seed = seed;
+    so.seed = sampling_seed;
     const auto grasps = arm_sim::sample_antipodal_grasps(s, s.target_id, so);
     int counts[3] = {0, 0, 0};
     double cpu = 0.0, simulated = 0.0;
+    std::vector<double> each;
     for (const auto& g : grasps) {
       const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(s, model.description(), {g.world_T_tcp});
       ++counts[static_cast<int>(r.outcome)];
       cpu += r.cpu_s;
       simulated += r.simulated_s;
+      each.push_back(r.cpu_s);
     }
     std::printf("floating-gripper trials, %s (%s target): %zu in %.2f s CPU = %.2f trials/s, %.2fx real time "
                 "(success %d, drop %d, fail %d)\n", what, arm_sim::family_name(s.object(s.target_id).model.family),
                 grasps.size(), cpu, grasps.size() / cpu, simulated / cpu, counts[0], counts[1], counts[2]);
+    return each;
   };
   arm_sim::Scene single = scene;
   single.objects = {scene.object(scene.target_id)};
-  time_trials(single, "target alone");
-  time_trials(scene, "in the pile");
+  time_trials(single, seed, "target alone");
+  std::vector<double> pile_trial_cpu;
+  for (int k = 0; k < piles; ++k) {
+    const std::string what = piles > 1 ? "in pile " + std::to_string(seed + k) : std::string("in the pile");
+    for (double c : time_trials(pile_scenes[k], seed + k, what.c_str())) pile_trial_cpu.push_back(c);
+  }
+  if (piles > 1 && !pile_trial_cpu.empty())
+    std::printf("pile trials over %d piles: %zu trials, median %.3f s CPU per trial = %.2f trials/s per core\n", piles,
+                pile_trial_cpu.size(), median(pile_trial_cpu), 1.0 / median(pile_trial_cpu));
   return 0;
 }
