@@ -271,6 +271,8 @@ class Evaluator {
   }
 
   int scene_count() const { return static_cast<int>(scenes_.size()); }
+  /// The training-set hash of the first model: the one whose samples --export-labels writes.
+  const std::string& exporting_model_hash() const { return totals_.front().training_set_hash; }
 
  private:
   static json calibration_json(const grasp_eval::Calibration& c) {
@@ -486,7 +488,8 @@ int run(int argc, char** argv) {
   app.add_option("--fit-step-min", o.fit_step_min, "smallest step c of the fit phase")->check(agdds::cli::Range(0.0, 10.0))->capture_default_str();
   app.add_option("--export-labels", o.export_labels,
                  "append the first model's executed samples, labelled by the trial, to this shard as \"sampled\" records "
-                 "(extra training data: agdds_train_grasp_model --data ... FILE)");
+                 "(extra training data: agdds_train_grasp_model --data ... FILE); a rerun skips the scenes this model already "
+                 "exported there");
   app.add_option("--trials-per-map", o.trials_per_map, "sampled grasps executed per map (the best is executed as well)")->check(agdds::cli::Range(0, 100000));
   app.add_option("--threads", o.threads, "threads (results do not depend on it)")->check(agdds::cli::Range(1, 64));
   app.add_option("--seed", o.seed, "sampling seed");
@@ -516,22 +519,38 @@ int run(int argc, char** argv) {
   const robot::RobotDescription robot = robot::parse_urdf_file(urdf);
   Evaluator evaluator(o, robot);
 
-  int from_shards = 0;
   std::set<std::uint64_t> seen;
+  auto seen_insert_ok = [&](const json& rec) { return seen.insert(rec.at("seed").get<std::uint64_t>()).second; };
+  // --export-labels resumes: a scene whose samples this model (same training-set hash) already
+  // exported to the file is skipped, so a stopped run continues (and its figures cover the scenes
+  // it ran). The file is cut back to its last complete record first.
+  std::set<std::pair<std::uint64_t, std::string>> exported;
+  if (!o.export_labels.empty() && std::filesystem::exists(o.export_labels))
+    for (const json& rec : grasp_dataset::read_shard(o.export_labels, /*repair=*/true))
+      if (rec.value("type", "") == "sampled" && rec.value("model_training_set_hash", "") == evaluator.exporting_model_hash())
+        exported.insert({rec.at("seed").get<std::uint64_t>(), rec.value("pose_hash", "")});
+  int already_exported = 0;
+  auto take = [&](json& rec) {
+    if (!seen_insert_ok(rec)) return 0;
+    if (exported.count({rec.at("seed").get<std::uint64_t>(), rec.value("pose_hash", "")})) {
+      ++already_exported;
+      return 0;
+    }
+    return evaluator.add_scene(std::move(rec)) ? 1 : 0;
+  };
+  int from_shards = 0;
   for (const std::string& file : shard_files(o.shards, !o.extra_seeds.empty())) {
     for (json& rec : grasp_dataset::read_shard(file)) {
       if (o.max_scenes && from_shards >= o.max_scenes) break;
       if (rec.value("type", "") != "scene" || rec.value("split", "") != o.split) continue;
-      if (!seen.insert(rec.at("seed").get<std::uint64_t>()).second) continue;
-      from_shards += evaluator.add_scene(std::move(rec));
+      from_shards += take(rec);
     }
   }
   std::fprintf(stderr, "%d %s scenes from the shards\n", from_shards, o.split.c_str());
   int from_extra_shards = 0;
   for (const std::string& file : shard_files(o.extra_shards, false))
     for (json& rec : grasp_dataset::read_shard(file))
-      if (rec.value("type", "") == "scene" && seen.insert(rec.at("seed").get<std::uint64_t>()).second)
-        from_extra_shards += evaluator.add_scene(std::move(rec));
+      if (rec.value("type", "") == "scene") from_extra_shards += take(rec);
   if (!o.extra_shards.empty()) std::fprintf(stderr, "%d scenes from the extra shards\n", from_extra_shards);
   if (!o.extra_seeds.empty()) {
     std::uint64_t first = 0, end = 0;
@@ -552,6 +571,13 @@ int run(int argc, char** argv) {
         std::fprintf(stderr, "  seed %llu skipped: %s\n", (unsigned long long)seed, e.what());
       }
     }
+  }
+  if (already_exported > 0)
+    std::fprintf(stderr, "%d scenes skipped: their samples by this model are already in %s\n", already_exported,
+                 o.export_labels.c_str());
+  if (evaluator.scene_count() == 0 && already_exported > 0) {
+    std::printf("every scene's samples are already in %s: nothing to do\n", o.export_labels.c_str());
+    return 0;
   }
   if (evaluator.scene_count() == 0) throw std::runtime_error("no held-out scene to evaluate");
   evaluator.run();

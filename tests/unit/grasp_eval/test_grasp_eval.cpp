@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -156,13 +157,13 @@ int run_command(const std::string& command) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-TEST_F(EvalTool, GivenATinyShardAndTwoRandomModelsThenEveryColumnIsWrittenForBothHeads) {
+/// A shard with one test-split record of the single-object test scene (two synthetic maps, five
+/// labelled grasps) and one training record; returns the test record.
+json write_tiny_shard(const std::string& shard) {
   const std::uint64_t seed = single_object_test_seed();
   const arm_sim::Scene scene = grasp_dataset::generate_dataset_scene(seed);
   const auto& target = scene.object(scene.target_id);
   const Eigen::Vector3d centre = target.world_T_object * target.model.bounds_centre_m;
-
-  const std::string shard = (dir / "shard_test.zst").string();
   grasp_dataset::append_record(shard, {{"type", "header"}, {"tool", "test"}});
   json maps = json::array();
   for (int views : {2, 3}) maps.push_back({{"views", views}, {"points", grasp_dataset::encode_map_points(synthetic_map(centre))}});
@@ -179,6 +180,60 @@ TEST_F(EvalTool, GivenATinyShardAndTwoRandomModelsThenEveryColumnIsWrittenForBot
   grasp_dataset::append_record(shard, test_record);
   // A training record is not evaluated.
   grasp_dataset::append_record(shard, {{"type", "scene"}, {"seed", 10}, {"split", "train"}, {"maps", maps}, {"grasps", grasps}});
+  return test_record;
+}
+
+int count_sampled_records(const std::string& path) {
+  int n = 0;
+  for (const json& rec : grasp_dataset::read_shard(path)) n += rec.value("type", "") == "sampled";
+  return n;
+}
+
+TEST_F(EvalTool, GivenExportLabelsThenARerunSkipsTheScenesThatModelExportedAndAnotherModelDoesNot) {
+  const std::string shard = (dir / "shard_test.zst").string();
+  write_tiny_shard(shard);
+  inference::GraspEnergyArchitecture arch;
+  arch.hidden_units = 16;
+  const std::string first = (dir / "first.agm").string(), second = (dir / "second.agm").string();
+  inference::save_grasp_model(first, inference::GraspEnergyModel(arch, 3), "hash-first", "test");
+  inference::save_grasp_model(second, inference::GraspEnergyModel(arch, 4), "hash-second", "test");
+  const std::string exported = (dir / "sampled.zst").string(), log = (dir / "log.txt").string();
+  auto run = [&](const std::string& model) {
+    return run_command(std::string(AGDDS_BIN_EVAL_GRASP_MODEL) + " --model " + model + " --shards " + shard +
+                       " --views 2 --samples 6 --steps 3 --fit-steps 1 --trials-per-map 1 --threads 1 --export-labels " +
+                       exported + " --out-dir " + (dir / "eval").string() + " > " + log + " 2>&1");
+  };
+  ASSERT_EQ(run(first), 0) << std::ifstream(log).rdbuf();
+  ASSERT_EQ(count_sampled_records(exported), 1);
+  const auto records = grasp_dataset::read_shard(exported);
+  const json& sampled = records.back();
+  EXPECT_EQ(sampled.at("model_training_set_hash"), "hash-first");
+  EXPECT_EQ(sampled.at("grasps").size(), 2u) << "one executed sample and the best one";
+
+  // The same model again: nothing left to do, the file keeps its one record.
+  ASSERT_EQ(run(first), 0) << std::ifstream(log).rdbuf();
+  EXPECT_EQ(count_sampled_records(exported), 1);
+  std::stringstream text;
+  text << std::ifstream(log).rdbuf();
+  EXPECT_NE(text.str().find("already in"), std::string::npos) << text.str();
+
+  // A killed run's half-written record is cut away before appending.
+  {
+    std::ofstream(exported, std::ios::app | std::ios::binary) << std::string("\x28\xb5\x2f\xfd\x00", 5);
+  }
+  // Another model's samples of the same scene are new data.
+  ASSERT_EQ(run(second), 0) << std::ifstream(log).rdbuf();
+  EXPECT_EQ(count_sampled_records(exported), 2);
+  EXPECT_EQ(grasp_dataset::read_shard(exported).back().at("model_training_set_hash"), "hash-second");
+}
+
+TEST_F(EvalTool, GivenATinyShardAndTwoRandomModelsThenEveryColumnIsWrittenForBothHeads) {
+  const std::string shard = (dir / "shard_test.zst").string();
+  const json test_record = write_tiny_shard(shard);
+  const std::uint64_t seed = test_record.at("seed").get<std::uint64_t>();
+  const arm_sim::Scene scene = grasp_dataset::generate_dataset_scene(seed);
+  const auto& target = scene.object(scene.target_id);
+  const Eigen::Vector3d centre = target.world_T_object * target.model.bounds_centre_m;
 
   inference::GraspEnergyArchitecture arch;
   arch.hidden_units = 16;
