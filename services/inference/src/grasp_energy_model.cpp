@@ -107,6 +107,11 @@ GraspEnergyModel::GraspEnergyModel(const GraspEnergyArchitecture& architecture, 
                                 std::to_string(architecture_.parameter_count()));
 }
 
+void GraspEnergyModel::set_calibration(const ProbabilityCalibration& calibration) {
+  if (const std::string why = calibration.problem(); !why.empty()) throw std::invalid_argument("GraspEnergyModel: " + why);
+  calibration_ = calibration;
+}
+
 ScenePointIndex GraspEnergyModel::make_index(const ScenePoints& points) const {
   return ScenePointIndex(points, 0.5 * architecture_.largest_cutoff_m());
 }
@@ -251,7 +256,8 @@ GraspEvaluation evaluate_grasp(const GraspEnergyModel& model, const ScenePointIn
                                double sigma, bool with_pose_gradient, GraspEnergyWorkspace& ws) {
   GraspEvaluation e;
   e.logits = model.forward(index, g, sigma, ws);
-  e.head = evaluate_head(e.logits.a_success, e.logits.a_failure, model.log_temperature(), model.architecture().head);
+  e.head = evaluate_head(e.logits.a_success, e.logits.a_failure, model.log_temperature(), model.architecture().head,
+                         model.calibration());
   if (with_pose_gradient) {
     LogitGradientSinks sinks;
     sinks.pose = &e.d_energy_success_d_pose;

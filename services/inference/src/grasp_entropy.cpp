@@ -46,7 +46,8 @@ GraspEntropyGradient grasp_entropy_gradient(const GraspEnergyModel& model, const
   std::vector<GraspHeadOutput> heads(N);
   pool.parallel_for(N, [&](int i, int t) {
     logits[i] = model.forward(index, poses[i], sigma, workspaces[t]);
-    heads[i] = evaluate_head(logits[i].a_success, logits[i].a_failure, model.log_temperature(), model.architecture().head);
+    heads[i] = evaluate_head(logits[i].a_success, logits[i].a_failure, model.log_temperature(), model.architecture().head,
+                             model.calibration());
   });
   GraspEntropyGradient out;
   out.entropy.resize(N);

@@ -48,11 +48,15 @@ bool little_endian() {
 void save_grasp_model(const std::string& path, const GraspEnergyModel& model, const std::string& training_set_hash,
                       const std::string& command_line) {
   if (!little_endian()) throw std::runtime_error("save_grasp_model: only little-endian hosts are supported");
-  const nlohmann::json header = {{"format_version", kGraspModelFormatVersion},
-                                 {"architecture", architecture_json(model.architecture())},
-                                 {"parameter_count", model.parameter_count()},
-                                 {"training_set_hash", training_set_hash},
-                                 {"command_line", command_line}};
+  nlohmann::json header = {{"format_version", kGraspModelFormatVersion},
+                           {"architecture", architecture_json(model.architecture())},
+                           {"parameter_count", model.parameter_count()},
+                           {"training_set_hash", training_set_hash},
+                           {"command_line", command_line}};
+  if (!model.calibration().identity())
+    header["calibration"] = {{"scale", model.calibration().scale},
+                             {"bias", model.calibration().bias},
+                             {"fitted_on", model.calibration().fitted_on}};
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error("save_grasp_model: cannot open " + path + " for writing");
   out << kMagic << '\n' << header.dump() << '\n';
@@ -80,6 +84,7 @@ GraspModelFile load_grasp_model(const std::string& path, const std::optional<Gra
   GraspEnergyArchitecture arch;
   int parameter_count = 0;
   std::string hash, command;
+  ProbabilityCalibration calibration;  // absent (files before it, or none fitted): identity
   try {
     const int version = header.at("format_version").get<int>();
     if (version != kGraspModelFormatVersion)
@@ -90,6 +95,12 @@ GraspModelFile load_grasp_model(const std::string& path, const std::optional<Gra
     parameter_count = header.at("parameter_count").get<int>();
     hash = header.at("training_set_hash").get<std::string>();
     command = header.at("command_line").get<std::string>();
+    if (header.contains("calibration")) {
+      calibration.scale = header.at("calibration").at("scale").get<double>();
+      calibration.bias = header.at("calibration").at("bias").get<double>();
+      calibration.fitted_on = header.at("calibration").value("fitted_on", std::string());
+      if (const std::string why = calibration.problem(); !why.empty()) throw fail(why);
+    }
   } catch (const std::runtime_error& e) {
     if (std::string(e.what()).rfind("grasp model file", 0) == 0) throw;
     throw fail(std::string("bad header: ") + e.what());
@@ -110,7 +121,9 @@ GraspModelFile load_grasp_model(const std::string& path, const std::optional<Gra
                std::to_string(parameter_count) + " parameters");
   if (in.peek() != std::char_traits<char>::eof()) throw fail("extra bytes after the parameters");
   if (!parameters.allFinite()) throw fail("a parameter is not finite");
-  return {GraspEnergyModel(arch, std::move(parameters)), hash, command};
+  GraspEnergyModel model(arch, std::move(parameters));
+  model.set_calibration(calibration);
+  return {std::move(model), hash, command};
 }
 
 }  // namespace agdds::inference

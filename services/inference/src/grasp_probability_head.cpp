@@ -32,7 +32,14 @@ double binary_entropy(double p) {
 
 double binary_entropy_derivative(double p) { return std::log1p(-p) - std::log(p); }
 
-GraspHeadOutput evaluate_head(double a_s, double a_f, double log_temperature, ProbabilityHead head) {
+std::string ProbabilityCalibration::problem() const {
+  if (!(scale > 0.0) || !std::isfinite(scale)) return "calibration scale must be finite and > 0";
+  if (!std::isfinite(bias)) return "calibration bias must be finite";
+  return "";
+}
+
+GraspHeadOutput evaluate_head(double a_s, double a_f, double log_temperature, ProbabilityHead head,
+                              const ProbabilityCalibration& calibration) {
   GraspHeadOutput o;
   const LogPartition z = log_partition(a_s, a_f);
   if (head == ProbabilityHead::kUnnormalized) {
@@ -57,13 +64,34 @@ GraspHeadOutput evaluate_head(double a_s, double a_f, double log_temperature, Pr
   o.energy_failure = -temperature * o.log_p_failure;
   o.d_energy_success_d_log_temperature = o.energy_success;
   o.d_energy_failure_d_log_temperature = o.energy_failure;
-  o.entropy = binary_entropy(o.p_success);
-  const double dh_dp = binary_entropy_derivative(o.p_success);
   for (int k = 0; k < 2; ++k) {
     o.d_energy_success_d_a[k] = -temperature * o.d_log_p_success_d_a[k];
     o.d_energy_failure_d_a[k] = -temperature * o.d_log_p_failure_d_a[k];
-    o.d_p_success_d_a[k] = o.p_success * o.d_log_p_success_d_a[k];
-    o.d_entropy_d_a[k] = dh_dp * o.d_p_success_d_a[k];
+  }
+  if (calibration.identity()) {
+    o.entropy = binary_entropy(o.p_success);
+    const double dh_dp = binary_entropy_derivative(o.p_success);
+    for (int k = 0; k < 2; ++k) {
+      o.d_p_success_d_a[k] = o.p_success * o.d_log_p_success_d_a[k];
+      o.d_entropy_d_a[k] = dh_dp * o.d_p_success_d_a[k];
+    }
+    return o;
+  }
+  // logit p_S = log p_S - log(1 - p_S), in log space: 1 - p_S = (e^{a_F} + 2) / Z (unnormalized)
+  // or (e^{a_F} + 1) / Z (normalized), so no cancellation near p_S = 1.
+  const bool unnormalized = head == ProbabilityHead::kUnnormalized;
+  const double shift = unnormalized ? std::log(2.0) : 0.0;
+  const double log_one_minus_p = softplus(a_f - shift) + shift - z.value;
+  const double u = o.log_p_success - log_one_minus_p;
+  const double d_u_d_a[2] = {o.d_log_p_success_d_a[0] + z.weight_a,
+                             o.d_log_p_success_d_a[1] - (sigmoid(a_f - shift) - z.weight_b)};
+  const double v = calibration.scale * u + calibration.bias;
+  o.p_success = sigmoid(v);
+  o.entropy = binary_entropy(o.p_success);
+  const double dp_dv = sigmoid(v) * sigmoid(-v);
+  for (int k = 0; k < 2; ++k) {
+    o.d_p_success_d_a[k] = dp_dv * calibration.scale * d_u_d_a[k];
+    o.d_entropy_d_a[k] = -v * o.d_p_success_d_a[k];  // dh/dp = log((1 - p) / p) = -v
   }
   return o;
 }

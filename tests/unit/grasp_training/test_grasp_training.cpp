@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -23,6 +24,7 @@
 #include "grasp_dataset_io.hpp"
 #include "grasp_training.hpp"
 #include "grasp_training_data.hpp"
+#include "probability_calibration.hpp"
 
 namespace agdds::grasp_training {
 namespace {
@@ -386,6 +388,88 @@ TEST_F(GraspTraining, ToolWritesWeightsFileWithHashAndCommandLine) {
   EXPECT_NE(file.command_line.find("--epochs 2"), std::string::npos);
   EXPECT_EQ(std::system((std::string(AGDDS_BIN_TRAIN_GRASP_MODEL) + " --data " + dir_->string() + "/none --out " + out +
                          " 2> /dev/null").c_str()) != 0, true);
+}
+
+// Outcomes drawn from sigmoid(scale * logit(p) + bias) with a seeded generator: p and whether each succeeded.
+void draw_calibration_samples(double scale, double bias, int n, std::vector<double>& p, std::vector<bool>& ok) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> logit(0.0, 2.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int i = 0; i < n; ++i) {
+    const double u = logit(rng);
+    p.push_back(1.0 / (1.0 + std::exp(-u)));
+    ok.push_back(uniform(rng) < 1.0 / (1.0 + std::exp(-(scale * u + bias))));
+  }
+}
+
+TEST(ProbabilityCalibration, GivenOutcomesOfAKnownMapThenTheFitRecoversIt) {
+  std::vector<double> p;
+  std::vector<bool> ok;
+  draw_calibration_samples(0.5, -1.0, 4000, p, ok);
+  const CalibrationFit fit = fit_probability_calibration(p, ok);
+  EXPECT_NEAR(fit.calibration.scale, 0.5, 0.05);
+  EXPECT_NEAR(fit.calibration.bias, -1.0, 0.1);
+  EXPECT_LT(fit.log_loss_after, fit.log_loss_before);
+  // Already calibrated outcomes: the fit stays near the identity.
+  std::vector<double> p2;
+  std::vector<bool> ok2;
+  draw_calibration_samples(1.0, 0.0, 4000, p2, ok2);
+  const CalibrationFit same = fit_probability_calibration(p2, ok2);
+  EXPECT_NEAR(same.calibration.scale, 1.0, 0.1);
+  EXPECT_NEAR(same.calibration.bias, 0.0, 0.1);
+}
+
+TEST(ProbabilityCalibration, GivenNoFiniteOrOrderKeepingFitThenItIsRefused) {
+  EXPECT_THROW(fit_probability_calibration({0.2, 0.9}, {true, true}), std::invalid_argument);
+  EXPECT_THROW(fit_probability_calibration({0.2}, {true}), std::invalid_argument);
+  EXPECT_THROW(fit_probability_calibration({0.2, 1.5}, {true, false}), std::invalid_argument);
+  EXPECT_THROW(fit_probability_calibration({0.2, 0.3}, {true}), std::invalid_argument);
+  // High p_S fails, low p_S succeeds: only a negative scale fits.
+  std::vector<double> p;
+  std::vector<bool> ok;
+  for (int i = 0; i < 100; ++i) {
+    p.push_back(0.05 + 0.009 * i);
+    ok.push_back(i < 40 || i % 7 == 0);
+  }
+  EXPECT_THROW(fit_probability_calibration(p, ok), std::runtime_error);
+}
+
+TEST_F(GraspTraining, CalibrationToolFitsTheModelsOwnValidationSamplesOnly) {
+  const std::filesystem::path dir = *dir_ / "calibration";
+  std::filesystem::create_directories(dir);
+  const std::string model = (dir / "model.agm").string(), out = (dir / "calibrated.agm").string();
+  inference::GraspEnergyArchitecture a;
+  a.hidden_units = 8;
+  inference::save_grasp_model(model, inference::GraspEnergyModel(a, 3), "hash-A", "agdds_train_grasp_model --test");
+  const std::string sampled = (dir / "sampled.zst").string();
+  grasp_dataset::append_record(sampled, {{"type", "header"}, {"tool", "test"}});
+  auto record = [](const std::string& hash, const char* split, double scale, double bias) {
+    std::vector<double> p;
+    std::vector<bool> ok;
+    draw_calibration_samples(scale, bias, 1500, p, ok);
+    json grasps = json::array();
+    for (std::size_t i = 0; i < p.size(); ++i) grasps.push_back({{"p_success", p[i]}, {"outcome", ok[i] ? "success" : "drop"}});
+    return json{{"type", "sampled"}, {"seed", 8}, {"split", split}, {"model_training_set_hash", hash}, {"grasps", grasps}};
+  };
+  grasp_dataset::append_record(sampled, record("hash-A", "validation", 0.5, -1.0));
+  // Another model's samples and training-split samples would pull the fit elsewhere.
+  grasp_dataset::append_record(sampled, record("hash-B", "validation", 3.0, 2.0));
+  grasp_dataset::append_record(sampled, record("hash-A", "train", 3.0, 2.0));
+  const std::string log = (dir / "log.txt").string();
+  const std::string command = std::string(AGDDS_BIN_CALIBRATE_GRASP_MODEL) + " --model " + model + " --sampled " + sampled +
+                              " --out " + out + " > " + log + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << std::ifstream(log).rdbuf();
+  const inference::GraspModelFile f = inference::load_grasp_model(out);
+  EXPECT_NEAR(f.model.calibration().scale, 0.5, 0.1);
+  EXPECT_NEAR(f.model.calibration().bias, -1.0, 0.2);
+  EXPECT_EQ(f.training_set_hash, "hash-A");
+  EXPECT_NE(f.command_line.find("agdds_train_grasp_model --test && agdds_calibrate_grasp_model"), std::string::npos)
+      << f.command_line;
+  EXPECT_EQ(f.model.parameters(), inference::load_grasp_model(model).model.parameters());
+  // A calibrated file is refused as input: its p_S are no longer the raw ones.
+  const std::string again = std::string(AGDDS_BIN_CALIBRATE_GRASP_MODEL) + " --model " + out + " --sampled " + sampled +
+                            " --out " + (dir / "twice.agm").string() + " > " + log + " 2>&1";
+  EXPECT_NE(std::system(again.c_str()), 0);
 }
 
 }  // namespace

@@ -40,6 +40,38 @@ TEST(GraspModelFile, RoundTripKeepsEveryParameterAndTheProvenance) {
   std::filesystem::remove(path);
 }
 
+TEST(GraspModelFile, CalibrationRoundTripsAndAFileWithoutOneLoadsAsIdentity) {
+  GraspEnergyArchitecture a;
+  a.hidden_units = 8;
+  GraspEnergyModel m(a, 5);
+  const std::string plain = temp_path("plain.bin"), calibrated = temp_path("calibrated.bin");
+  save_grasp_model(plain, m, "h", "c");
+  EXPECT_TRUE(load_grasp_model(plain).model.calibration().identity());
+  std::ifstream in(plain);
+  std::string magic, header;
+  std::getline(in, magic);
+  std::getline(in, header);
+  EXPECT_EQ(header.find("calibration"), std::string::npos) << "no field for an identity calibration: " << header;
+
+  ProbabilityCalibration cal;
+  cal.scale = 0.6;
+  cal.bias = -1.25;
+  cal.fitted_on = "test samples";
+  m.set_calibration(cal);
+  save_grasp_model(calibrated, m, "h", "c");
+  const GraspModelFile f = load_grasp_model(calibrated);
+  EXPECT_EQ(f.model.calibration().scale, 0.6);
+  EXPECT_EQ(f.model.calibration().bias, -1.25);
+  EXPECT_EQ(f.model.calibration().fitted_on, "test samples");
+  EXPECT_EQ(f.model.parameters(), m.parameters());
+
+  ProbabilityCalibration backwards;
+  backwards.scale = -1.0;
+  EXPECT_THROW(m.set_calibration(backwards), std::invalid_argument);
+  std::filesystem::remove(plain);
+  std::filesystem::remove(calibrated);
+}
+
 TEST(GraspModelFile, OtherArchitectureIsRefusedNamingTheSetting) {
   GraspEnergyArchitecture a;
   a.hidden_units = 32;

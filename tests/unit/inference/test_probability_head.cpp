@@ -61,5 +61,49 @@ TEST(ProbabilityHead, PartialsMatchCentralDifferences) {
   }
 }
 
+TEST(ProbabilityHead, GivenIdentityCalibrationThenOutputsAreBitwiseTheHeadsOwn) {
+  for (ProbabilityHead head : {ProbabilityHead::kUnnormalized, ProbabilityHead::kNormalized}) {
+    const GraspHeadOutput plain = evaluate_head(1.3, -0.4, 0.2, head), same = evaluate_head(1.3, -0.4, 0.2, head, {});
+    EXPECT_EQ(plain.p_success, same.p_success);
+    EXPECT_EQ(plain.entropy, same.entropy);
+    EXPECT_EQ(plain.d_entropy_d_a[0], same.d_entropy_d_a[0]);
+  }
+}
+
+TEST(ProbabilityHead, GivenACalibrationThenPSuccessIsTheMappedOneAndTheEnergiesStay) {
+  ProbabilityCalibration cal;
+  cal.scale = 0.7;
+  cal.bias = -0.9;
+  for (ProbabilityHead head : {ProbabilityHead::kUnnormalized, ProbabilityHead::kNormalized})
+    for (double a : {-3.0, 0.2, 2.5, 12.0}) {
+      const GraspHeadOutput raw = evaluate_head(a, 0.3, 0.1, head), c = evaluate_head(a, 0.3, 0.1, head, cal);
+      const double logit = std::log(raw.p_success) - std::log1p(-raw.p_success);
+      const double expected = 1.0 / (1.0 + std::exp(-(cal.scale * logit + cal.bias)));
+      EXPECT_NEAR(c.p_success, expected, 1e-12 + 1e-9 * expected) << a;
+      EXPECT_NEAR(c.entropy, binary_entropy(expected), 1e-9);
+      EXPECT_EQ(c.energy_success, raw.energy_success);
+      EXPECT_EQ(c.energy_failure, raw.energy_failure);
+      EXPECT_EQ(c.p_failure, raw.p_failure);
+    }
+}
+
+TEST(ProbabilityHead, GivenACalibrationThenItsPartialsMatchCentralDifferences) {
+  ProbabilityCalibration cal;
+  cal.scale = 0.55;
+  cal.bias = -1.4;
+  const double h = 1e-6;
+  for (ProbabilityHead head : {ProbabilityHead::kUnnormalized, ProbabilityHead::kNormalized})
+    for (double a : {-2.0, 0.3, 3.0, 9.0})
+      for (double b : {-1.0, 0.5, 4.0}) {
+        const GraspHeadOutput o = evaluate_head(a, b, 0.3, head, cal);
+        for (int k = 0; k < 2; ++k) {
+          const GraspHeadOutput p = evaluate_head(a + (k == 0) * h, b + (k == 1) * h, 0.3, head, cal);
+          const GraspHeadOutput m = evaluate_head(a - (k == 0) * h, b - (k == 1) * h, 0.3, head, cal);
+          EXPECT_NEAR((p.p_success - m.p_success) / (2 * h), o.d_p_success_d_a[k], 1e-8) << a << " " << b;
+          EXPECT_NEAR((p.entropy - m.entropy) / (2 * h), o.d_entropy_d_a[k], 1e-7) << a << " " << b;
+        }
+      }
+}
+
 }  // namespace
 }  // namespace agdds::inference

@@ -136,9 +136,15 @@ class GraspEnergyModel {
   /// The log-temperature's place in parameters().
   int log_temperature_index() const { return parameter_count() - 1; }
 
+  /// The readout of p_S fitted after training (identity unless set; not a parameter).
+  const ProbabilityCalibration& calibration() const { return calibration_; }
+  /// Throws std::invalid_argument when calibration.problem() is not empty.
+  void set_calibration(const ProbabilityCalibration& calibration);
+
  private:
   GraspEnergyArchitecture architecture_;
   Eigen::VectorXd parameters_;
+  ProbabilityCalibration calibration_;
   Eigen::Matrix3Xd query_points_tcp_;
 };
 

@@ -2,7 +2,8 @@
 // The versioned weights file of the grasp model. Layout:
 //   line 1: "agdds-grasp-model"                       (magic)
 //   line 2: one JSON object: format_version, architecture (every GraspEnergyArchitecture field),
-//           parameter_count, training_set_hash, command_line
+//           parameter_count, training_set_hash, command_line, and calibration {scale, bias} when
+//           one was fitted (absent: identity)
 //   then parameter_count little-endian IEEE doubles (GraspEnergyModel::parameters() order).
 // Loading checks each part and throws std::runtime_error naming the file and the mismatch.
 

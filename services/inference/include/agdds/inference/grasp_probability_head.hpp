@@ -3,6 +3,8 @@
 // exactly as docs/method.md (grasp model, grasp entropy), with the partial derivatives the
 // backward needs. Computed in log space (no epsilon inside the logarithms).
 
+#include <string>
+
 namespace agdds::inference {
 
 /// Which probability head turns the logits into p_S, p_F.
@@ -14,6 +16,18 @@ enum class ProbabilityHead {
 };
 
 const char* to_string(ProbabilityHead head);
+
+/// A monotone readout of p_S fitted after training on the model's own executed samples
+/// (agdds_calibrate_grasp_model; docs/grasp_model.md, Calibration):
+/// p_S' = sigmoid(scale * logit(p_S) + bias). The sampling energies are not changed by it.
+struct ProbabilityCalibration {
+  double scale = 1.0;  ///< > 0 (keeps the order of the grasps)
+  double bias = 0.0;
+  std::string fitted_on;  ///< what it was fitted on (kept in the weights file; not used here)
+  bool identity() const { return scale == 1.0 && bias == 0.0; }
+  /// Empty when usable, else why not (scale not finite and > 0, bias not finite).
+  std::string problem() const;
+};
 
 /// Everything of one grasp that follows from its logits and the log-temperature T.
 struct GraspHeadOutput {
@@ -33,8 +47,11 @@ struct GraspHeadOutput {
   double d_energy_failure_d_log_temperature = 0.0;  ///< = E_F
 };
 
-/// The head at logits (a_S, a_F) and log-temperature T. Any finite inputs are valid.
-GraspHeadOutput evaluate_head(double a_success, double a_failure, double log_temperature, ProbabilityHead head);
+/// The head at logits (a_S, a_F) and log-temperature T. Any finite inputs are valid. With a
+/// calibration, p_success, entropy and their partials are those of the calibrated p_S; the
+/// energies, log-probabilities and p_failure stay the head's.
+GraspHeadOutput evaluate_head(double a_success, double a_failure, double log_temperature, ProbabilityHead head,
+                              const ProbabilityCalibration& calibration = {});
 
 /// Binary entropy -p log p - (1-p) log(1-p) in nats (0 at p = 0 or 1) and its derivative log((1-p)/p).
 double binary_entropy(double p);
