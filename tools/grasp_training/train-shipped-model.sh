@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Reproduces the shipped grasp model services/inference/models/grasp_model.agdds-grasp-model
 # (docs/grasp_model.md, Training): the same scenes (by seed), seed and settings, 2 threads.
-# Usage: bash tools/grasp_training/train-shipped-model.sh [DATASET_DIR [SAMPLED_DIR]]
-#   (defaults data/grasp_dataset and data/grasp_sampled: the labelled scenes, and the earlier
-#   model's own samples executed in the floating trial, merged into their scenes as hard negatives)
+# Usage: bash tools/grasp_training/train-shipped-model.sh [DATASET_DIR [SAMPLED_FILE]]
+#   (defaults data/grasp_dataset and data/grasp_sampled/sampled_train_model3bb32a26.zst: the
+#   labelled scenes, and the earlier model's own samples executed in the floating trial, merged
+#   into their scenes as hard negatives; the one file, not the folder, which gains later rounds)
 # The run checkpoints into build/grasp_training.ckpt after every epoch: rerun the same command to
 # continue a stopped run (bitwise the same weights). The training-set hash printed at the start
 # must read TRAINING_SET_HASH below, else the shards hold other scenes under these seeds (or
@@ -11,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 DATA="${1:-data/grasp_dataset}"
-SAMPLED="${2:-data/grasp_sampled}"
+SAMPLED="${2:-data/grasp_sampled/sampled_train_model3bb32a26.zst}"
 SEEDS="0-94,100-121"
 TRAINING_SET_HASH="fnv1a64:51dfcf1f6af87789"
 EPOCHS=30
