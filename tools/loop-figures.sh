@@ -31,8 +31,8 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ "$PILES" -ge 2 ] 2> /dev/null || { echo "loop-figures: --piles needs 2 or more (medians)" >&2; exit 2; }
-builds=("$AFTER")
-[ -n "$BEFORE" ] && builds=("$BEFORE" "$AFTER")
+builds=("$AFTER") tags=(after)
+[ -n "$BEFORE" ] && builds=("$BEFORE" "$AFTER") tags=(before after)
 for b in "${builds[@]}"; do
   for t in agdds_speed_probe agdds_map_bench view_selection_bench arm_sim_bench; do
     [ -x "$b/bin/$t" ] || { echo "loop-figures: $b/bin/$t is missing: build it first" >&2; exit 1; }
@@ -40,24 +40,23 @@ for b in "${builds[@]}"; do
 done
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-tag() { [ "$1" = "$BEFORE" ] && echo before || echo after; }
 
 probe_first=$("$AFTER/bin/agdds_speed_probe")
 echo "$probe_first"
-for b in "${builds[@]}"; do
-  t=$(tag "$b")
+for i in "${!builds[@]}"; do
+  b=${builds[$i]} t=${tags[$i]}
   echo "== $t ($b): agdds_map_bench --seeds $PILES --steps-per-view $STEPS"
   "$b/bin/agdds_map_bench" --seeds "$PILES" --steps-per-view "$STEPS" --threads 2 --out-dir "$work/map_$t" \
     > "$work/map_$t.log" 2>&1 || { tail -20 "$work/map_$t.log"; exit 1; }
 done
-for b in "${builds[@]}"; do
-  t=$(tag "$b")
+for i in "${!builds[@]}"; do
+  b=${builds[$i]} t=${tags[$i]}
   echo "== $t ($b): view_selection_bench --methods fisherrf --threads 2 --rounds 3"
   "$b/bin/view_selection_bench" --methods fisherrf --threads 2 --rounds 3 > "$work/vs_$t.log" 2>&1 ||
     { tail -20 "$work/vs_$t.log"; exit 1; }
 done
-for b in "${builds[@]}"; do
-  t=$(tag "$b")
+for i in "${!builds[@]}"; do
+  b=${builds[$i]} t=${tags[$i]}
   echo "== $t ($b): arm_sim_bench --piles $PILES --trials 10 --frames 5"
   "$b/bin/arm_sim_bench" --piles "$PILES" --trials 10 --frames 5 --seed 1 > "$work/arm_$t.log" 2>&1 ||
     { tail -20 "$work/arm_$t.log"; exit 1; }
