@@ -63,27 +63,43 @@ void write(const cv::Mat& m, const std::string& path) {
   agdds::image_io::write_png(path, {m.cols, m.rows, std::vector<std::uint8_t>(m.data, m.data + m.total() * 3)});
 }
 
+int text_width(const std::string& s, double scale = 0.4) {
+  int baseline = 0;
+  return cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width;
+}
+// Horizontal room per bar: the bar and a gap, or the widest policy name under it (names are
+// whole: ablation tags make them long).
+int column_width(const std::vector<PolicyRow>& rows, int bar, int gap) {
+  int w = bar + gap;
+  for (const auto& r : rows) w = std::max(w, text_width(r.policy) + 12);
+  return w;
+}
+// Draws s centred on x.
+void centred_text(cv::Mat& m, const std::string& s, int x, int y) { text(m, s, x - text_width(s) / 2, y, 0.4); }
+
 // SR per policy, bars with the 95 % interval.
 void plot_sr(const std::vector<PolicyRow>& rows, const std::string& path) {
   const int bar = 60, gap = 30, left = 50, top = 30, h = 300;
-  cv::Mat m = blank(left + static_cast<int>(rows.size()) * (bar + gap) + gap, top + h + 70);
+  const int col = column_width(rows, bar, gap);
+  const std::string title = "success rate per policy (95% Wilson interval)";
+  cv::Mat m = blank(std::max(left + static_cast<int>(rows.size()) * col + gap, left + text_width(title, 0.45) + 10), top + h + 70);
   for (int t = 0; t <= 10; t += 2) {
     const int y = top + h - h * t / 10;
     cv::line(m, cv::Point(left, y), cv::Point(m.cols - 10, y), cv::Scalar(225, 225, 225));
     text(m, fmt("%.1f", t / 10.0), 10, y + 4, 0.4);
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const int x = left + gap + static_cast<int>(i) * (bar + gap);
+    const int x = left + (col - bar) / 2 + static_cast<int>(i) * col;
     const int y = top + h - static_cast<int>(h * rows[i].sr);
     cv::rectangle(m, cv::Point(x, y), cv::Point(x + bar, top + h), cv::Scalar(70, 130, 200), cv::FILLED);
     const int lo = top + h - static_cast<int>(h * rows[i].sr_ci.low), hi = top + h - static_cast<int>(h * rows[i].sr_ci.high);
     cv::line(m, cv::Point(x + bar / 2, lo), cv::Point(x + bar / 2, hi), cv::Scalar(0, 0, 0), 2);
     cv::line(m, cv::Point(x + bar / 2 - 8, lo), cv::Point(x + bar / 2 + 8, lo), cv::Scalar(0, 0, 0), 2);
     cv::line(m, cv::Point(x + bar / 2 - 8, hi), cv::Point(x + bar / 2 + 8, hi), cv::Scalar(0, 0, 0), 2);
-    text(m, rows[i].policy.substr(0, 14), x - 5, top + h + 18, 0.4);
-    text(m, fmt("%.0f%%", 100 * rows[i].sr) + " n=" + std::to_string(rows[i].episodes), x - 5, top + h + 36, 0.4);
+    centred_text(m, rows[i].policy, x + bar / 2, top + h + 18);
+    centred_text(m, fmt("%.0f%%", 100 * rows[i].sr) + " n=" + std::to_string(rows[i].episodes), x + bar / 2, top + h + 36);
   }
-  text(m, "success rate per policy (95% Wilson interval)", left, 20);
+  text(m, title, left, 20);
   write(m, path);
 }
 
@@ -94,10 +110,11 @@ void plot_times(const std::vector<PolicyRow>& rows, const std::string& path) {
       {"inference_s", {60, 90, 210}},     {"view_selection_s", {40, 40, 200}}, {"execution_s", {160, 60, 160}}};
   double most = 1;
   for (const auto& r : rows) most = std::max(most, r.mean_times.count("total_s") ? r.mean_times.at("total_s") : 0.0);
-  const int bar = 60, gap = 30, left = 60, top = 30, h = 300;
-  cv::Mat m = blank(left + static_cast<int>(rows.size()) * (bar + gap) + 170, top + h + 50);
+  const int bar = 60, gap = 30, left = 60, top = 45, h = 300;  // room for the title above the tallest bar's total
+  const int col = column_width(rows, bar, gap);
+  cv::Mat m = blank(left + static_cast<int>(rows.size()) * col + 170, top + h + 50);
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const int x = left + gap + static_cast<int>(i) * (bar + gap);
+    const int x = left + (col - bar) / 2 + static_cast<int>(i) * col;
     double acc = 0;
     for (const auto& [k, col] : modules) {
       const double v = rows[i].mean_times.count(k) ? rows[i].mean_times.at(k) : 0.0;
@@ -105,8 +122,8 @@ void plot_times(const std::vector<PolicyRow>& rows, const std::string& path) {
       cv::rectangle(m, cv::Point(x, y1), cv::Point(x + bar, y0), col, cv::FILLED);
       acc += v;
     }
-    text(m, rows[i].policy.substr(0, 14), x - 5, top + h + 18, 0.4);
-    text(m, fmt("%.0f s", acc), x + 5, top + h - static_cast<int>(h * acc / most) - 5, 0.4);
+    centred_text(m, rows[i].policy, x + bar / 2, top + h + 18);
+    centred_text(m, fmt("%.0f s", acc), x + bar / 2, top + h - static_cast<int>(h * acc / most) - 5);
   }
   int y = top + 10;
   for (const auto& [k, col] : modules) {
