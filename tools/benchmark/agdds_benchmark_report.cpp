@@ -111,10 +111,10 @@ void plot_times(const std::vector<PolicyRow>& rows, const std::string& path) {
   double most = 1;
   for (const auto& r : rows) most = std::max(most, r.mean_times.count("total_s") ? r.mean_times.at("total_s") : 0.0);
   const int bar = 60, gap = 30, left = 60, top = 45, h = 300;  // room for the title above the tallest bar's total
-  const int col = column_width(rows, bar, gap);
-  cv::Mat m = blank(left + static_cast<int>(rows.size()) * col + 170, top + h + 50);
+  const int column = column_width(rows, bar, gap);
+  cv::Mat m = blank(left + static_cast<int>(rows.size()) * column + 170, top + h + 50);
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const int x = left + (col - bar) / 2 + static_cast<int>(i) * col;
+    const int x = left + (column - bar) / 2 + static_cast<int>(i) * column;
     double acc = 0;
     for (const auto& [k, col] : modules) {
       const double v = rows[i].mean_times.count(k) ? rows[i].mean_times.at(k) : 0.0;

@@ -28,6 +28,24 @@ SceneChoice scene_choice(std::uint64_t seed) {
 
 const char* split_of(std::uint64_t seed) { return seed % 10 == 9 ? "test" : seed % 10 == 8 ? "validation" : "train"; }
 
+std::vector<std::string> shard_files(const std::vector<std::string>& paths) {
+  std::vector<std::string> files;
+  for (const std::string& p : paths) {
+    if (std::filesystem::is_directory(p)) {
+      std::vector<std::string> in_dir;
+      for (const auto& e : std::filesystem::directory_iterator(p))
+        if (e.path().extension() == ".zst") in_dir.push_back(e.path().string());
+      std::sort(in_dir.begin(), in_dir.end());
+      files.insert(files.end(), in_dir.begin(), in_dir.end());
+    } else if (std::filesystem::exists(p)) {
+      files.push_back(p);
+    } else {
+      throw std::runtime_error("no shard file or folder " + p);
+    }
+  }
+  return files;
+}
+
 std::vector<json> read_shard(const std::string& path, bool repair) {
   std::string bytes;
   {

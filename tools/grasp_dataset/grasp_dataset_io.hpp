@@ -33,6 +33,10 @@ const char* split_of(std::uint64_t seed);
 /// stays valid. Throws std::runtime_error when a frame in the middle is corrupt or not JSON.
 std::vector<nlohmann::json> read_shard(const std::string& path, bool repair = false);
 
+/// The shard files of `paths`: each a file, or a folder whose *.zst files are taken sorted by
+/// name. Throws std::runtime_error for a path that does not exist.
+std::vector<std::string> shard_files(const std::vector<std::string>& paths);
+
 /// Appends one record (one zstd frame) and flushes it to the file.
 void append_record(const std::string& path, const nlohmann::json& record);
 

@@ -100,26 +100,19 @@ struct ModelTotals {
   json maps = json::array();
 };
 
-/// The shard files of `paths` (files, or folders of *.zst sorted by name). A missing path throws,
-/// unless `missing_ok` (extra seeds given): then it is reported and skipped.
-std::vector<std::string> shard_files(const std::vector<std::string>& paths, bool missing_ok) {
-  std::vector<std::string> files;
-  for (const std::string& p : paths) {
-    if (std::filesystem::is_directory(p)) {
-      std::vector<std::string> in_dir;
-      for (const auto& e : std::filesystem::directory_iterator(p))
-        if (e.path().extension() == ".zst") in_dir.push_back(e.path().string());
-      std::sort(in_dir.begin(), in_dir.end());
-      files.insert(files.end(), in_dir.begin(), in_dir.end());
-    } else if (std::filesystem::exists(p)) {
-      files.push_back(p);
-    } else if (missing_ok) {
-      std::fprintf(stderr, "no shard file or folder %s: only the extra seeds are evaluated from it\n", p.c_str());
-    } else {
-      throw std::runtime_error("no shard file or folder " + p);
-    }
-  }
-  return files;
+/// The shard files of `paths` (grasp_dataset::shard_files). A missing path throws, unless
+/// `missing_ok` (extra seeds given): then it is reported and skipped.
+std::vector<std::string> shard_files(std::vector<std::string> paths, bool missing_ok) {
+  if (missing_ok)
+    paths.erase(std::remove_if(paths.begin(), paths.end(),
+                               [](const std::string& p) {
+                                 if (std::filesystem::exists(p)) return false;
+                                 std::fprintf(stderr, "no shard file or folder %s: only the extra seeds are evaluated from it\n",
+                                              p.c_str());
+                                 return true;
+                               }),
+                paths.end());
+  return grasp_dataset::shard_files(paths);
 }
 
 
@@ -520,7 +513,6 @@ int run(int argc, char** argv) {
   Evaluator evaluator(o, robot);
 
   std::set<std::uint64_t> seen;
-  auto seen_insert_ok = [&](const json& rec) { return seen.insert(rec.at("seed").get<std::uint64_t>()).second; };
   // --export-labels resumes: a scene whose samples this model (same training-set hash) already
   // exported to the file is skipped, so a stopped run continues (and its figures cover the scenes
   // it ran). The file is cut back to its last complete record first.
@@ -531,7 +523,7 @@ int run(int argc, char** argv) {
         exported.insert({rec.at("seed").get<std::uint64_t>(), rec.value("pose_hash", "")});
   int already_exported = 0;
   auto take = [&](json& rec) {
-    if (!seen_insert_ok(rec)) return 0;
+    if (!seen.insert(rec.at("seed").get<std::uint64_t>()).second) return 0;
     if (exported.count({rec.at("seed").get<std::uint64_t>(), rec.value("pose_hash", "")})) {
       ++already_exported;
       return 0;

@@ -19,29 +19,6 @@
 using namespace agdds;
 using nlohmann::json;
 
-namespace {
-
-// The shard files of `paths` (files, or folders of *.zst sorted by name).
-std::vector<std::string> shard_files(const std::vector<std::string>& paths) {
-  std::vector<std::string> files;
-  for (const std::string& p : paths) {
-    if (std::filesystem::is_directory(p)) {
-      std::vector<std::string> in_dir;
-      for (const auto& e : std::filesystem::directory_iterator(p))
-        if (e.path().extension() == ".zst") in_dir.push_back(e.path().string());
-      std::sort(in_dir.begin(), in_dir.end());
-      files.insert(files.end(), in_dir.begin(), in_dir.end());
-    } else if (std::filesystem::exists(p)) {
-      files.push_back(p);
-    } else {
-      throw std::runtime_error("no sampled-label file or folder " + p);
-    }
-  }
-  return files;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   agdds::cli::App app{"Fit the grasp model's p_S readout to its own executed samples (Platt scaling) and write the calibrated weights file"};
   std::string model_path, out_path, split = "validation";
@@ -60,7 +37,7 @@ int main(int argc, char** argv) {
   std::vector<double> p;
   std::vector<bool> ok;
   int records = 0, other_model = 0, other_split = 0;
-  for (const std::string& f : shard_files(sampled_paths))
+  for (const std::string& f : grasp_dataset::shard_files(sampled_paths))
     for (const json& rec : grasp_dataset::read_shard(f)) {
       if (rec.value("type", "") != "sampled") continue;
       if (rec.value("model_training_set_hash", "") != file.training_set_hash) {
@@ -83,11 +60,7 @@ int main(int argc, char** argv) {
               static_cast<std::size_t>(std::count(ok.begin(), ok.end(), true)), other_model, other_split);
   const grasp_training::CalibrationFit fit = grasp_training::fit_probability_calibration(p, ok);
   std::vector<double> calibrated(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double c = std::min(std::max(p[i], 1e-9), 1.0 - 1e-9);
-    const double v = fit.calibration.scale * (std::log(c) - std::log1p(-c)) + fit.calibration.bias;
-    calibrated[i] = v >= 0 ? 1.0 / (1.0 + std::exp(-v)) : std::exp(v) / (1.0 + std::exp(v));
-  }
+  for (std::size_t i = 0; i < p.size(); ++i) calibrated[i] = grasp_training::apply_calibration(fit.calibration, p[i]);
   auto mean = [](const std::vector<double>& v) {
     double s = 0;
     for (double x : v) s += x;

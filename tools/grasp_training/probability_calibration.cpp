@@ -10,6 +10,11 @@ namespace {
 double softplus(double x) { return x > 0 ? x + std::log1p(std::exp(-x)) : std::log1p(std::exp(x)); }
 double sigmoid(double x) { return x >= 0 ? 1.0 / (1.0 + std::exp(-x)) : std::exp(x) / (1.0 + std::exp(x)); }
 
+double clamped_logit(double p) {
+  const double c = std::min(std::max(p, 1e-9), 1.0 - 1e-9);
+  return std::log(c) - std::log1p(-c);
+}
+
 // Mean negative log-likelihood of y under sigmoid(a u + b): softplus(v) - y v.
 double log_loss(const std::vector<double>& u, const std::vector<bool>& y, double a, double b) {
   double sum = 0.0;
@@ -32,8 +37,7 @@ CalibrationFit fit_probability_calibration(const std::vector<double>& p_success,
   for (std::size_t i = 0; i < u.size(); ++i) {
     const double p = p_success[i];
     if (!(p >= 0.0 && p <= 1.0)) throw std::invalid_argument("fit_probability_calibration: a p_S outside [0, 1]");
-    const double c = std::min(std::max(p, 1e-9), 1.0 - 1e-9);
-    u[i] = std::log(c) - std::log1p(-c);
+    u[i] = clamped_logit(p);
   }
   CalibrationFit fit;
   double a = 1.0, b = 0.0;
@@ -72,6 +76,10 @@ CalibrationFit fit_probability_calibration(const std::vector<double>& p_success,
   fit.calibration.bias = b;
   fit.log_loss_after = loss;
   return fit;
+}
+
+double apply_calibration(const inference::ProbabilityCalibration& calibration, double p) {
+  return sigmoid(calibration.scale * clamped_logit(p) + calibration.bias);
 }
 
 }  // namespace agdds::grasp_training

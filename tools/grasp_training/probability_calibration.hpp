@@ -23,4 +23,7 @@ struct CalibrationFit {
 /// the outcomes backwards) throws std::runtime_error: a calibration must keep the order.
 CalibrationFit fit_probability_calibration(const std::vector<double>& p_success, const std::vector<bool>& succeeded);
 
+/// sigmoid(scale * logit(p) + bias), p clamped as in the fit: the readout applied to a stored p_S.
+double apply_calibration(const inference::ProbabilityCalibration& calibration, double p);
+
 }  // namespace agdds::grasp_training
