@@ -43,24 +43,19 @@ trap 'rm -rf "$work"' EXIT
 
 probe_first=$("$AFTER/bin/agdds_speed_probe")
 echo "$probe_first"
-for i in "${!builds[@]}"; do
-  b=${builds[$i]} t=${tags[$i]}
-  echo "== $t ($b): agdds_map_bench --seeds $PILES --steps-per-view $STEPS"
-  "$b/bin/agdds_map_bench" --seeds "$PILES" --steps-per-view "$STEPS" --threads 2 --out-dir "$work/map_$t" \
-    > "$work/map_$t.log" 2>&1 || { tail -20 "$work/map_$t.log"; exit 1; }
-done
-for i in "${!builds[@]}"; do
-  b=${builds[$i]} t=${tags[$i]}
-  echo "== $t ($b): view_selection_bench --methods fisherrf --threads 2 --rounds 3"
-  "$b/bin/view_selection_bench" --methods fisherrf --threads 2 --rounds 3 > "$work/vs_$t.log" 2>&1 ||
-    { tail -20 "$work/vs_$t.log"; exit 1; }
-done
-for i in "${!builds[@]}"; do
-  b=${builds[$i]} t=${tags[$i]}
-  echo "== $t ($b): arm_sim_bench --piles $PILES --trials 10 --frames 5"
-  "$b/bin/arm_sim_bench" --piles "$PILES" --trials 10 --frames 5 --seed 1 > "$work/arm_$t.log" 2>&1 ||
-    { tail -20 "$work/arm_$t.log"; exit 1; }
-done
+# Runs one tool from each build in turn (before, then after), its output in $work/KEY_<tag>.log.
+run_each() {  # KEY TOOL ARGS... (a literal @OUT@ in ARGS becomes $work/KEY_<tag>)
+  local key=$1 tool=$2 i b t
+  shift 2
+  for i in "${!builds[@]}"; do
+    b=${builds[$i]} t=${tags[$i]}
+    echo "== $t ($b): $tool ${*//@OUT@/$work/${key}_$t}"
+    "$b/bin/$tool" "${@//@OUT@/$work/${key}_$t}" > "$work/${key}_$t.log" 2>&1 || { tail -20 "$work/${key}_$t.log"; exit 1; }
+  done
+}
+run_each map agdds_map_bench --seeds "$PILES" --steps-per-view "$STEPS" --threads 2 --out-dir @OUT@
+run_each vs view_selection_bench --methods fisherrf --threads 2 --rounds 3
+run_each arm arm_sim_bench --piles "$PILES" --trials 10 --frames 5 --seed 1
 probe_last=$("$AFTER/bin/agdds_speed_probe")
 echo "$probe_last"
 
