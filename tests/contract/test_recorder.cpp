@@ -303,6 +303,9 @@ std::vector<uint64_t> bench_seqs(const std::string& file) {
 // history of 4 it lost up to 24 samples in the first 0.5 s after matching, while it was still
 // setting up (docs/recording.md); its history of 32 lets the recorder catch up by repair. Two runs
 // here; `contract_recorder --gtest_filter='RecorderFreeRunning.*' --gtest_repeat=10` runs more.
+// Under the suite's load Fast DDS sometimes refused one of the writer's writes (its history full
+// while a reader repaired), which failed this test on the writer, not the recorder: the writer
+// tries a refused write again (--write-retries), so only the recorder's losses count here.
 TEST(RecorderFreeRunning, ARecorderJoiningA2MiBWriterAt80HzMissesNoSampleAfterItsFirst) {
   constexpr int kRuns = 2, kCount = 400;  // 5 s of writing
   testing::DomainLease domain;
@@ -311,7 +314,8 @@ TEST(RecorderFreeRunning, ARecorderJoiningA2MiBWriterAt80HzMissesNoSampleAfterIt
     SCOPED_TRACE("run " + std::to_string(run));
     const std::string file = dir + "/run" + std::to_string(run) + ".mcap";
     testing::ServiceProcess bench(AGDDS_BIN_DDS_BENCH, "dds_bench_80hz_" + std::to_string(run), domain.id(),
-                                  {"run", "--sizes-mb", "2", "--rate-hz", "80", "--count", std::to_string(kCount)});
+                                  {"run", "--sizes-mb", "2", "--rate-hz", "80", "--count", std::to_string(kCount),
+                                   "--write-retries", "50"});
     // The benchmark writes about 1.5 s after it starts (its responder's discovery); the recorder
     // joins after that, mid-stream.
     std::this_thread::sleep_for(Millis(2000));

@@ -66,7 +66,7 @@ int run_echo(const dds::DdsOptions& options, const std::string& delivery, const 
 
 struct Row {
   double size_mb = 0;
-  uint64_t sent = 0, received = 0, write_failures = 0;
+  uint64_t sent = 0, received = 0, write_failures = 0, retried = 0;
   double p50_ms = 0, p99_ms = 0, max_ms = 0, mb_per_s = 0;
 };
 
@@ -79,7 +79,8 @@ double percentile(std::vector<double> v, double p) {
 }
 
 int run_bench(const dds::DdsOptions& options, const std::vector<double>& sizes_mb, double rate_hz, int count,
-              const std::string& delivery, int readers, const std::string& self, bool responder_elsewhere) {
+              const std::string& delivery, int readers, const std::string& self, bool responder_elsewhere,
+              int write_retries) {
   const int domain = dds::resolve_domain_id(options);
   std::vector<std::string> args{"echo", "--domain", std::to_string(domain), "--delivery", delivery,
                                 "--readers", std::to_string(readers), "--log-level", "warn"};
@@ -118,7 +119,15 @@ int run_bench(const dds::DdsOptions& options, const std::vector<double>& sizes_m
     for (int i = 0; i < count; ++i) {
       sample.seq(++seq);
       sample.send_time_ns(dds::monotonic_ns());
-      if (ping.write(sample)) ++row.sent; else ++row.write_failures;
+      bool written = ping.write(sample);
+      // A refused write ("Full WriterCache": a slow reader still holds the history's slots) is
+      // tried again after the reader had time to catch up, when --write-retries asks for it.
+      for (int r = 0; !written && r < write_retries; ++r) {
+        std::this_thread::sleep_for(Millis(20));
+        ++row.retried;
+        written = ping.write(sample);
+      }
+      if (written) ++row.sent; else ++row.write_failures;
       if (rate_hz > 0) {
         next += period;
         std::this_thread::sleep_until(next);
@@ -144,8 +153,8 @@ int run_bench(const dds::DdsOptions& options, const std::vector<double>& sizes_m
     const double secs = 1e-9 * static_cast<double>(last_rx - t0);
     row.mb_per_s = secs > 0 ? row.received * (sample.payload().size() / 1048576.0) / secs : 0;
     rows.push_back(row);
-    std::fprintf(stderr, "dds_bench: %.2f MB done (%lu/%lu)\n", size_mb, (unsigned long)row.received,
-                 (unsigned long)row.sent);
+    std::fprintf(stderr, "dds_bench: %.2f MB done (%lu/%lu received, %lu retried writes)\n", size_mb,
+                 (unsigned long)row.received, (unsigned long)row.sent, (unsigned long)row.retried);
   }
 
   std::printf("\n| size (MB) | rate (Hz) | delivery | sent | received | lost | p50 (ms) | p99 (ms) | max (ms) | MB/s |\n");
@@ -202,6 +211,10 @@ int dds_bench_main(int argc, char** argv) {
   run_cmd->add_option("--sizes-mb", sizes, "comma-separated payload sizes in MiB (<= 4)");
   run_cmd->add_option("--rate-hz", rate_hz, "publish rate; 0 = closed loop (each sample waits for the previous one's acknowledgment)");
   run_cmd->add_option("--count", count, "samples per size")->check(agdds::cli::PositiveNumber);
+  int write_retries = 0;
+  run_cmd->add_option("--write-retries", write_retries,
+                      "try a refused write again up to this many times, 20 ms apart (0: a refused write is lost)")
+      ->check(agdds::cli::Range(0, 1000));
   bool responder_elsewhere = false;
   run_cmd->add_flag("--responder-elsewhere", responder_elsewhere,
                     "do not start a responder: measure against a `dds_bench echo` started elsewhere (another host)");
@@ -212,7 +225,8 @@ int dds_bench_main(int argc, char** argv) {
   try {
     if (echo_cmd->parsed()) return run_echo(options, delivery, echo_name, readers);
     const std::string self = std::filesystem::canonical("/proc/self/exe").string();
-    return run_bench(options, parse_sizes(sizes), rate_hz, count, delivery, readers, self, responder_elsewhere);
+    return run_bench(options, parse_sizes(sizes), rate_hz, count, delivery, readers, self, responder_elsewhere,
+                     write_retries);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_bench: %s\n", e.what());
     return 1;
