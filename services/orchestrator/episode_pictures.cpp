@@ -179,8 +179,8 @@ void EpisodePictures::add_candidates(int step, const msg::GaussianMap& map, cons
 void EpisodePictures::draw_grasps_at(const std::string& name, const msg::GaussianMap& map, const msg::RgbdFrame& at_view,
                                      const std::vector<msg::Grasp>& grasps, const std::string& caption) {
   const camera::PinholeCamera view_cam = msg_convert::to_camera(at_view.intrinsics());
-  const double hfov = 2 * std::atan(0.5 * view_cam.width / view_cam.fx);
-  const camera::PinholeCamera cam = camera::PinholeCamera::from_horizontal_fov(480, 480 * view_cam.height / view_cam.width, hfov);
+  const camera::PinholeCamera cam =
+      camera::PinholeCamera::from_horizontal_fov(480, 480 * view_cam.height / view_cam.width, view_cam.horizontal_fov());
   const geometry::Pose world_T_camera = msg_convert::to_pose(at_view.camera_pose());
   const image_io::RgbImage bg = render_map(msg_convert::to_splat_map(map), cam, world_T_camera);
   image_io::write_png(path(name), grasp_eval::draw_grasps(bg, cam, world_T_camera, drawings(grasps), caption));

@@ -32,6 +32,7 @@ json summary_line(const EpisodeRecord& r) {
          {"lambda", r.options.lambda},
          {"ig_grasps", r.options.ig_grasps},
          {"active_views", r.options.method == "fixed" ? 0 : r.options.active_views},
+         {"grasp_model", r.grasp_model},
          {"times", r.times.to_json()}};
   if (r.completed) {
     j["outcome"] = outcome_name(r.outcome->outcome());
@@ -57,6 +58,7 @@ void write_report(const EpisodeRecord& r) {
      << "Method **" << r.options.method << "**; scene " << r.options.scene_kind << ", seed " << r.options.seed << ", "
      << scene.value("objects", json::array()).size() << " objects, target " << scene.value("target_object_id", -1) << " ("
      << scene.value("target_family", std::string("-")) << "), hash " << scene.value("hash", std::string("-")) << ".\n\n";
+  if (!r.grasp_model.empty()) md << "Grasp model: trained on " << r.grasp_model << ".\n\n";
   if (r.completed)
     md << "**Outcome: " << outcome_name(r.outcome->outcome()) << "** (executed candidate " << r.outcome->executed_index()
        << ", p_S " << fmt("%.3f", r.outcome->executed().p_success()) << ", target lifted "

@@ -207,6 +207,7 @@ Expected<msg::GraspSet> sample_grasps(Episode& e, std::uint32_t count, std::uint
   Expected<msg::GraspSet> g = e.s.sample_grasps(r);
   e.rec.times.inference_s += since(t);
   if (!g) return g;
+  e.rec.grasp_model = g->grasp_model().to_string();
   char line[200];
   std::snprintf(line, sizeof(line), "inference: %zu grasps, best p_S %.3f, mean entropy %.4f nats (%.1f s, %.1f s in the service)",
                 g->grasps().size(), g->grasps().empty() ? 0.0 : g->grasps().front().p_success(), g->mean_entropy(),
@@ -313,6 +314,7 @@ Expected<void> execute(Episode& e) {
                             {"best_p_success", g->grasps().empty() ? 0.0 : g->grasps().front().p_success()},
                             {"sent_to_arm", r.candidates().size()},
                             {"inference_compute_s", g->compute_s()},
+                            {"grasp_model", g->grasp_model().to_string()},
                             {"picture", "grasps.png"}};
   const Eigen::Vector3d gp = msg_convert::to_eigen(out->executed().pose().position());
   e.rec.report["execution"] = {{"outcome", outcome_name(out->outcome())},
@@ -432,6 +434,7 @@ msg::EpisodeResult to_result_msg(const EpisodeRecord& r) {
   m.views_captured(static_cast<std::uint32_t>(r.view_ids.size()));
   m.view_ids(r.view_ids);
   m.mean_entropy_final(r.mean_entropy_final);
+  m.grasp_model(r.grasp_model.substr(0, 64));
   m.total_time_s(r.times.total_s);
   m.view_selection_time_s(r.times.view_selection_s);
   m.mapping_time_s(r.times.mapping_s);

@@ -61,6 +61,7 @@ struct EpisodeRecord {
   std::optional<msg::GraspOutcome> outcome;
   std::vector<std::uint32_t> view_ids;
   double mean_entropy_final = 0;   ///< eta of the execution grasps' map (mean binary entropy of p_S)
+  std::string grasp_model;         ///< training-set hash of inference's weights (GraspSet::grasp_model)
   ModuleTimes times;
   nlohmann::json report;           ///< everything the report shows (episode_report.hpp writes it)
 };

@@ -79,6 +79,9 @@ TEST(EpisodeFaults, InferenceKilledMidEpisodeFailsThatEpisodeWithTheReasonAndThe
   EXPECT_EQ(lines[0].at("failure").at("phase"), "execute");
   EXPECT_NE(lines[0].at("failure").at("reason").get<std::string>().find("inference"), std::string::npos);
   EXPECT_TRUE(lines[1].at("completed").get<bool>());
+  // The shipped model's training-set hash names the weights that chose the grasp, in both.
+  EXPECT_EQ(r2->grasp_model().to_string().rfind("fnv1a64:", 0), 0u) << r2->grasp_model().to_string();
+  EXPECT_EQ(lines[1].at("grasp_model").get<std::string>(), r2->grasp_model().to_string());
   const std::string outcome = lines[1].at("outcome").get<std::string>();
   EXPECT_TRUE(outcome == "success" || outcome == "drop" || outcome == "fail" || outcome == "invalid") << outcome;
   EXPECT_NE(testing::read_text(dir + "/out/" + first + "/report.md").find("Not completed"), std::string::npos);

@@ -114,6 +114,7 @@ TEST_F(InferenceContract, GivenAMapThenASortedGraspSetAndItsEntropyGradientComeB
   ASSERT_EQ(set.grasps().size(), 64u);
   EXPECT_EQ(set.map_version(), 1u);
   EXPECT_GT(set.compute_s(), 0.0);
+  EXPECT_EQ(set.grasp_model().to_string(), "test") << "the training-set hash of the weights file it loaded";
   double eta = 0;
   for (std::size_t i = 0; i < set.grasps().size(); ++i) {
     const msg::Grasp& g = set.grasps()[i];

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "agdds/grasp_eval/grasp_drawing.hpp"
 #include "agdds/grasp_eval/grasp_eval_metrics.hpp"
@@ -168,8 +169,25 @@ int main(int argc, char** argv) {
                                {"fail", r.fail}, {"invalid", r.invalid}, {"not_completed", r.not_completed},
                                {"sr", r.sr}, {"sr_ci", {r.sr_ci.low, r.sr_ci.high}}, {"ece", r.ece},
                                {"executed", r.executed}, {"mean_times", r.mean_times},
-                               {"view_selection_share", r.view_selection_share}});
+                               {"view_selection_share", r.view_selection_share},
+                               {"grasp_models", r.grasp_models}});
     }
+    // Which weights each policy's grasps came from: a comparison across models is not a
+    // comparison of view policies.
+    std::set<std::string> all_models;
+    md << "\nGrasp model (training-set hash) per policy:";
+    for (const auto& r : rows) {
+      std::string names;
+      for (const auto& m : r.grasp_models) {
+        names += (names.empty() ? "" : ", ") + (m.empty() ? std::string("not recorded") : m);
+        all_models.insert(m);
+      }
+      md << (&r == &rows.front() ? " " : "; ") << r.policy << " " << (names.empty() ? "-" : names);
+    }
+    md << ".\n";
+    if (all_models.size() > 1)
+      md << "\n**These episodes ran with " << all_models.size()
+         << " grasp models (or some lines do not name theirs): read the comparisons with that in mind.**\n";
     if (!pairs.empty()) {
       md << "\n## Paired against " << reference << " (same seeds)\n\n"
          << "| baseline | seeds | " << reference << " wins | baseline wins | SR difference | exact McNemar p |\n"

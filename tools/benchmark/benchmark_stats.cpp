@@ -29,6 +29,7 @@ EpisodeLine parse_episode_line(const json& j) {
   if (j.contains("tag") && !j.at("tag").get<std::string>().empty()) l.policy += "-" + j.at("tag").get<std::string>();
   l.seed = j.at("seed").get<std::uint32_t>();
   l.completed = j.at("completed").get<bool>();
+  l.grasp_model = j.value("grasp_model", std::string());
   if (l.completed) {
     l.outcome = j.at("outcome").get<std::string>();
     l.p_success = j.value("p_success", 0.0);
@@ -67,6 +68,8 @@ std::vector<PolicyRow> policy_table(const std::vector<EpisodeLine>& lines) {
     PolicyRow& r = rows[l.policy];
     r.policy = l.policy;
     ++r.episodes;
+    // An episode that failed before sampling grasps names no model: it cannot mix models either.
+    if (l.completed || !l.grasp_model.empty()) r.grasp_models.insert(l.grasp_model);
     if (!l.completed) {
       ++r.not_completed;
       continue;

@@ -4,6 +4,7 @@
 // paired comparisons on the same seeds (wins, exact McNemar test), the time per module.
 
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@ struct EpisodeLine {
   double p_success = 0;
   std::string failure;  ///< why it did not complete
   std::map<std::string, double> times;  ///< module -> seconds (ModuleTimes::to_json)
+  std::string grasp_model;  ///< training-set hash of the grasp model; empty in lines written before it was recorded
 };
 
 /// Parses a line; throws std::invalid_argument naming the missing field.
@@ -45,6 +47,7 @@ struct PolicyRow {
   int executed = 0;                 ///< grasps with a p_S (success, drop, fail)
   std::map<std::string, double> mean_times;  ///< per module, over completed episodes
   double view_selection_share = 0;  ///< mean view selection time / mean total time
+  std::set<std::string> grasp_models;  ///< of its episodes ("" for lines that do not record it)
 };
 
 /// The table rows, one per policy (sorted by name), and the last line per (policy, seed) wins.

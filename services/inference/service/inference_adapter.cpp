@@ -64,6 +64,7 @@ Expected<msg::GraspSet> InferenceAdapter::on_sample(const msg::GraspSampleReques
   rep.map_version(req.map_version());
   rep.mean_entropy(result->mean_entropy);
   rep.compute_s(result->compute_s);
+  rep.grasp_model(inference_.model().training_set_hash.substr(0, 64));
   for (const ScoredGrasp& g : result->grasps) {
     msg::Grasp m;
     m.pose(msg_convert::to_msg(g.world_T_tcp));

@@ -82,6 +82,24 @@ TEST(BenchmarkStats, TableCountsOutcomesKeepsTheLastLinePerSeedAndPairsOnCommonS
   EXPECT_THROW(parse_episode_line(json{{"seed", 1}}), std::invalid_argument);
 }
 
+TEST(BenchmarkStats, EachPolicyListsTheGraspModelsItsEpisodesRanWith) {
+  json a = line("activegrasp", 0, "success", 0.9), b = line("activegrasp", 1, "drop", 0.6);
+  json c = line("fixed", 0, "success", 0.8), aborted = line("fixed", 1, "aborted", 0);
+  a["grasp_model"] = "fnv1a64:aaaa";
+  b["grasp_model"] = "fnv1a64:bbbb";
+  c["grasp_model"] = "fnv1a64:aaaa";
+  aborted["grasp_model"] = "";  // failed before any grasp was sampled: names no model
+  std::vector<EpisodeLine> lines;
+  for (const json& j : {a, b, c, aborted, line("random", 0, "fail", 0.2)}) lines.push_back(parse_episode_line(j));
+  EXPECT_EQ(lines[0].grasp_model, "fnv1a64:aaaa");
+  EXPECT_EQ(lines[4].grasp_model, "") << "a line written before the field existed";
+  const auto rows = policy_table(lines);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].grasp_models, (std::set<std::string>{"fnv1a64:aaaa", "fnv1a64:bbbb"}));
+  EXPECT_EQ(rows[1].grasp_models, (std::set<std::string>{"fnv1a64:aaaa"}));
+  EXPECT_EQ(rows[2].grasp_models, (std::set<std::string>{""}));
+}
+
 TEST(BenchmarkReport, TwoShardsMergeIntoOneTableWithPlots) {
   char tmpl[] = "/tmp/agdds-bench-report-XXXXXX";
   ASSERT_NE(mkdtemp(tmpl), nullptr);
@@ -100,6 +118,8 @@ TEST(BenchmarkReport, TwoShardsMergeIntoOneTableWithPlots) {
   EXPECT_NE(text.find("| activegrasp | 2 | 2 | 0 | 0 | 0 | 0 | 100.0 %"), std::string::npos) << text;
   EXPECT_NE(text.find("| fixed | 2 | 1 | 1 | 0 | 0 | 0 | 50.0 %"), std::string::npos) << text;
   EXPECT_NE(text.find("| fixed | 2 | 1 | 0 |"), std::string::npos) << "paired row:\n" << text;
+  EXPECT_NE(text.find("per policy: activegrasp not recorded; fixed not recorded."), std::string::npos) << text;
+  EXPECT_EQ(text.find("grasp models (or some"), std::string::npos) << "one (unrecorded) model only:\n" << text;
   for (const char* png : {"sr.png", "times.png", "reliability.png"})
     EXPECT_GT(std::filesystem::file_size(dir + "/out/" + png), 1000u) << png;
   std::ifstream log(dir + "/log.txt");
