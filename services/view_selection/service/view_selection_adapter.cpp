@@ -154,7 +154,7 @@ void ViewSelectionAdapter::on_frame(const msg::RgbdFrame& f) {
       views_episode_ = episode;
       // H_v is computed for this service's camera (--hfov-deg): a camera of arm_sim with another
       // field of view would make every candidate's score that of a different image.
-      const double frame_hfov = 2.0 * std::atan(0.5 * v.camera.width / v.camera.fx);
+      const double frame_hfov = v.camera.horizontal_fov();
       if (std::abs(frame_hfov - config_.hfov_rad) > 0.5 * M_PI / 180.0)
         spdlog::warn("the frames of episode '{}' come from a {:.1f} degree camera, H_v uses {:.1f} degrees: start "
                      "view_selection with --hfov-deg {:.1f} (arm_sim's camera)",

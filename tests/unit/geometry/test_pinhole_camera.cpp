@@ -15,6 +15,11 @@ TEST(PinholeCamera, NinetyDegreeFovPutsImageEdgeAtFortyFiveDegrees) {
   EXPECT_TRUE(c.validate().empty()) << c.validate();
 }
 
+TEST(PinholeCamera, HorizontalFovReturnsTheFieldOfViewItWasMadeWith) {
+  for (const double fov : {0.3, 1.2, M_PI / 2, 2.5})
+    EXPECT_NEAR(PinholeCamera::from_horizontal_fov(321, 200, fov).horizontal_fov(), fov, 1e-12) << fov;
+}
+
 TEST(PinholeCamera, UnprojectInvertsProject) {
   const PinholeCamera c = PinholeCamera::from_horizontal_fov(160, 160, 1.2);
   const Eigen::Vector3d p(0.03, -0.07, 0.41);

@@ -4,6 +4,7 @@
 // the optical axis projects to (cx, cy) and cx = width / 2 is the image centre.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 
 namespace agdds::camera {
@@ -17,6 +18,8 @@ struct PinholeCamera {
 
   /// A camera with square pixels and the given horizontal field of view.
   static PinholeCamera from_horizontal_fov(int width, int height, double hfov_rad);
+  /// The horizontal field of view (radians) that from_horizontal_fov was given.
+  double horizontal_fov() const { return 2.0 * std::atan(0.5 * width / fx); }
 
   /// Empty string when the intrinsics are usable, otherwise the reason they are not.
   std::string validate() const;
