@@ -305,7 +305,9 @@ TEST_F(PlayerContract, LiveServiceOnTheDomainMakesThePlayerRefuseUnlessForced) {
   ASSERT_EQ(play(file_, {"--include", "ag/bench/ping", "--wait-readers-s", "10"}, "player_refused"), 3) << log_;
   EXPECT_NE(log_.find("1 service of ours is live on domain " + std::to_string(domain_.id()) + ": dds_bench_echo ("),
             std::string::npos) << log_;
-  EXPECT_NE(log_.find(":" + pid + ", READY)"), std::string::npos) << "names the instance (host:pid):\n" << log_;
+  // The state is the one the player heard first: STARTING when the service's first heartbeat
+  // reaches it before READY does (CI saw that once), so only the instance is asserted.
+  EXPECT_NE(log_.find(":" + pid + ", "), std::string::npos) << "names the instance (host:pid):\n" << log_;
   EXPECT_NE(log_.find("refusing to play"), std::string::npos) << log_;
   EXPECT_NE(log_.find("--force"), std::string::npos) << "says how to play anyway:\n" << log_;
   EXPECT_EQ(log_.find("playing 30 messages"), std::string::npos) << "refused before playing:\n" << log_;
