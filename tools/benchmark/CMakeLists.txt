@@ -4,7 +4,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 add_library(agdds_benchmark_stats benchmark_stats.cpp)
 target_include_directories(agdds_benchmark_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agdds_benchmark_stats PUBLIC nlohmann_json::nlohmann_json PRIVATE agdds_grasp_eval)
+target_link_libraries(agdds_benchmark_stats PUBLIC nlohmann_json::nlohmann_json PRIVATE agdds_grasp_eval agdds_grasp_dataset_io)
 
 add_executable(agdds_benchmark_report agdds_benchmark_report.cpp)
 target_include_directories(agdds_benchmark_report PRIVATE ${OpenCV_INCLUDE_DIRS})

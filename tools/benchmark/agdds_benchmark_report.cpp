@@ -3,6 +3,8 @@
 // (the seed's Table 4 per policy, paired comparisons against the reference, ablation rows, time per
 // module), results.json, sr.png (SR per policy with 95 % Wilson intervals), times.png (mean time
 // per module per policy) and reliability.png (p_S of the reference policy's executed grasps).
+// When some seeds make the same pile as a train or validation scene of the grasp dataset, results.md
+// names them and repeats the tables over the other (held-out) seeds.
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -10,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "agdds/grasp_eval/grasp_drawing.hpp"
@@ -137,6 +140,43 @@ void plot_times(const std::vector<PolicyRow>& rows, const std::string& path) {
   write(m, path);
 }
 
+void write_policy_table(std::ofstream& md, const std::vector<PolicyRow>& rows) {
+  md << "| policy | episodes | Success | Drop | Fail | Invalid | not completed | SR (95 % CI) | ECE (executed) | view selection share |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|\n";
+  for (const auto& r : rows)
+    md << "| " << r.policy << " | " << r.episodes << " | " << r.success << " | " << r.drop << " | " << r.fail << " | "
+       << r.invalid << " | " << r.not_completed << " | " << fmt("%.1f %%", 100 * r.sr) << " ("
+       << fmt("%.1f", 100 * r.sr_ci.low) << "-" << fmt("%.1f", 100 * r.sr_ci.high) << ") | "
+       << (r.executed ? fmt("%.3f", r.ece) : "-") << " (n=" << r.executed << ") | "
+       << fmt("%.1f %%", 100 * r.view_selection_share) << " |\n";
+}
+
+void write_paired_table(std::ofstream& md, const std::vector<PairedComparison>& pairs, const std::string& reference,
+                        const std::string& heading) {
+  if (pairs.empty()) return;
+  md << "\n## " << heading << "\n\n"
+     << "| baseline | seeds | " << reference << " wins | baseline wins | SR difference | exact McNemar p |\n"
+     << "|---|---:|---:|---:|---:|---:|\n";
+  for (const auto& c : pairs)
+    md << "| " << c.baseline << " | " << c.common_seeds << " | " << c.reference_wins << " | " << c.baseline_wins << " | "
+       << fmt("%+.1f pp", 100 * c.sr_difference) << " | " << fmt("%.3g", c.mcnemar_p) << " |\n";
+}
+
+json table_json(const std::vector<PolicyRow>& rows, const std::vector<PairedComparison>& pairs) {
+  json j{{"policies", json::array()}, {"paired", json::array()}};
+  for (const auto& r : rows)
+    j["policies"].push_back({{"policy", r.policy}, {"episodes", r.episodes}, {"success", r.success}, {"drop", r.drop},
+                             {"fail", r.fail}, {"invalid", r.invalid}, {"not_completed", r.not_completed},
+                             {"sr", r.sr}, {"sr_ci", {r.sr_ci.low, r.sr_ci.high}}, {"ece", r.ece},
+                             {"executed", r.executed}, {"mean_times", r.mean_times},
+                             {"view_selection_share", r.view_selection_share}, {"grasp_models", r.grasp_models}});
+  for (const auto& c : pairs)
+    j["paired"].push_back({{"baseline", c.baseline}, {"common_seeds", c.common_seeds}, {"reference_wins", c.reference_wins},
+                           {"baseline_wins", c.baseline_wins}, {"sr_difference", c.sr_difference},
+                           {"mcnemar_p", c.mcnemar_p}});
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,23 +195,9 @@ int main(int argc, char** argv) {
     const auto pairs = paired_comparisons(lines, reference);
 
     std::ofstream md(fs::path(out_dir) / "results.md");
-    md << "# Benchmark results\n\n" << lines.size() << " episode lines from " << inputs.size() << " input(s).\n\n"
-       << "| policy | episodes | Success | Drop | Fail | Invalid | not completed | SR (95 % CI) | ECE (executed) | view selection share |\n"
-       << "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|\n";
-    json j{{"policies", json::array()}, {"paired", json::array()}};
-    for (const auto& r : rows) {
-      md << "| " << r.policy << " | " << r.episodes << " | " << r.success << " | " << r.drop << " | " << r.fail << " | "
-         << r.invalid << " | " << r.not_completed << " | " << fmt("%.1f %%", 100 * r.sr) << " ("
-         << fmt("%.1f", 100 * r.sr_ci.low) << "-" << fmt("%.1f", 100 * r.sr_ci.high) << ") | "
-         << (r.executed ? fmt("%.3f", r.ece) : "-") << " (n=" << r.executed << ") | "
-         << fmt("%.1f %%", 100 * r.view_selection_share) << " |\n";
-      j["policies"].push_back({{"policy", r.policy}, {"episodes", r.episodes}, {"success", r.success}, {"drop", r.drop},
-                               {"fail", r.fail}, {"invalid", r.invalid}, {"not_completed", r.not_completed},
-                               {"sr", r.sr}, {"sr_ci", {r.sr_ci.low, r.sr_ci.high}}, {"ece", r.ece},
-                               {"executed", r.executed}, {"mean_times", r.mean_times},
-                               {"view_selection_share", r.view_selection_share},
-                               {"grasp_models", r.grasp_models}});
-    }
+    md << "# Benchmark results\n\n" << lines.size() << " episode lines from " << inputs.size() << " input(s).\n\n";
+    json j = table_json(rows, pairs);
+    write_policy_table(md, rows);
     // Which weights each policy's grasps came from: a comparison across models is not a
     // comparison of view policies.
     std::set<std::string> all_models;
@@ -188,16 +214,39 @@ int main(int argc, char** argv) {
     if (all_models.size() > 1)
       md << "\n**These episodes ran with " << all_models.size()
          << " grasp models (or some lines do not name theirs): read the comparisons with that in mind.**\n";
-    if (!pairs.empty()) {
-      md << "\n## Paired against " << reference << " (same seeds)\n\n"
-         << "| baseline | seeds | " << reference << " wins | baseline wins | SR difference | exact McNemar p |\n"
-         << "|---|---:|---:|---:|---:|---:|\n";
-      for (const auto& c : pairs) {
-        md << "| " << c.baseline << " | " << c.common_seeds << " | " << c.reference_wins << " | " << c.baseline_wins << " | "
-           << fmt("%+.1f pp", 100 * c.sr_difference) << " | " << fmt("%.3g", c.mcnemar_p) << " |\n";
-        j["paired"].push_back({{"baseline", c.baseline}, {"common_seeds", c.common_seeds}, {"reference_wins", c.reference_wins},
-                               {"baseline_wins", c.baseline_wins}, {"sr_difference", c.sr_difference},
-                               {"mcnemar_p", c.mcnemar_p}});
+    write_paired_table(md, pairs, reference, "Paired against " + reference + " (same seeds)");
+
+    // Seeds whose pile is also a grasp-dataset scene the model may have trained on: the same
+    // tables over the other seeds, so that the figures on unseen piles stand on their own.
+    std::map<std::uint32_t, std::string> seen;  // seed -> split
+    std::string held_summary;
+    for (const auto& l : lines) {
+      const std::string split = dataset_split(l);
+      if (split == "train" || split == "validation") seen[l.seed] = split;
+    }
+    if (!seen.empty()) {
+      std::string list;
+      for (const auto& [seed, split] : seen) list += (list.empty() ? "" : ", ") + std::to_string(seed) + " (" + split + ")";
+      const auto held = held_out_lines(lines);
+      md << "\n## Held-out piles only\n\n**" << seen.size() << " seed" << (seen.size() == 1 ? "" : "s") << " ("
+         << list << ") " << (seen.size() == 1 ? "makes" : "make") << " the same pile as a grasp-dataset scene of its train or validation split** (same seed, kind and "
+         << "object count): a model trained on the dataset may have seen that pile and its labels. The tables over the "
+         << "other seeds:\n\n";
+      json dataset_scenes = json::array();
+      for (const auto& [seed, split] : seen) dataset_scenes.push_back({{"seed", seed}, {"split", split}});
+      j["dataset_scenes"] = dataset_scenes;
+      if (held.empty()) {
+        md << "(no episode on another seed)\n";
+      } else {
+        const auto held_rows = policy_table(held);
+        const auto held_pairs = paired_comparisons(held, reference);
+        write_policy_table(md, held_rows);
+        write_paired_table(md, held_pairs, reference, "Held-out piles, paired against " + reference);
+        j["held_out"] = table_json(held_rows, held_pairs);
+        held_summary = "  held-out piles only (" + std::to_string(seen.size()) + " seeds are dataset train/validation scenes):\n";
+        for (const auto& r : held_rows)
+          held_summary += "    " + r.policy + ": " + std::to_string(r.success) + "/" + std::to_string(r.episodes) + " = " +
+                          fmt("%.1f %%", 100 * r.sr) + "\n";
       }
     }
     md << "\n## Mean time per module (s, completed episodes)\n\n| policy | scene | camera moves | mapping | inference | "
@@ -223,6 +272,7 @@ int main(int argc, char** argv) {
     for (const auto& r : rows)
       std::printf("  %-24s %4d episodes  SR %5.1f %%  ECE %.3f  (S %d / D %d / F %d / I %d / not completed %d)\n",
                   r.policy.c_str(), r.episodes, 100 * r.sr, r.ece, r.success, r.drop, r.fail, r.invalid, r.not_completed);
+    std::printf("%s", held_summary.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "agdds_benchmark_report: %s\n", e.what());

@@ -1,6 +1,7 @@
 #include "benchmark_stats.hpp"
 
 #include "agdds/grasp_eval/grasp_eval_metrics.hpp"
+#include "grasp_dataset_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -30,6 +31,8 @@ EpisodeLine parse_episode_line(const json& j) {
   l.seed = j.at("seed").get<std::uint32_t>();
   l.completed = j.at("completed").get<bool>();
   l.grasp_model = j.value("grasp_model", std::string());
+  l.scene = j.value("scene", std::string());
+  l.num_objects = j.value("num_objects", 0);
   if (l.completed) {
     l.outcome = j.at("outcome").get<std::string>();
     l.p_success = j.value("p_success", 0.0);
@@ -39,6 +42,23 @@ EpisodeLine parse_episode_line(const json& j) {
   if (j.contains("times"))
     for (const auto& [k, v] : j.at("times").items()) l.times[k] = v.get<double>();
   return l;
+}
+
+std::string dataset_split(const EpisodeLine& l) {
+  if (l.scene.empty() || l.seed >= grasp_dataset::kFirstHeldOutSeed) return "";
+  const grasp_dataset::SceneChoice c = grasp_dataset::scene_choice(l.seed);
+  // A single-object episode makes one object whatever its --objects said.
+  const bool same = c.kind == l.scene && (l.scene == "single" || c.objects == l.num_objects);
+  return same ? grasp_dataset::split_of(l.seed) : "";
+}
+
+std::vector<EpisodeLine> held_out_lines(const std::vector<EpisodeLine>& lines) {
+  std::vector<EpisodeLine> out;
+  for (const auto& l : lines) {
+    const std::string split = dataset_split(l);
+    if (split != "train" && split != "validation") out.push_back(l);
+  }
+  return out;
 }
 
 Interval wilson_interval(int k, int n) {

@@ -21,10 +21,23 @@ struct EpisodeLine {
   std::string failure;  ///< why it did not complete
   std::map<std::string, double> times;  ///< module -> seconds (ModuleTimes::to_json)
   std::string grasp_model;  ///< training-set hash of the grasp model; empty in lines written before it was recorded
+  std::string scene;        ///< pile, packed or single; empty when the line does not say
+  int num_objects = 0;
 };
 
 /// Parses a line; throws std::invalid_argument naming the missing field.
 EpisodeLine parse_episode_line(const nlohmann::json& j);
+
+/// The grasp dataset's split ("train", "validation" or "test") when the line's scene is one the
+/// grasp dataset's generator makes for that seed (same seed, kind and object count give the same
+/// settled pile: docs/grasp_dataset.md), whether or not the committed shards reach that seed yet;
+/// "" when it is not, when the seed is in the held-out range (grasp_dataset::kFirstHeldOutSeed on)
+/// or when the line does not name its scene. A model trained on the dataset may
+/// have seen a "train" or "validation" scene, its views and its labels.
+std::string dataset_split(const EpisodeLine& line);
+
+/// The lines whose scene is not a train or validation scene of the grasp dataset.
+std::vector<EpisodeLine> held_out_lines(const std::vector<EpisodeLine>& lines);
 
 struct Interval {
   double low = 0, high = 0;

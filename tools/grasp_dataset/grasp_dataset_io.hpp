@@ -25,6 +25,10 @@ struct SceneChoice {
 };
 SceneChoice scene_choice(std::uint64_t seed);
 
+/// Seeds from here on are never generated into the training dataset (docs/grasp_dataset.md):
+/// evaluation and benchmark runs use them for piles that no model has trained on.
+constexpr std::uint64_t kFirstHeldOutSeed = 1000000;
+
 /// The split a scene seed belongs to, by its last digit: 0-7 "train", 8 "validation", 9 "test".
 const char* split_of(std::uint64_t seed);
 

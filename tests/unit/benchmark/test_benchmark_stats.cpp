@@ -1,4 +1,5 @@
-// The benchmark's statistics on hand-computed cases, and agdds_benchmark_report on two shards.
+// The benchmark's statistics on hand-computed cases, the dataset-scene check, and
+// agdds_benchmark_report as a process.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -7,6 +8,7 @@
 #include <unistd.h>
 
 #include "benchmark_stats.hpp"
+#include "grasp_dataset_io.hpp"
 
 namespace agdds::benchmark {
 namespace {
@@ -100,6 +102,70 @@ TEST(BenchmarkStats, EachPolicyListsTheGraspModelsItsEpisodesRanWith) {
   EXPECT_EQ(rows[2].grasp_models, (std::set<std::string>{""}));
 }
 
+json pile_line(const std::string& method, int seed, const std::string& outcome, const std::string& scene, int objects) {
+  json j = line(method, seed, outcome, 0.9);
+  j["scene"] = scene;
+  j["num_objects"] = objects;
+  return j;
+}
+
+// The dataset generator's choices (agdds_grasp_dataset --list): seed 1 pile of 10 (train),
+// 0 packed 5 (train), 8 pile 5 (validation), 9 pile 5 (test), 11 single (train).
+TEST(BenchmarkStats, AnEpisodeOnTheSamePileAsADatasetSceneIsNamedWithItsSplit) {
+  auto split = [](int seed, const std::string& scene, int objects) {
+    return dataset_split(parse_episode_line(pile_line("activegrasp", seed, "success", scene, objects)));
+  };
+  EXPECT_EQ(split(1, "pile", 10), "train");
+  EXPECT_EQ(split(1, "pile", 9), "") << "another object count makes another pile";
+  EXPECT_EQ(split(0, "pile", 10), "") << "seed 0 is a packed scene in the dataset";
+  EXPECT_EQ(split(0, "packed", 5), "train");
+  EXPECT_EQ(split(8, "pile", 5), "validation");
+  EXPECT_EQ(split(9, "pile", 5), "test");
+  EXPECT_EQ(split(11, "single", 10), "train") << "a single-object episode makes one object whatever --objects says";
+  EXPECT_EQ(dataset_split(parse_episode_line(line("activegrasp", 1, "success", 0.9))), "") << "no scene in the line";
+  const grasp_dataset::SceneChoice held_out = grasp_dataset::scene_choice(1000001);  // split_of says "train"
+  EXPECT_EQ(split(1000001, held_out.kind, held_out.objects), "") << "the held-out seed range is never in the training dataset";
+
+  const std::vector<EpisodeLine> lines{parse_episode_line(pile_line("a", 1, "success", "pile", 10)),
+                                       parse_episode_line(pile_line("a", 8, "success", "pile", 5)),
+                                       parse_episode_line(pile_line("a", 9, "drop", "pile", 5)),
+                                       parse_episode_line(pile_line("a", 2, "drop", "pile", 10))};
+  const auto held = held_out_lines(lines);
+  ASSERT_EQ(held.size(), 2u);
+  EXPECT_EQ(held[0].seed, 9u);
+  EXPECT_EQ(held[1].seed, 2u);
+}
+
+TEST(BenchmarkReport, SeedsThatAreDatasetScenesAreNamedAndTheTablesRepeatedWithoutThem) {
+  char tmpl[] = "/tmp/agdds-bench-report-XXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  std::filesystem::create_directories(dir + "/in");
+  std::ofstream(dir + "/in/seeds.jsonl") << pile_line("activegrasp", 1, "success", "pile", 10).dump() << "\n"
+                                         << pile_line("fixed", 1, "drop", "pile", 10).dump() << "\n"
+                                         << pile_line("activegrasp", 2, "drop", "pile", 10).dump() << "\n"
+                                         << pile_line("fixed", 2, "success", "pile", 10).dump() << "\n"
+                                         << pile_line("activegrasp", 3, "success", "pile", 10).dump() << "\n"
+                                         << pile_line("fixed", 3, "success", "pile", 10).dump() << "\n";
+  const std::string cmd = std::string(AGDDS_BIN_BENCHMARK_REPORT) + " " + dir + "/in --out-dir " + dir + "/out > " + dir +
+                          "/log.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream md(dir + "/out/results.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| activegrasp | 3 | 2 | 1 |"), std::string::npos) << "the whole table first:\n" << text;
+  const auto held = text.find("## Held-out piles only");
+  ASSERT_NE(held, std::string::npos) << text;
+  EXPECT_NE(text.find("1 seed (1 (train)) makes the same pile", held), std::string::npos) << text;
+  EXPECT_NE(text.find("| activegrasp | 2 | 1 | 1 |", held), std::string::npos) << "seeds 2 and 3 only:\n" << text;
+  EXPECT_NE(text.find("| fixed | 2 | 2 | 0 |", held), std::string::npos) << text;
+  EXPECT_NE(text.find("| fixed | 2 | 0 | 1 |", held), std::string::npos) << "held-out paired row:\n" << text;
+  std::ifstream js(dir + "/out/results.json");
+  const json j = json::parse(js);
+  ASSERT_EQ(j.at("dataset_scenes").size(), 1u);
+  EXPECT_EQ(j.at("dataset_scenes")[0].at("seed"), 1);
+  EXPECT_EQ(j.at("held_out").at("policies")[0].at("episodes"), 2);
+}
+
 TEST(BenchmarkReport, TwoShardsMergeIntoOneTableWithPlots) {
   char tmpl[] = "/tmp/agdds-bench-report-XXXXXX";
   ASSERT_NE(mkdtemp(tmpl), nullptr);
@@ -120,6 +186,7 @@ TEST(BenchmarkReport, TwoShardsMergeIntoOneTableWithPlots) {
   EXPECT_NE(text.find("| fixed | 2 | 1 | 0 |"), std::string::npos) << "paired row:\n" << text;
   EXPECT_NE(text.find("per policy: activegrasp not recorded; fixed not recorded."), std::string::npos) << text;
   EXPECT_EQ(text.find("grasp models (or some"), std::string::npos) << "one (unrecorded) model only:\n" << text;
+  EXPECT_EQ(text.find("Held-out piles"), std::string::npos) << "lines without a scene are no dataset scene:\n" << text;
   for (const char* png : {"sr.png", "times.png", "reliability.png"})
     EXPECT_GT(std::filesystem::file_size(dir + "/out/" + png), 1000u) << png;
   std::ifstream log(dir + "/log.txt");
