@@ -7,7 +7,8 @@
 // pre-check first (a hand inside the scene at the pregrasp or grasp pose is a failure without
 // physics), else the floating-gripper physics trial; whether the arm could execute it is recorded.
 // One zstd-framed JSON record per scene is appended to the shard file; a rerun resumes after the
-// last complete scene. Progress with ETA on stderr.
+// last complete scene. Progress with ETA on stderr. --merge appends the scenes of other shard files
+// (a part of the range run by another job or machine, with the same settings) instead of generating.
 
 #include "agdds/cli/cli.hpp"
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -47,6 +49,7 @@ int run(int argc, char** argv) {
   std::string seeds = "0:10", out_dir = "data/grasp_dataset", out_file;
   grasp_dataset::SceneSettings s;
   bool quick = false, list = false;
+  std::vector<std::string> merge_files;
   app.add_option("--seeds", seeds, "scene seeds FIRST:END (END excluded); one shard file per range");
   app.add_option("--out-dir", out_dir, "folder of the shard files (created)");
   app.add_option("--out", out_file, "shard file (default: OUT_DIR/shard_FIRST_END.zst)");
@@ -58,6 +61,10 @@ int run(int argc, char** argv) {
   app.add_option("--steps-per-view", s.steps_per_view, "mapping steps after each view (the service's 1000)")
       ->check(agdds::cli::Range(0, 100000));
   app.add_option("--threads", s.threads, "mapping threads (results do not depend on it)")->check(agdds::cli::Range(1, 64));
+  app.add_option("--merge", merge_files,
+                 "append the scenes of these shard files (same settings) that are in --seeds and not yet in the shard, "
+                 "in seed order, and exit: a range generated in parts by several jobs or machines")
+      ->check(agdds::cli::ExistingFile);
   app.add_flag("--list", list, "print each seed's scene kind, object count and split, and exit");
   app.add_flag("--quick", quick, "tests: 50 mapping steps, up to 4 + 2 antipodal, 4 + 2 perturbed, 4 random candidates (unless given)");
   AGDDS_CLI_PARSE(app, argc, argv);
@@ -113,6 +120,26 @@ int run(int argc, char** argv) {
                                "); choose another --out");
     for (std::size_t i = 1; i < records.size(); ++i) done.insert(records[i].at("seed").get<std::uint64_t>());
     std::fprintf(stderr, "resuming %s: %zu of %lu scenes done\n", out_file.c_str(), done.size(), end - first);
+  }
+  if (!merge_files.empty()) {
+    std::map<std::uint64_t, json> incoming;  // by seed: appended in seed order
+    for (const std::string& f : merge_files) {
+      const auto records = grasp_dataset::read_shard(f);
+      if (records.empty() || !records[0].contains("settings") || records[0]["settings"] != header["settings"])
+        throw std::runtime_error(f + " was written with other settings than " + out_file + " (there: " +
+                                 (records.empty() ? std::string("no header") : records[0].value("settings", json()).dump()) +
+                                 ", here: " + header["settings"].dump() + "): nothing merged");
+      for (std::size_t i = 1; i < records.size(); ++i) {
+        const auto seed = records[i].at("seed").get<std::uint64_t>();
+        if (seed >= first && seed < end && !done.count(seed)) incoming.emplace(seed, records[i]);
+      }
+    }
+    if (!std::filesystem::exists(out_file) || std::filesystem::file_size(out_file) == 0)
+      grasp_dataset::append_record(out_file, header);
+    for (const auto& [seed, rec] : incoming) grasp_dataset::append_record(out_file, rec);
+    std::fprintf(stderr, "merged %zu scenes into %s: %zu of %lu scenes done\n", incoming.size(), out_file.c_str(),
+                 done.size() + incoming.size(), end - first);
+    return 0;
   }
   if (!std::filesystem::exists(out_file) || std::filesystem::file_size(out_file) == 0)
     grasp_dataset::append_record(out_file, header);

@@ -1,5 +1,6 @@
 // The grasp dataset: its shard format (zstd-framed JSON records, compact map points) and
-// agdds_grasp_dataset as a process (what one scene record holds, resuming after a killed run).
+// agdds_grasp_dataset as a process (what one scene record holds, resuming after a killed run,
+// merging a range made in parts).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -151,6 +152,25 @@ TEST_F(GraspDataset, GivenAKilledRunThenResumingGivesTheSameRecordsAsOneRun) {
   // No settings given: the shard goes on with its own (the defaults are not those of --quick).
   EXPECT_EQ(run_tool("--seeds 11:12 --out " + parts), 0);
   EXPECT_EQ(read_shard(parts), b) << "nothing added, the header unchanged";
+}
+
+TEST_F(GraspDataset, GivenAPartOfTheRangeMadeElsewhereThenMergeAppendsItsScenesOnceAndRefusesOtherSettings) {
+  const std::string part = (dir / "part.zst").string(), shard = (dir / "shard.zst").string();
+  const std::string settings = "--quick --antipodal 2 --perturbed 1 --random 1 --steps-per-view 10";
+  ASSERT_EQ(run_tool(settings + " --seeds 11:12 --out " + part), 0);  // seed 11: a single object
+  // The shard of seeds 10:12 takes seed 11 from the part without generating anything.
+  ASSERT_EQ(run_tool(settings + " --seeds 10:12 --out " + shard + " --merge " + part), 0);
+  const auto from_part = read_shard(part), merged = read_shard(shard);
+  ASSERT_EQ(merged.size(), 2u);
+  EXPECT_EQ(merged[0].at("seeds"), json::array({10, 12}));
+  EXPECT_EQ(merged[1], from_part[1]) << "the scene record is copied as it is";
+  ASSERT_EQ(run_tool(settings + " --seeds 10:12 --out " + shard + " --merge " + part), 0);
+  EXPECT_EQ(read_shard(shard).size(), 2u) << "a scene already there is not appended twice";
+  ASSERT_EQ(run_tool(settings + " --seeds 12:14 --out " + (dir / "other.zst").string() + " --merge " + part), 0);
+  EXPECT_EQ(read_shard((dir / "other.zst").string()).size(), 1u) << "seeds outside the range stay out";
+  EXPECT_NE(run_tool("--quick --antipodal 3 --seeds 10:12 --out " + (dir / "third.zst").string() + " --merge " + part), 0)
+      << "other settings: refused";
+  EXPECT_FALSE(std::filesystem::exists(dir / "third.zst")) << "a refused merge writes nothing";
 }
 
 }  // namespace
