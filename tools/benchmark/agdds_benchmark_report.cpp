@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "agdds/cli/cli.hpp"
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -81,12 +82,27 @@ int column_width(const std::vector<PolicyRow>& rows, int bar, int gap) {
 // Draws s centred on x.
 void centred_text(cv::Mat& m, const std::string& s, int x, int y) { text(m, s, x - text_width(s) / 2, y, 0.4); }
 
-// SR per policy, bars with the 95 % interval.
-void plot_sr(const std::vector<PolicyRow>& rows, const std::string& path) {
+// One SR bar with its 95 % interval, from x to x + width.
+void sr_bar(cv::Mat& m, const PolicyRow& r, int x, int width, int top, int h, const cv::Scalar& colour) {
+  const int y = top + h - static_cast<int>(h * r.sr);
+  cv::rectangle(m, cv::Point(x, y), cv::Point(x + width, top + h), colour, cv::FILLED);
+  const int lo = top + h - static_cast<int>(h * r.sr_ci.low), hi = top + h - static_cast<int>(h * r.sr_ci.high);
+  const int mid = x + width / 2, whisker = std::min(8, width / 3);
+  cv::line(m, cv::Point(mid, lo), cv::Point(mid, hi), cv::Scalar(0, 0, 0), 2);
+  cv::line(m, cv::Point(mid - whisker, lo), cv::Point(mid + whisker, lo), cv::Scalar(0, 0, 0), 2);
+  cv::line(m, cv::Point(mid - whisker, hi), cv::Point(mid + whisker, hi), cv::Scalar(0, 0, 0), 2);
+}
+
+// SR per policy, bars with the 95 % interval; with `held` (the tables over the held-out piles),
+// each policy's held-out bar stands beside its bar over every seed.
+void plot_sr(const std::vector<PolicyRow>& rows, const std::vector<PolicyRow>& held, const std::string& path) {
   const int bar = 60, gap = 30, left = 50, top = 30, h = 300;
+  const cv::Scalar all_colour(70, 130, 200), held_colour(230, 150, 60);  // RGB (write_png): blue, orange
   const int col = column_width(rows, bar, gap);
   const std::string title = "success rate per policy (95% Wilson interval)";
-  cv::Mat m = blank(std::max(left + static_cast<int>(rows.size()) * col + gap, left + text_width(title, 0.45) + 10), top + h + 70);
+  const int legend = held.empty() ? 0 : 20;
+  cv::Mat m = blank(std::max(left + static_cast<int>(rows.size()) * col + gap, left + text_width(title, 0.45) + 10),
+                    top + h + 70 + legend);
   for (int t = 0; t <= 10; t += 2) {
     const int y = top + h - h * t / 10;
     cv::line(m, cv::Point(left, y), cv::Point(m.cols - 10, y), cv::Scalar(225, 225, 225));
@@ -94,14 +110,24 @@ void plot_sr(const std::vector<PolicyRow>& rows, const std::string& path) {
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const int x = left + (col - bar) / 2 + static_cast<int>(i) * col;
-    const int y = top + h - static_cast<int>(h * rows[i].sr);
-    cv::rectangle(m, cv::Point(x, y), cv::Point(x + bar, top + h), cv::Scalar(70, 130, 200), cv::FILLED);
-    const int lo = top + h - static_cast<int>(h * rows[i].sr_ci.low), hi = top + h - static_cast<int>(h * rows[i].sr_ci.high);
-    cv::line(m, cv::Point(x + bar / 2, lo), cv::Point(x + bar / 2, hi), cv::Scalar(0, 0, 0), 2);
-    cv::line(m, cv::Point(x + bar / 2 - 8, lo), cv::Point(x + bar / 2 + 8, lo), cv::Scalar(0, 0, 0), 2);
-    cv::line(m, cv::Point(x + bar / 2 - 8, hi), cv::Point(x + bar / 2 + 8, hi), cv::Scalar(0, 0, 0), 2);
+    const auto h_row = std::find_if(held.begin(), held.end(), [&](const PolicyRow& r) { return r.policy == rows[i].policy; });
+    std::string label = fmt("%.0f%%", 100 * rows[i].sr) + " n=" + std::to_string(rows[i].episodes);
+    if (h_row == held.end()) {
+      sr_bar(m, rows[i], x, bar, top, h, all_colour);
+    } else {
+      sr_bar(m, rows[i], x, bar / 2 - 2, top, h, all_colour);
+      sr_bar(m, *h_row, x + bar / 2 + 2, bar / 2 - 2, top, h, held_colour);
+      label = fmt("%.0f", 100 * rows[i].sr) + " / " + fmt("%.0f%%", 100 * h_row->sr);
+    }
     centred_text(m, rows[i].policy, x + bar / 2, top + h + 18);
-    centred_text(m, fmt("%.0f%%", 100 * rows[i].sr) + " n=" + std::to_string(rows[i].episodes), x + bar / 2, top + h + 36);
+    centred_text(m, label, x + bar / 2, top + h + 36);
+  }
+  if (!held.empty()) {
+    const int y = top + h + 62;
+    cv::rectangle(m, cv::Point(left, y - 10), cv::Point(left + 12, y + 2), all_colour, cv::FILLED);
+    text(m, "every seed", left + 18, y, 0.4);
+    cv::rectangle(m, cv::Point(left + 110, y - 10), cv::Point(left + 122, y + 2), held_colour, cv::FILLED);
+    text(m, "held-out piles (no dataset train/validation scene)", left + 128, y, 0.4);
   }
   text(m, title, left, 20);
   write(m, path);
@@ -220,6 +246,7 @@ int main(int argc, char** argv) {
     // tables over the other seeds, so that the figures on unseen piles stand on their own.
     std::map<std::uint32_t, std::string> seen;  // seed -> split
     std::string held_summary;
+    std::vector<PolicyRow> held_rows_for_plot;
     for (const auto& l : lines) {
       const std::string split = dataset_split(l);
       if (split == "train" || split == "validation") seen[l.seed] = split;
@@ -243,6 +270,7 @@ int main(int argc, char** argv) {
         write_policy_table(md, held_rows);
         write_paired_table(md, held_pairs, reference, "Held-out piles, paired against " + reference);
         j["held_out"] = table_json(held_rows, held_pairs);
+        held_rows_for_plot = held_rows;
         held_summary = "  held-out piles only (" + std::to_string(seen.size()) + " seeds are dataset train/validation scenes):\n";
         for (const auto& r : held_rows)
           held_summary += "    " + r.policy + ": " + std::to_string(r.success) + "/" + std::to_string(r.episodes) + " = " +
@@ -257,8 +285,8 @@ int main(int argc, char** argv) {
          << t("inference_s") << " | " << t("view_selection_s") << " | " << t("execution_s") << " | " << t("total_s") << " | "
          << t("arm_motion_sim_s") << " |\n";
     }
-    md << "\n![SR](sr.png)\n\n![times](times.png)\n";
-    plot_sr(rows, (fs::path(out_dir) / "sr.png").string());
+    md << "\n![SR" << (held_rows_for_plot.empty() ? "" : " (every seed / held-out piles)") << "](sr.png)\n\n![times](times.png)\n";
+    plot_sr(rows, held_rows_for_plot, (fs::path(out_dir) / "sr.png").string());
     plot_times(rows, (fs::path(out_dir) / "times.png").string());
     for (const auto& r : rows)
       if (r.policy == reference && r.executed > 0) {

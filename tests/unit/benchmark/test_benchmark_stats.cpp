@@ -159,6 +159,8 @@ TEST(BenchmarkReport, SeedsThatAreDatasetScenesAreNamedAndTheTablesRepeatedWitho
   EXPECT_NE(text.find("| activegrasp | 2 | 1 | 1 |", held), std::string::npos) << "seeds 2 and 3 only:\n" << text;
   EXPECT_NE(text.find("| fixed | 2 | 2 | 0 |", held), std::string::npos) << text;
   EXPECT_NE(text.find("| fixed | 2 | 0 | 1 |", held), std::string::npos) << "held-out paired row:\n" << text;
+  EXPECT_NE(text.find("![SR (every seed / held-out piles)](sr.png)"), std::string::npos) << text;
+  EXPECT_GT(std::filesystem::file_size(dir + "/out/sr.png"), 1000u);
   std::ifstream js(dir + "/out/results.json");
   const json j = json::parse(js);
   ASSERT_EQ(j.at("dataset_scenes").size(), 1u);
