@@ -38,6 +38,22 @@ struct Recording {
   std::string setup_error;
 };
 
+// Bench pings and echoes readable in a recording that is still being written (0 while it cannot
+// be read yet).
+uint64_t flushed_bench_messages(const std::string& path) {
+  try {
+    mcap::Reader r(path);
+    std::set<uint16_t> bench;
+    for (const auto& [id, ch] : r.channels())
+      if (ch.topic == dds::topics::bench_ping().name || ch.topic == dds::topics::bench_echo().name) bench.insert(id);
+    uint64_t n = 0;
+    r.for_each_message([&](const mcap::Message& m) { n += bench.count(m.channel_id); });
+    return n;
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
 Recording& recording() {
   static Recording r;
   return r;
@@ -97,7 +113,12 @@ class RecorderContract : public ::testing::Test {
     while (echoed < kSamples && echoes.take(Millis(5000))) ++echoed;
     if (echoed != kSamples) rec.setup_error = "only " + std::to_string(echoed) + " echoes came back";
     // Let the last echoes reach the recorders and the killed one flush its chunk (0.1 s interval).
+    // Under a loaded ctest the recorder may lag behind the test's own reader: wait (up to 15 s)
+    // until its file holds every ping and echo before the kill, so what the kill is tested on is
+    // a file whose last flushed chunk is complete, not the recorder's scheduling.
     std::this_thread::sleep_for(Millis(1000));
+    for (int tries = 0; tries < 150 && flushed_bench_messages(rec.killed_file) < 2 * kSamples; ++tries)
+      std::this_thread::sleep_for(Millis(100));
     killed.child().signal(SIGKILL);
     for (auto* r : {&zstd, &plain}) {
       r->child().signal(SIGINT);
