@@ -38,16 +38,22 @@ struct Recording {
   std::string setup_error;
 };
 
+const mcap::Channel* channel_of(const mcap::Reader& r, const std::string& topic) {
+  for (const auto& [id, ch] : r.channels())
+    if (ch.topic == topic) return &ch;
+  return nullptr;
+}
+
 // Bench pings and echoes readable in a recording that is still being written (0 while it cannot
 // be read yet).
 uint64_t flushed_bench_messages(const std::string& path) {
   try {
     mcap::Reader r(path);
-    std::set<uint16_t> bench;
-    for (const auto& [id, ch] : r.channels())
-      if (ch.topic == dds::topics::bench_ping().name || ch.topic == dds::topics::bench_echo().name) bench.insert(id);
+    const mcap::Channel* ping = channel_of(r, dds::topics::bench_ping().name);
+    const mcap::Channel* echo = channel_of(r, dds::topics::bench_echo().name);
+    if (!ping || !echo) return 0;
     uint64_t n = 0;
-    r.for_each_message([&](const mcap::Message& m) { n += bench.count(m.channel_id); });
+    r.for_each_message([&](const mcap::Message& m) { n += m.channel_id == ping->id || m.channel_id == echo->id; });
     return n;
   } catch (const std::exception&) {
     return 0;
@@ -130,12 +136,6 @@ class RecorderContract : public ::testing::Test {
 
   void SetUp() override { ASSERT_TRUE(recording().setup_error.empty()) << recording().setup_error; }
 };
-
-const mcap::Channel* channel_of(const mcap::Reader& r, const std::string& topic) {
-  for (const auto& [id, ch] : r.channels())
-    if (ch.topic == topic) return &ch;
-  return nullptr;
-}
 
 // A recorded message's bytes as the BenchSample they carry, or nothing if they are not its CDR.
 std::optional<msg::BenchSample> decode_bench_sample(const mcap::Message& m) {

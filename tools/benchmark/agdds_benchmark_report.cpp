@@ -246,11 +246,9 @@ int main(int argc, char** argv) {
     // tables over the other seeds, so that the figures on unseen piles stand on their own.
     std::map<std::uint32_t, std::string> seen;  // seed -> split
     std::string held_summary;
-    std::vector<PolicyRow> held_rows_for_plot;
-    for (const auto& l : lines) {
-      const std::string split = dataset_split(l);
-      if (split == "train" || split == "validation") seen[l.seed] = split;
-    }
+    std::vector<PolicyRow> held_rows;  // empty unless some seeds are training piles and some are not
+    for (const auto& l : lines)
+      if (may_be_trained_on(l)) seen[l.seed] = dataset_split(l);
     if (!seen.empty()) {
       std::string list;
       for (const auto& [seed, split] : seen) list += (list.empty() ? "" : ", ") + std::to_string(seed) + " (" + split + ")";
@@ -265,12 +263,11 @@ int main(int argc, char** argv) {
       if (held.empty()) {
         md << "(no episode on another seed)\n";
       } else {
-        const auto held_rows = policy_table(held);
+        held_rows = policy_table(held);
         const auto held_pairs = paired_comparisons(held, reference);
         write_policy_table(md, held_rows);
         write_paired_table(md, held_pairs, reference, "Held-out piles, paired against " + reference);
         j["held_out"] = table_json(held_rows, held_pairs);
-        held_rows_for_plot = held_rows;
         held_summary = "  held-out piles only (" + std::to_string(seen.size()) + " seeds are dataset train/validation scenes):\n";
         for (const auto& r : held_rows)
           held_summary += "    " + r.policy + ": " + std::to_string(r.success) + "/" + std::to_string(r.episodes) + " = " +
@@ -285,8 +282,8 @@ int main(int argc, char** argv) {
          << t("inference_s") << " | " << t("view_selection_s") << " | " << t("execution_s") << " | " << t("total_s") << " | "
          << t("arm_motion_sim_s") << " |\n";
     }
-    md << "\n![SR" << (held_rows_for_plot.empty() ? "" : " (every seed / held-out piles)") << "](sr.png)\n\n![times](times.png)\n";
-    plot_sr(rows, held_rows_for_plot, (fs::path(out_dir) / "sr.png").string());
+    md << "\n![SR" << (held_rows.empty() ? "" : " (every seed / held-out piles)") << "](sr.png)\n\n![times](times.png)\n";
+    plot_sr(rows, held_rows, (fs::path(out_dir) / "sr.png").string());
     plot_times(rows, (fs::path(out_dir) / "times.png").string());
     for (const auto& r : rows)
       if (r.policy == reference && r.executed > 0) {

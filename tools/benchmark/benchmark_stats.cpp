@@ -52,12 +52,15 @@ std::string dataset_split(const EpisodeLine& l) {
   return same ? grasp_dataset::split_of(l.seed) : "";
 }
 
+bool may_be_trained_on(const EpisodeLine& l) {
+  const std::string split = dataset_split(l);
+  return split == "train" || split == "validation";
+}
+
 std::vector<EpisodeLine> held_out_lines(const std::vector<EpisodeLine>& lines) {
   std::vector<EpisodeLine> out;
-  for (const auto& l : lines) {
-    const std::string split = dataset_split(l);
-    if (split != "train" && split != "validation") out.push_back(l);
-  }
+  for (const auto& l : lines)
+    if (!may_be_trained_on(l)) out.push_back(l);
   return out;
 }
 

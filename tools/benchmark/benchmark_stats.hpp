@@ -36,6 +36,10 @@ EpisodeLine parse_episode_line(const nlohmann::json& j);
 /// have seen a "train" or "validation" scene, its views and its labels.
 std::string dataset_split(const EpisodeLine& line);
 
+/// Whether a model trained on the grasp dataset may have seen the line's pile: its dataset_split
+/// is "train" or "validation".
+bool may_be_trained_on(const EpisodeLine& line);
+
 /// The lines whose scene is not a train or validation scene of the grasp dataset.
 std::vector<EpisodeLine> held_out_lines(const std::vector<EpisodeLine>& lines);
 

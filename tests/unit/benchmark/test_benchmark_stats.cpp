@@ -136,10 +136,26 @@ TEST(BenchmarkStats, AnEpisodeOnTheSamePileAsADatasetSceneIsNamedWithItsSplit) {
   EXPECT_EQ(held[1].seed, 2u);
 }
 
-TEST(BenchmarkReport, SeedsThatAreDatasetScenesAreNamedAndTheTablesRepeatedWithoutThem) {
+// A fresh folder for one report run ("" when it cannot be made).
+std::string report_dir() {
   char tmpl[] = "/tmp/agdds-bench-report-XXXXXX";
-  ASSERT_NE(mkdtemp(tmpl), nullptr);
-  const std::string dir = tmpl;
+  return mkdtemp(tmpl) ? std::string(tmpl) : std::string();
+}
+
+// Runs agdds_benchmark_report on dir/in into dir/out (its output in dir/log.txt); returns its exit
+// status and, in `md`, the results.md it wrote.
+int run_report(const std::string& dir, std::string& md) {
+  const std::string cmd = std::string(AGDDS_BIN_BENCHMARK_REPORT) + " " + dir + "/in --out-dir " + dir + "/out > " + dir +
+                          "/log.txt 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream in(dir + "/out/results.md");
+  md.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return rc;
+}
+
+TEST(BenchmarkReport, SeedsThatAreDatasetScenesAreNamedAndTheTablesRepeatedWithoutThem) {
+  const std::string dir = report_dir();
+  ASSERT_FALSE(dir.empty());
   std::filesystem::create_directories(dir + "/in");
   std::ofstream(dir + "/in/seeds.jsonl") << pile_line("activegrasp", 1, "success", "pile", 10).dump() << "\n"
                                          << pile_line("fixed", 1, "drop", "pile", 10).dump() << "\n"
@@ -147,11 +163,8 @@ TEST(BenchmarkReport, SeedsThatAreDatasetScenesAreNamedAndTheTablesRepeatedWitho
                                          << pile_line("fixed", 2, "success", "pile", 10).dump() << "\n"
                                          << pile_line("activegrasp", 3, "success", "pile", 10).dump() << "\n"
                                          << pile_line("fixed", 3, "success", "pile", 10).dump() << "\n";
-  const std::string cmd = std::string(AGDDS_BIN_BENCHMARK_REPORT) + " " + dir + "/in --out-dir " + dir + "/out > " + dir +
-                          "/log.txt 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  std::ifstream md(dir + "/out/results.md");
-  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  std::string text;
+  ASSERT_EQ(run_report(dir, text), 0);
   EXPECT_NE(text.find("| activegrasp | 3 | 2 | 1 |"), std::string::npos) << "the whole table first:\n" << text;
   const auto held = text.find("## Held-out piles only");
   ASSERT_NE(held, std::string::npos) << text;
@@ -169,20 +182,16 @@ TEST(BenchmarkReport, SeedsThatAreDatasetScenesAreNamedAndTheTablesRepeatedWitho
 }
 
 TEST(BenchmarkReport, TwoShardsMergeIntoOneTableWithPlots) {
-  char tmpl[] = "/tmp/agdds-bench-report-XXXXXX";
-  ASSERT_NE(mkdtemp(tmpl), nullptr);
-  const std::string dir = tmpl;
+  const std::string dir = report_dir();
+  ASSERT_FALSE(dir.empty());
   std::filesystem::create_directories(dir + "/in/a");
   std::ofstream(dir + "/in/a/seeds_0_2.jsonl") << line("activegrasp", 0, "success", 0.9).dump() << "\n"
                                                << line("fixed", 0, "drop", 0.3).dump() << "\n";
   std::ofstream(dir + "/in/seeds_2_4.jsonl") << line("activegrasp", 2, "success", 0.8).dump() << "\n"
                                              << "{not json\n"
                                              << line("fixed", 2, "success", 0.6).dump() << "\n";
-  const std::string cmd = std::string(AGDDS_BIN_BENCHMARK_REPORT) + " " + dir + "/in --out-dir " + dir + "/out > " + dir +
-                          "/log.txt 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  std::ifstream md(dir + "/out/results.md");
-  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  std::string text;
+  ASSERT_EQ(run_report(dir, text), 0);
   EXPECT_NE(text.find("| activegrasp | 2 | 2 | 0 | 0 | 0 | 0 | 100.0 %"), std::string::npos) << text;
   EXPECT_NE(text.find("| fixed | 2 | 1 | 1 | 0 | 0 | 0 | 50.0 %"), std::string::npos) << text;
   EXPECT_NE(text.find("| fixed | 2 | 1 | 0 |"), std::string::npos) << "paired row:\n" << text;
