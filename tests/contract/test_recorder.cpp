@@ -343,7 +343,8 @@ TEST(RecorderFreeRunning, ARecorderJoiningA2MiBWriterAt80HzMissesNoSampleAfterIt
     testing::ServiceProcess rec(AGDDS_BIN_AGDDS_RECORD, "recorder_80hz_" + std::to_string(run), domain.id(),
                                 {"-o", file, "--include", "ag/bench/ping"});
     const auto rc = bench.child().wait(Millis(60000));
-    ASSERT_TRUE(rc.has_value()) << "dds_bench run did not end; log:\n" << bench.log_tail();
+    ASSERT_TRUE(rc.has_value()) << "dds_bench run did not end; log:\n" << bench.log_tail() << "\nrecorder log:\n"
+                                << rec.log_tail();
     ASSERT_EQ(*rc, 0) << "dds_bench run lost samples itself; log:\n" << bench.log_tail();
     rec.child().signal(SIGINT);
     const auto rec_rc = rec.child().wait(Millis(15000));
@@ -367,6 +368,8 @@ TEST(RecorderFreeRunning, ARecorderJoiningA2MiBWriterAt80HzMissesNoSampleAfterIt
     // About 600 MB per run: kept only when the run failed.
     if (!::testing::Test::HasFailure()) fs::remove(file);
   }
+  std::error_code ignored;
+  fs::remove(dir, ignored);  // only when empty: a failed run's file stays for inspection
 }
 
 }  // namespace

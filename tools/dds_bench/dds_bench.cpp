@@ -86,7 +86,9 @@ int run_bench(const dds::DdsOptions& options, const std::vector<double>& sizes_m
                                 "--readers", std::to_string(readers), "--log-level", "warn"};
   if (!options.profile_file.empty()) args.insert(args.end(), {"--dds-profile", options.profile_file});
   std::optional<process::ChildProcess> responder;
-  if (!responder_elsewhere) responder.emplace(process::ChildSpec{self, args, {}, ""});
+  process::ChildSpec responder_spec{self, args, {}, ""};
+  responder_spec.die_with_parent = true;  // a killed run must not leave its responder behind
+  if (!responder_elsewhere) responder.emplace(responder_spec);
 
   dds::Node node("dds_bench", options);
   dds::Writer<msg::BenchSample> ping(node, dds::topics::bench_ping(),

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,10 +47,16 @@ ChildProcess::ChildProcess(const ChildSpec& spec) : log_file_(spec.log_file) {
   if (pipe2(err_pipe, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
   const bool search_path = spec.executable.find('/') == std::string::npos;
 
+  const pid_t parent = getpid();
+  const bool die_with_parent = spec.die_with_parent;
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid_ == 0) {
     ::close(err_pipe[0]);
+    if (die_with_parent) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(128 + SIGTERM);  // the parent died before prctl took effect
+    }
     // Its own process group: stop() signals the whole group, so grandchildren (a shell's
     // commands, `ip netns exec` targets) go too, and a terminal's Ctrl-C reaches only the parent,
     // which then stops its children in order.

@@ -3,6 +3,8 @@
 #include <fstream>
 #include <string>
 #include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <thread>
@@ -58,6 +60,48 @@ TEST(ChildProcess, StopAlsoEndsTheChildsOwnChildren) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_TRUE(gone) << "the grandchild (a sleep) outlived stop()";
+}
+
+// A parent killed with SIGKILL runs no destructor: without die_with_parent its child (in a process
+// group of its own) ran on as an orphan, as dds_bench's responder did after a test killed its run.
+TEST(ChildProcess, DieWithParentEndsTheChildWhenTheParentIsKilled) {
+  const std::string pidfile = ::testing::TempDir() + "/orphan.pid";
+  std::remove(pidfile.c_str());
+  const pid_t parent = fork();
+  ASSERT_GE(parent, 0);
+  if (parent == 0) {  // the parent to be killed: starts a long child, says its pid, waits
+    ChildSpec spec{"/bin/sleep", {"30"}, {}, ""};
+    spec.die_with_parent = true;
+    ChildProcess c(spec);
+    if (FILE* f = std::fopen(pidfile.c_str(), "w")) {
+      std::fprintf(f, "%d\n", static_cast<int>(c.pid()));
+      std::fclose(f);
+    }
+    for (;;) pause();
+  }
+  int child = 0;
+  for (int i = 0; i < 250 && child == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (FILE* f = std::fopen(pidfile.c_str(), "r")) {
+      if (std::fscanf(f, "%d", &child) != 1) child = 0;
+      std::fclose(f);
+    }
+  }
+  ASSERT_GT(child, 0) << "the parent never started its child";
+  EXPECT_EQ(::kill(child, 0), 0) << "the child should run while its parent lives";
+  ::kill(parent, SIGKILL);
+  ::waitpid(parent, nullptr, 0);
+  bool gone = false;
+  for (int i = 0; i < 250 && !gone; ++i) {
+    std::ifstream stat("/proc/" + std::to_string(child) + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto paren = line.rfind(')');
+    gone = line.empty() || (paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] == 'Z');
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(gone) << "the child (a sleep) outlived its SIGKILLed parent";
+  if (!gone) ::kill(child, SIGKILL);
 }
 
 TEST(ChildProcess, WrongPathIsAnErrorAtStart) {

@@ -125,6 +125,7 @@ ServiceProcess::ServiceProcess(const std::string& executable, const std::string&
   spec.args.insert(spec.args.end(), extra_args.begin(), extra_args.end());
   spec.env = std::move(env);
   spec.log_file = make_temp_dir(service_name) + "/" + service_name + ".log";
+  spec.die_with_parent = true;  // a test killed by ctest's timeout leaves no service running
   child_ = std::make_unique<process::ChildProcess>(spec);
 }
 

@@ -17,6 +17,11 @@ struct ChildSpec {
   std::vector<std::string> args;                ///< without argv[0]
   std::map<std::string, std::string> env;       ///< added to (or overriding) the parent's env
   std::string log_file;                         ///< stdout+stderr go here; empty: inherit
+  /// SIGTERM the child when the parent dies, even by SIGKILL (its own process group keeps it out
+  /// of the parent's group otherwise, so it would run on as an orphan). Linux sends it when the
+  /// *thread* that started the child exits: start such children from a thread that lives as long
+  /// as the process (the main thread).
+  bool die_with_parent = false;
 };
 
 class ChildProcess {
