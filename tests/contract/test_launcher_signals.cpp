@@ -1,5 +1,5 @@
 // Ctrl-C on the main job: SIGINT to agdds_launch while arm_sim settles a pile, and while mapping trains, stops
-// every process within seconds; the orchestrator writes the interrupted episode's report (marked
+// every process within seconds (and SIGKILL of the launcher still stops its services); the orchestrator writes the interrupted episode's report (marked
 // interrupted, with the phase) and the launcher exits 130; no Fast DDS shared-memory file created
 // by the run is left in /dev/shm. Serial: the /dev/shm check must not see another test's
 // segments come and go.
@@ -7,6 +7,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -112,6 +113,56 @@ TEST(LauncherSignals, CtrlCWhileMappingTrainsStopsEverythingAndReportsTheEpisode
   const Interrupted r = interrupt_when("mapping: map v1 step 250/", R"(["--steps-per-view", "3000", "--downsample", "1"])",
                                        "--scene packed --seed 3 --objects 4");
   expect_clean_interrupt(r, "fixed");
+}
+
+// kill -9 of the launcher runs none of its stopping code: its services (each in a process group
+// of its own, so a terminal's Ctrl-C reaches only the launcher) used to run on as orphans, holding
+// the domain. Now the kernel sends each SIGTERM when the launcher dies, and they stop cleanly.
+TEST(LauncherSignals, SigkillOfTheLauncherStopsItsServices) {
+  testing::DomainLease domain;
+  const std::string dir = testing::make_temp_dir("launch_sigkill");
+  std::ofstream(dir + "/spec.yaml") << R"(
+name: contract_sigkill
+services:
+  - name: mapping
+    executable: mapping_service
+  - name: view_selection
+    executable: view_selection_service
+)";
+  const std::string bin_dir = fs::path(AGDDS_BIN_ARM_SIM_SERVICE).parent_path().string();
+  process::ChildProcess launcher({AGDDS_BIN_AGDDS_LAUNCH,
+                                  {dir + "/spec.yaml", "--bin-dir", bin_dir, "--run-dir", dir, "--domain",
+                                   std::to_string(domain.id())},
+                                  {},
+                                  dir + "/launch.log"});
+  ASSERT_TRUE(testing::wait_for_log(launcher, "all services READY", Millis(60000))) << launcher.log_tail(5000);
+  std::vector<int> pids;
+  const std::string log = launcher.log_tail(5000);
+  const std::regex ready("READY  pid ([0-9]+)");
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), ready); it != std::sregex_iterator(); ++it)
+    pids.push_back(std::stoi((*it)[1]));
+  ASSERT_EQ(pids.size(), 2u) << log;
+  auto running = [](int pid) {  // alive and not a zombie
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto paren = line.rfind(')');
+    return !line.empty() && paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] != 'Z';
+  };
+  for (int pid : pids) EXPECT_TRUE(running(pid)) << "service pid " << pid << " should run before the kill";
+  launcher.signal(SIGKILL);
+  launcher.wait(Millis(5000));
+  const auto t0 = Clock::now();
+  bool all_gone = false;
+  while (!all_gone && Clock::now() - t0 < std::chrono::seconds(15)) {
+    all_gone = std::none_of(pids.begin(), pids.end(), running);
+    if (!all_gone) std::this_thread::sleep_for(Millis(50));
+  }
+  std::printf("[ figures  ] services gone %.1f s after SIGKILL of the launcher\n",
+              std::chrono::duration<double>(Clock::now() - t0).count());
+  EXPECT_TRUE(all_gone) << "a service outlived its SIGKILLed launcher";
+  for (int pid : pids)
+    if (running(pid)) ::kill(pid, SIGKILL);
 }
 
 }  // namespace

@@ -114,8 +114,9 @@ int launch_main(int argc, char** argv) {
   // Each start of a service logs to its own file: logs/<name>.log, then <name>.restart1.log, ...
   auto start_service = [&](const launch::ProcessSpec& s, int restarts) {
     const std::string log = run_dir + "/logs/" + s.name + (restarts ? ".restart" + std::to_string(restarts) : "") + ".log";
-    return std::make_unique<process::ChildProcess>(
-        process::ChildSpec{resolve_executable(s.executable, bin_dir), child_args(s), {}, log});
+    process::ChildSpec child{resolve_executable(s.executable, bin_dir), child_args(s), {}, log};
+    child.die_with_parent = true;  // a launcher killed with SIGKILL leaves no service running
+    return std::make_unique<process::ChildProcess>(child);
   };
   for (const auto& s : spec.services) {
     Running r{s, nullptr, std::nullopt, 0, std::nullopt};
@@ -188,7 +189,9 @@ int launch_main(int argc, char** argv) {
     std::fflush(stdout);
     std::vector<std::string> args = child_args(spec.job);
     for (const auto& a : job_args) args.push_back(launch::expand(a, vars));
-    process::ChildProcess job({resolve_executable(spec.job.executable, bin_dir), args, {}, ""});
+    process::ChildSpec job_spec{resolve_executable(spec.job.executable, bin_dir), args, {}, ""};
+    job_spec.die_with_parent = true;
+    process::ChildProcess job(job_spec);
     // The job's output is this terminal's; watch the services while it runs.
     while (job.running() && !dds::shutdown_requested()) {
       for (auto& s : services)
