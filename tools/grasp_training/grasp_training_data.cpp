@@ -127,6 +127,11 @@ TrainingData load_training_data(const std::vector<std::string>& shard_paths, con
         continue;
       }
       const std::uint64_t seed = record.at("seed").get<std::uint64_t>();
+      // The benchmark and the evaluations rely on these seeds being piles no model has seen.
+      if (seed >= grasp_dataset::kFirstHeldOutSeed)
+        throw std::runtime_error(path + ": scene seed " + std::to_string(seed) + " is in the held-out range (>= " +
+                                 std::to_string(grasp_dataset::kFirstHeldOutSeed) +
+                                 ", docs/grasp_dataset.md): it must never be trained on; take it out of the shards");
       if (!settings.seed_ranges.empty() &&
           std::none_of(settings.seed_ranges.begin(), settings.seed_ranges.end(),
                        [&](const auto& r) { return seed >= r.first && seed <= r.second; }))

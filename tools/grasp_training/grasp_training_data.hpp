@@ -89,7 +89,9 @@ bool scene_from_record(const nlohmann::json& record, const TrainingDataSettings&
 /// Reads every shard (read_shard: a half-written last record is dropped), skips headers and records
 /// with an "error" field. "sampled" records (agdds_eval_grasp_model --export-labels: the model's own
 /// samples, labelled by the trial) add their grasps to the scene of the same seed and pose hash;
-/// the training-set hash covers them. Throws std::runtime_error on unreadable shards.
+/// the training-set hash covers them. Throws std::runtime_error on unreadable shards, and on a
+/// scene whose seed is in the held-out range (grasp_dataset::kFirstHeldOutSeed on), whatever
+/// the seed ranges asked for.
 TrainingData load_training_data(const std::vector<std::string>& shard_paths, const TrainingDataSettings& settings,
                                 const inference::GraspEnergyModel& model);
 

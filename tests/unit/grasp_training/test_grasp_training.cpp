@@ -179,6 +179,29 @@ TEST_F(GraspTraining, GivenSampledRecordsThenTheirGraspsJoinTheSceneOfTheSameSee
   std::filesystem::remove_all(extra_dir);
 }
 
+// Seeds from kFirstHeldOutSeed are the benchmark's and the evaluations' unseen piles: a shard that
+// holds one is refused outright, not filtered, so it cannot slip in through a seed range.
+TEST_F(GraspTraining, AShardWithAHeldOutSeedIsRefused) {
+  const inference::GraspEnergyModel model(small_architecture(), 1);
+  const std::filesystem::path held_dir = *dir_ / "held_out";
+  std::filesystem::create_directories(held_dir);
+  const std::string shard = (held_dir / "held_out.zst").string();
+  grasp_dataset::append_record(shard, {{"type", "header"}, {"tool", "test"}, {"format", 1}});
+  grasp_dataset::append_record(shard, box_scene_record(grasp_dataset::kFirstHeldOutSeed + 3, 2, 2));
+  std::vector<std::string> files = list_shards(dir_->string());
+  files.push_back(shard);
+  try {
+    load_training_data(files, {}, model);
+    ADD_FAILURE() << "a held-out seed was loaded for training";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("seed 1000003 is in the held-out range"), std::string::npos) << e.what();
+  }
+  TrainingDataSettings only_low;
+  only_low.seed_ranges = parse_seed_ranges("0-9");
+  EXPECT_THROW(load_training_data(files, only_low, model), std::runtime_error);
+  std::filesystem::remove_all(held_dir);
+}
+
 TEST_F(GraspTraining, NoiseScheduleIsTheReferences) {
   EXPECT_NEAR(noise_sigma(1.0), std::sqrt(0.75 / (2.0 * std::log(2.0))), 1e-15);
   EXPECT_NEAR(noise_sigma(1e-5), std::sqrt(1e-5), 1e-7);
