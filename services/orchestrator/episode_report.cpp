@@ -34,10 +34,12 @@ json summary_line(const EpisodeRecord& r) {
          {"active_views", r.options.method == "fixed" ? 0 : r.options.active_views},
          {"grasp_model", r.grasp_model},
          {"times", r.times.to_json()}};
+  if (r.options.min_grasp_width_m > 0) j["min_grasp_width_m"] = r.options.min_grasp_width_m;
   if (r.completed) {
     j["outcome"] = outcome_name(r.outcome->outcome());
     j["p_success"] = r.outcome->executed().p_success();
     j["executed_index"] = r.outcome->executed_index();
+    j["executed_width_m"] = r.outcome->executed().width_m();
     j["mean_entropy_final"] = r.mean_entropy_final;
   } else {
     j["failure"] = {{"phase", r.failed_phase}, {"reason", r.failure}};

@@ -295,7 +295,17 @@ Expected<void> execute(Episode& e) {
   const auto t = Clock::now();
   msg::GraspExecuteRequest r;
   r.episode_id(e.o.episode_id);
-  for (std::size_t i = 0; i < g->grasps().size() && i < e.o.execute_top; ++i) r.candidates().push_back(g->grasps()[i]);
+  int too_narrow = 0;
+  r.candidates(grasps_to_execute(g->grasps(), e.o.execute_top, e.o.min_grasp_width_m, &too_narrow));
+  if (too_narrow > 0)
+    e.progress(msg::PHASE_GRASP_EXECUTION, e.n(),
+               "grasp execution: " + std::to_string(too_narrow) + " grasp(s) narrower than " +
+                   std::to_string(e.o.min_grasp_width_m * 1000).substr(0, 4) + " mm passed over (no target between the fingers)");
+  if (r.candidates().empty()) {  // every sample is too narrow: the arm still tries the best, so the episode has an outcome
+    e.progress(msg::PHASE_GRASP_EXECUTION, e.n(), "grasp execution: no grasp is wide enough; sending the best anyway");
+    int none = 0;
+    r.candidates(grasps_to_execute(g->grasps(), e.o.execute_top, 0.0, &none));
+  }
   e.progress(msg::PHASE_GRASP_EXECUTION, e.n(),
              "grasp execution: the first the arm can reach of the " + std::to_string(r.candidates().size()) +
                  " best grasps (p_S " +
@@ -313,6 +323,7 @@ Expected<void> execute(Episode& e) {
                             {"mean_entropy", g->mean_entropy()},
                             {"best_p_success", g->grasps().empty() ? 0.0 : g->grasps().front().p_success()},
                             {"sent_to_arm", r.candidates().size()},
+                            {"too_narrow", too_narrow},
                             {"inference_compute_s", g->compute_s()},
                             {"grasp_model", g->grasp_model().to_string()},
                             {"picture", "grasps.png"}};
@@ -341,6 +352,21 @@ Expected<void> execute(Episode& e) {
 
 }  // namespace
 
+std::vector<msg::Grasp> grasps_to_execute(const std::vector<msg::Grasp>& grasps, std::uint32_t top, double min_width_m,
+                                          int* too_narrow) {
+  std::vector<msg::Grasp> out;
+  *too_narrow = 0;
+  for (const msg::Grasp& g : grasps) {
+    if (out.size() >= top) break;
+    if (g.width_m() < min_width_m) {
+      ++*too_narrow;
+      continue;
+    }
+    out.push_back(g);
+  }
+  return out;
+}
+
 const char* outcome_name(msg::GraspOutcomeKind kind) {
   switch (kind) {
     case msg::GRASP_SUCCESS: return "success";
@@ -368,7 +394,8 @@ EpisodeRecord run_episode(EpisodeServices& services, const EpisodeOptions& o) {
                               {"candidates", o.candidates}, {"lambda", o.lambda},
                               {"ig_grasps", o.ig_grasps}, {"ig_steps", o.ig_steps}, {"ig_fit_steps", o.ig_fit_steps},
                               {"exec_grasps", o.exec_grasps}, {"exec_steps", o.exec_steps},
-                              {"exec_fit_steps", o.exec_fit_steps}, {"execute_top", o.execute_top}}},
+                              {"exec_fit_steps", o.exec_fit_steps}, {"execute_top", o.execute_top},
+                              {"min_grasp_width_m", o.min_grasp_width_m}}},
                 {"views", json::array()},
                 {"maps", json::array()},
                 {"active_steps", json::array()}};

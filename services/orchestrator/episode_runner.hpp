@@ -35,6 +35,9 @@ struct EpisodeOptions {
   std::uint32_t ig_grasps = 512, ig_steps = 100, ig_fit_steps = 50;        ///< grasps for the entropy gradient
   std::uint32_t exec_grasps = 1024, exec_steps = 70, exec_fit_steps = 50;  ///< grasps for execution
   std::uint32_t execute_top = 64;      ///< execution candidates sent to arm_sim, best p_S first
+  /// Grasps whose predicted width (the extent of the map's target points between the fingers) is
+  /// below this are not sent to arm_sim: they close on (almost) nothing of the target. 0: all sent.
+  double min_grasp_width_m = 0;
   int view_retries = 3;                ///< next-best candidates tried when arm_sim cannot reach the best
   std::string out_dir;                 ///< report and pictures; empty: none written
 };
@@ -72,6 +75,11 @@ const char* outcome_name(msg::GraspOutcomeKind kind);
 /// Runs the episode, printing progress lines and publishing them on the episode progress topic;
 /// writes pictures into options.out_dir as it goes.
 EpisodeRecord run_episode(EpisodeServices& services, const EpisodeOptions& options);
+
+/// The execution candidates: the best `top` of `grasps` (sorted best p_S first) whose width_m is
+/// at least min_width_m, in that order; *too_narrow counts the grasps passed over on the way.
+std::vector<msg::Grasp> grasps_to_execute(const std::vector<msg::Grasp>& grasps, std::uint32_t top, double min_width_m,
+                                          int* too_narrow);
 
 /// The EpisodeResult message of a record.
 msg::EpisodeResult to_result_msg(const EpisodeRecord& record);

@@ -92,6 +92,11 @@ int main(int argc, char** argv) {
   app.add_option("--exec-fit-steps", o.exec_fit_steps, "noise-free steps for execution")->check(agdds::cli::Range(0, 1000));
   app.add_option("--execute-top", o.execute_top, "best grasps sent to arm_sim, which runs the first it can reach")
       ->check(agdds::cli::Range(1, 4096));
+  double min_grasp_width_mm = 0;
+  app.add_option("--min-grasp-width-mm", min_grasp_width_mm,
+                 "grasps narrower than this (the target's extent between the fingers, as inference predicts it) are "
+                 "not sent to arm_sim; 0: every grasp")
+      ->check(agdds::cli::Range(0.0, 100.0));
   app.add_option("--out", out_dir, "folder of the report and pictures (several episodes: a sub-folder each)");
   app.add_option("--results", results, "append one JSON line per episode here; episodes already completed in it are skipped");
   app.add_option("--service-timeout-s", timeouts.discovery_s, "how long to wait for a service to be there");
@@ -103,6 +108,7 @@ int main(int argc, char** argv) {
   app.add_option("--frame-timeout-s", timeouts.frame_s, "how long to wait for the frame after a move");
   app.add_option("--execute-timeout-s", timeouts.grasp_execution_s, "how long to wait for the grasp execution");
   AGDDS_CLI_PARSE(app, argc, argv);
+  o.min_grasp_width_m = min_grasp_width_mm / 1000.0;
   agdds::dds::setup_logging("orchestrator", dds_options.log_level);
   if (!episode_id.empty() && episodes > 1) {  // several methods are refused below
     std::fprintf(stderr, "orchestrator: --episode-id names one episode; leave it out with --episodes %d\n", episodes);
