@@ -142,27 +142,20 @@ services:
   for (auto it = std::sregex_iterator(log.begin(), log.end(), ready); it != std::sregex_iterator(); ++it)
     pids.push_back(std::stoi((*it)[1]));
   ASSERT_EQ(pids.size(), 2u) << log;
-  auto running = [](int pid) {  // alive and not a zombie
-    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-    std::string line;
-    std::getline(stat, line);
-    const auto paren = line.rfind(')');
-    return !line.empty() && paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] != 'Z';
-  };
-  for (int pid : pids) EXPECT_TRUE(running(pid)) << "service pid " << pid << " should run before the kill";
+  for (int pid : pids) EXPECT_TRUE(process::process_running(pid)) << "service pid " << pid << " should run before the kill";
   launcher.signal(SIGKILL);
   launcher.wait(Millis(5000));
   const auto t0 = Clock::now();
   bool all_gone = false;
   while (!all_gone && Clock::now() - t0 < std::chrono::seconds(15)) {
-    all_gone = std::none_of(pids.begin(), pids.end(), running);
+    all_gone = std::none_of(pids.begin(), pids.end(), [](int pid) { return process::process_running(pid); });
     if (!all_gone) std::this_thread::sleep_for(Millis(50));
   }
   std::printf("[ figures  ] services gone %.1f s after SIGKILL of the launcher\n",
               std::chrono::duration<double>(Clock::now() - t0).count());
   EXPECT_TRUE(all_gone) << "a service outlived its SIGKILLed launcher";
   for (int pid : pids)
-    if (running(pid)) ::kill(pid, SIGKILL);
+    if (process::process_running(pid)) ::kill(pid, SIGKILL);
 }
 
 }  // namespace

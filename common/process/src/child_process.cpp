@@ -146,4 +146,13 @@ std::string ChildProcess::log_tail(size_t max_bytes) const {
   return s.size() > max_bytes ? s.substr(s.size() - max_bytes) : s;
 }
 
+bool process_running(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(stat, line);
+  // "pid (comm) S ...": the state follows the last ')' (comm may hold parentheses).
+  const auto paren = line.rfind(')');
+  return paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] != 'Z';
+}
+
 }  // namespace agdds::process

@@ -44,19 +44,11 @@ TEST(ChildProcess, StopAlsoEndsTheChildsOwnChildren) {
   std::fclose(f);
   EXPECT_EQ(::kill(grandchild, 0), 0) << "grandchild should be running before stop";
   c.stop(std::chrono::milliseconds(2000));
-  // Gone: no such process, or a zombie waiting for its new parent (pid 1 of a container may reap
-  // late or never) - kill(pid, 0) still succeeds on a zombie.
-  auto ended = [](int pid) {
-    if (::kill(pid, 0) != 0) return true;
-    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-    std::string line;
-    std::getline(stat, line);
-    const auto paren = line.rfind(')');
-    return paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] == 'Z';
-  };
+  // Gone: no such process, or a zombie waiting for its new parent - kill(pid, 0) still succeeds on
+  // a zombie, process_running does not.
   bool gone = false;
   for (int i = 0; i < 100 && !gone; ++i) {
-    gone = ended(grandchild);
+    gone = !process_running(grandchild);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_TRUE(gone) << "the grandchild (a sleep) outlived stop()";
@@ -88,16 +80,12 @@ TEST(ChildProcess, DieWithParentEndsTheChildWhenTheParentIsKilled) {
     }
   }
   ASSERT_GT(child, 0) << "the parent never started its child";
-  EXPECT_EQ(::kill(child, 0), 0) << "the child should run while its parent lives";
+  EXPECT_TRUE(process_running(child)) << "the child should run while its parent lives";
   ::kill(parent, SIGKILL);
   ::waitpid(parent, nullptr, 0);
   bool gone = false;
   for (int i = 0; i < 250 && !gone; ++i) {
-    std::ifstream stat("/proc/" + std::to_string(child) + "/stat");
-    std::string line;
-    std::getline(stat, line);
-    const auto paren = line.rfind(')');
-    gone = line.empty() || (paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] == 'Z');
+    gone = !process_running(child);
     if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_TRUE(gone) << "the child (a sleep) outlived its SIGKILLed parent";

@@ -56,4 +56,9 @@ class ChildProcess {
   std::string log_file_;
 };
 
+/// True while process `pid` (any process, not only a child of ours) exists and is not a zombie:
+/// a zombie waits for a parent to reap it (an orphan's new parent, pid 1 of a container, may reap
+/// late or never), but it runs no more code.
+bool process_running(pid_t pid);
+
 }  // namespace agdds::process
