@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 
@@ -28,6 +29,12 @@ EpisodeLine parse_episode_line(const json& j) {
   EpisodeLine l;
   l.policy = j.at("method").get<std::string>();
   if (j.contains("tag") && !j.at("tag").get<std::string>().empty()) l.policy += "-" + j.at("tag").get<std::string>();
+  // Another execution rule is another policy: its episodes never merge into the plain one's row.
+  if (const double w = j.value("min_grasp_width_m", 0.0); w > 0) {
+    char mm[32];
+    std::snprintf(mm, sizeof mm, "-minwidth%gmm", w * 1000.0);
+    l.policy += mm;
+  }
   l.seed = j.at("seed").get<std::uint32_t>();
   l.completed = j.at("completed").get<bool>();
   l.grasp_model = j.value("grasp_model", std::string());

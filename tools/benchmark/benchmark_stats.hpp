@@ -13,7 +13,8 @@ namespace agdds::benchmark {
 
 /// One episode line as the orchestrator writes it (summary_line).
 struct EpisodeLine {
-  std::string policy;   ///< method, plus "-" + tag for an ablation setting
+  std::string policy;   ///< method, plus "-" + tag for an ablation setting, plus "-minwidth<W>mm" when the
+                        ///< orchestrator passed grasps narrower than W over (--min-grasp-width-mm)
   std::uint32_t seed = 0;
   bool completed = false;
   std::string outcome;  ///< success, drop, fail, invalid (completed episodes)

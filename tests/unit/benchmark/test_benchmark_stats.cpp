@@ -81,6 +81,8 @@ TEST(BenchmarkStats, TableCountsOutcomesKeepsTheLastLinePerSeedAndPairsOnCommonS
   json tagged = line("activegrasp", 0, "success", 0.9);
   tagged["tag"] = "n128";
   EXPECT_EQ(parse_episode_line(tagged).policy, "activegrasp-n128");
+  tagged["min_grasp_width_m"] = 0.005;
+  EXPECT_EQ(parse_episode_line(tagged).policy, "activegrasp-n128-minwidth5mm") << "another execution rule, another row";
   EXPECT_THROW(parse_episode_line(json{{"seed", 1}}), std::invalid_argument);
 }
 
