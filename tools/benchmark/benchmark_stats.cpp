@@ -14,10 +14,13 @@ namespace {
 
 using json = nlohmann::json;
 
-// The last line per (policy, seed): a re-run of an episode replaces it.
+// The last line per (policy, seed): a re-run of an episode replaces it. An interrupted episode
+// (SIGINT/SIGTERM: someone stopped the run) is no outcome of the system and is left out; the
+// runner retries it when the run resumes.
 std::map<std::pair<std::string, std::uint32_t>, EpisodeLine> latest(const std::vector<EpisodeLine>& lines) {
   std::map<std::pair<std::string, std::uint32_t>, EpisodeLine> out;
-  for (const auto& l : lines) out[{l.policy, l.seed}] = l;
+  for (const auto& l : lines)
+    if (!l.interrupted) out[{l.policy, l.seed}] = l;
   return out;
 }
 
@@ -45,6 +48,7 @@ EpisodeLine parse_episode_line(const json& j) {
     l.p_success = j.value("p_success", 0.0);
   } else {
     l.failure = j.contains("failure") ? j.at("failure").value("reason", std::string()) : std::string();
+    l.interrupted = j.value("interrupted", false);
   }
   if (j.contains("times"))
     for (const auto& [k, v] : j.at("times").items()) l.times[k] = v.get<double>();

@@ -20,6 +20,7 @@ struct EpisodeLine {
   std::string outcome;  ///< success, drop, fail, invalid (completed episodes)
   double p_success = 0;
   std::string failure;  ///< why it did not complete
+  bool interrupted = false;  ///< stopped by SIGINT/SIGTERM: not counted in any table
   std::map<std::string, double> times;  ///< module -> seconds (ModuleTimes::to_json)
   std::string grasp_model;  ///< training-set hash of the grasp model; empty in lines written before it was recorded
   std::string scene;        ///< pile, packed or single; empty when the line does not say

@@ -86,6 +86,32 @@ TEST(BenchmarkStats, TableCountsOutcomesKeepsTheLastLinePerSeedAndPairsOnCommonS
   EXPECT_THROW(parse_episode_line(json{{"seed", 1}}), std::invalid_argument);
 }
 
+// Ctrl-C of a benchmark run writes the interrupted episode's line (completed false, interrupted
+// true); it is no failure of the policy: tables leave it out, and the rerun's line counts.
+TEST(BenchmarkStats, InterruptedEpisodesAreLeftOutOfTheTables) {
+  json stopped = line("activegrasp", 3, "aborted", 0);
+  stopped["interrupted"] = true;
+  stopped["failure"] = {{"phase", "scene"}, {"reason", "arm_sim: interrupted by SIGTERM"}};
+  std::vector<EpisodeLine> lines;
+  for (const json& j : {line("activegrasp", 1, "success", 0.9), stopped, line("fixed", 1, "drop", 0.8),
+                        line("fixed", 3, "success", 0.9)})
+    lines.push_back(parse_episode_line(j));
+  EXPECT_TRUE(lines[1].interrupted);
+  std::vector<PolicyRow> rows = policy_table(lines);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].policy, "activegrasp");
+  EXPECT_EQ(rows[0].episodes, 1);
+  EXPECT_EQ(rows[0].not_completed, 0);
+  EXPECT_DOUBLE_EQ(rows[0].sr, 1.0);
+  const std::vector<PairedComparison> pairs = paired_comparisons(lines, "activegrasp");
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0].common_seeds, 1) << "seed 3 has no activegrasp outcome";
+  lines.push_back(parse_episode_line(line("activegrasp", 3, "drop", 0.7)));  // the resumed run
+  rows = policy_table(lines);
+  EXPECT_EQ(rows[0].episodes, 2);
+  EXPECT_EQ(paired_comparisons(lines, "activegrasp")[0].common_seeds, 2);
+}
+
 TEST(BenchmarkStats, EachPolicyListsTheGraspModelsItsEpisodesRanWith) {
   json a = line("activegrasp", 0, "success", 0.9), b = line("activegrasp", 1, "drop", 0.6);
   json c = line("fixed", 0, "success", 0.8), aborted = line("fixed", 1, "aborted", 0);
