@@ -56,6 +56,13 @@ int main(int argc, char** argv) {
   std::string seed_ranges;
   app.add_option("--seeds", seed_ranges, "use only these scene seeds, e.g. 0-10,25-28 (default: every scene)");
   app.add_option("--yaw-copies", data_settings.yaw_copies, "maps turned about the vertical for augmentation (1 = none)")->check(agdds::cli::Range(1, 64))->capture_default_str();
+  app.add_option("--empty-grasp-negatives", data_settings.empty_grasp_negatives,
+                 "failures added per scene without physics: labelled grasps moved off the target until their fingers "
+                 "hold no target point of any map (0 = none)")
+      ->check(agdds::cli::Range(0, 10000))->capture_default_str();
+  app.add_option("--empty-grasp-margin-m", data_settings.empty_grasp_margin_m,
+                 "how far from the fingers' sweep every target point must stay for such a negative")
+      ->check(agdds::cli::Range(0.0, 0.1))->capture_default_str();
   app.add_option("--hidden-units", architecture.hidden_units, "hidden units of both layers")->capture_default_str();
   app.add_option("--pose-feature-scale", architecture.pose_feature_scale_m,
                  "the TCP offset from the target centre enters as t / this, in metres (0 = not an input)")
@@ -96,6 +103,8 @@ int main(int argc, char** argv) {
     if (data.sampled_grasps || data.skipped_sampled_records)
       std::printf("  sampled grasps (the model's own, labelled by the trial): %d merged into their scenes, %d records "
                   "without a matching scene\n", data.sampled_grasps, data.skipped_sampled_records);
+    std::printf("  labels whose fingers hold no target point of any map: %d (successes %d); empty-grasp negatives "
+                "added: %d\n", data.empty_labels, data.empty_label_successes, data.empty_grasp_negatives);
     std::fflush(stdout);
 
     GraspTrainer trainer(settings, data, std::move(model));

@@ -5,10 +5,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 
+#include "agdds/grasp/se3_noise.hpp"
+#include "agdds/inference/grasp_inference.hpp"
 #include "grasp_dataset_io.hpp"
 
 namespace agdds::grasp_training {
@@ -112,6 +115,50 @@ bool scene_from_record(const json& record, const TrainingDataSettings& settings,
   return true;
 }
 
+namespace {
+
+// Every map's target points of a scene, in the world frame.
+Eigen::Matrix3Xd scene_target_points_world(const TrainingScene& scene) {
+  Eigen::Index n = 0;
+  for (const TrainingMap& m : scene.maps) n += m.points.target.cols();
+  Eigen::Matrix3Xd out(3, n);
+  Eigen::Index at = 0;
+  for (const TrainingMap& m : scene.maps) {
+    out.middleCols(at, m.points.target.cols()) = m.points.target.colwise() + m.points.centre_world;
+    at += m.points.target.cols();
+  }
+  return out;
+}
+
+}  // namespace
+
+int add_empty_grasp_negatives(TrainingScene& scene, int count, double margin_m) {
+  if (count <= 0 || scene.world_T_tcp.empty() || scene.maps.empty()) return 0;
+  const Eigen::Matrix3Xd target = scene_target_points_world(scene);
+  std::mt19937_64 rng(grasp::sample_stream_seed(scene.seed, 0xE6E6));
+  std::uniform_int_distribution<std::size_t> pick(0, scene.world_T_tcp.size() - 1);
+  std::uniform_real_distribution<double> distance(0.02, 0.08);
+  std::normal_distribution<double> normal;
+  int added = 0;
+  for (int k = 0; k < count; ++k) {
+    for (int draw = 0; draw < 20; ++draw) {
+      Pose g = scene.world_T_tcp[pick(rng)];
+      Eigen::Vector3d direction(normal(rng), normal(rng), normal(rng));
+      if (direction.norm() < 1e-9) continue;
+      g.translation() += distance(rng) * direction.normalized();
+      const Eigen::Vector3d turn = 0.15 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      g.linear() = (g.linear() * Eigen::AngleAxisd(turn.norm(), turn.norm() > 0 ? turn.normalized() : Eigen::Vector3d::UnitZ()))
+                       .eval();
+      if (inference::finger_sweep_holds_any(target, g, margin_m)) continue;
+      scene.world_T_tcp.push_back(g);
+      scene.success.push_back(0);
+      ++added;
+      break;
+    }
+  }
+  return added;
+}
+
 TrainingData load_training_data(const std::vector<std::string>& shard_paths, const TrainingDataSettings& settings,
                                 const inference::GraspEnergyModel& model) {
   std::map<std::uint64_t, json> by_seed;  // first record of each seed wins
@@ -155,9 +202,17 @@ TrainingData load_training_data(const std::vector<std::string>& shard_paths, con
       continue;
     }
     fnv1a(hash, record.dump());
+    const Eigen::Matrix3Xd target = scene_target_points_world(scene);
+    for (std::size_t g = 0; g < scene.world_T_tcp.size(); ++g)
+      if (!inference::finger_sweep_holds_any(target, scene.world_T_tcp[g], 0.0))
+        ++data.empty_labels, data.empty_label_successes += scene.success[g];
+    data.empty_grasp_negatives += add_empty_grasp_negatives(scene, settings.empty_grasp_negatives, settings.empty_grasp_margin_m);
     data.seeds.push_back(seed);
     data.scenes.push_back(std::move(scene));
   }
+  if (settings.empty_grasp_negatives > 0)  // other labels, so another training set
+    fnv1a(hash, "empty_grasp_negatives " + std::to_string(settings.empty_grasp_negatives) + " margin " +
+                    std::to_string(settings.empty_grasp_margin_m));
   char text[32];
   std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
   data.hash = text;

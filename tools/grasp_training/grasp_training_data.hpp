@@ -61,6 +61,11 @@ struct TrainingDataSettings {
   double probability_clamp = 1e-4;
   /// Copies of every map turned about the vertical (training augmentation); 1 = none.
   int yaw_copies = 8;
+  /// Empty-grasp negatives per scene (0 = none): failures known without physics, a labelled grasp
+  /// of the scene moved 2-8 cm and turned (add_empty_grasp_negatives) until its fingers' sweep,
+  /// grown by empty_grasp_margin_m, holds no target point of any of the scene's maps.
+  int empty_grasp_negatives = 0;
+  double empty_grasp_margin_m = 0.01;
 };
 
 struct TrainingData {
@@ -72,6 +77,10 @@ struct TrainingData {
   int skipped_sampled_records = 0;     ///< "sampled" records without a scene of the same seed and pose hash
   int skipped_maps = 0;                ///< maps the extraction refused (the reason is the service's)
   int skipped_scenes = 0;              ///< scenes with no usable map or no grasp
+  int empty_grasp_negatives = 0;       ///< failures added by add_empty_grasp_negatives
+  /// Loaded labels whose fingers' sweep (no margin) holds no target point of any of their scene's
+  /// maps, and how many of those are successes: how much the labels already teach of empty grasps.
+  int empty_labels = 0, empty_label_successes = 0;
 
   /// Every (scene, map, grasp) of `split`, in scene, map, grasp order.
   std::vector<TrainingItem> items(Split split) const;
@@ -85,6 +94,12 @@ struct TrainingData {
 /// scene has no grasp.
 bool scene_from_record(const nlohmann::json& record, const TrainingDataSettings& settings,
                        const inference::GraspEnergyModel& model, TrainingScene* out, int* skipped_maps);
+
+/// Adds up to `count` failures to `scene` (its maps must be loaded): each a labelled grasp of the
+/// scene, drawn from a stream of the scene's seed, moved 2-8 cm in a random direction and turned by
+/// up to about 0.3 rad, kept when no target point of any map (in the world) lies in its fingers'
+/// sweep grown by margin_m (at most 20 draws each). Returns how many were added.
+int add_empty_grasp_negatives(TrainingScene& scene, int count, double margin_m);
 
 /// Reads every shard (read_shard: a half-written last record is dropped), skips headers and records
 /// with an "error" field. "sampled" records (agdds_eval_grasp_model --export-labels: the model's own

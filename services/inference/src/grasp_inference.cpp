@@ -18,18 +18,34 @@ GraspInference::GraspInference(GraspModelFile model, MapPointSettings points, in
 
 GraspInference::~GraspInference() = default;
 
-double predicted_width_m(const ScenePoints& points, const Pose& centre_T_tcp) {
+namespace {
+
+// The fingers' sweep in the tcp frame, grown by margin_m: |y| < finger width / 2, z over the finger
+// length, |x| < the stroke.
+bool in_finger_sweep(const Eigen::Vector3d& p_tcp, double margin_m) {
   using G = grasp::PandaLikeGripper;
+  return std::abs(p_tcp.y()) <= 0.5 * G::kFingerWidthM + margin_m && p_tcp.z() >= G::kFingerBaseZM - margin_m &&
+         p_tcp.z() <= G::kFingerBaseZM + G::kFingerLengthM + margin_m && std::abs(p_tcp.x()) <= G::kFingerStrokeM + margin_m;
+}
+
+}  // namespace
+
+double predicted_width_m(const ScenePoints& points, const Pose& centre_T_tcp) {
   const Pose tcp_T_centre = centre_T_tcp.inverse();
   double lo = 1e9, hi = -1e9;
   for (int k = 0; k < points.target.cols(); ++k) {
     const Eigen::Vector3d p = tcp_T_centre * points.target.col(k);
-    if (std::abs(p.y()) > 0.5 * G::kFingerWidthM || p.z() < G::kFingerBaseZM ||
-        p.z() > G::kFingerBaseZM + G::kFingerLengthM || std::abs(p.x()) > G::kFingerStrokeM)
-      continue;
+    if (!in_finger_sweep(p, 0.0)) continue;
     lo = std::min(lo, p.x()), hi = std::max(hi, p.x());
   }
   return hi >= lo ? hi - lo : 0.0;
+}
+
+bool finger_sweep_holds_any(const Eigen::Matrix3Xd& points, const Pose& parent_T_tcp, double margin_m) {
+  const Pose tcp_T_parent = parent_T_tcp.inverse();
+  for (int k = 0; k < points.cols(); ++k)
+    if (in_finger_sweep(tcp_T_parent * points.col(k), margin_m)) return true;
+  return false;
 }
 
 Expected<GraspSampleResult> GraspInference::sample(const splat::GaussianMap& map, const GraspRequest& r) const {

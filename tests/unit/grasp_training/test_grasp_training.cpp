@@ -18,6 +18,7 @@
 
 #include "agdds/grasp/gripper.hpp"
 #include "agdds/grasp/se3_noise.hpp"
+#include "agdds/inference/grasp_inference.hpp"
 #include "agdds/inference/grasp_model_file.hpp"
 #include "agdds/splat/thread_pool.hpp"
 #include "average_precision.hpp"
@@ -177,6 +178,49 @@ TEST_F(GraspTraining, GivenSampledRecordsThenTheirGraspsJoinTheSceneOfTheSameSee
   EXPECT_EQ(with.scenes[4].world_T_tcp.size(), plain.scenes[4].world_T_tcp.size());
   EXPECT_NE(with.hash, plain.hash) << "the training-set hash covers the merged grasps";
   std::filesystem::remove_all(extra_dir);
+}
+
+// Empty-grasp negatives: failures known without physics, near the scene's labels, with no target
+// point of any map in the fingers' sweep grown by the margin; the same poses on every load, and
+// another training-set hash.
+TEST_F(GraspTraining, EmptyGraspNegativesHoldNoTargetPointAndAreDeterministic) {
+  const inference::GraspEnergyModel model(small_architecture(), 1);
+  const TrainingData plain = load_training_data(list_shards(dir_->string()), {}, model);
+  EXPECT_EQ(plain.empty_grasp_negatives, 0);
+  EXPECT_GT(plain.empty_labels, 0) << "the random failures near the box include empty grasps";
+  EXPECT_EQ(plain.empty_label_successes, 0) << "every top-down success closes on the box";
+  TrainingDataSettings with_settings;
+  with_settings.empty_grasp_negatives = 6;
+  with_settings.empty_grasp_margin_m = 0.01;
+  const TrainingData with = load_training_data(list_shards(dir_->string()), with_settings, model);
+  EXPECT_NE(with.hash, plain.hash);
+  EXPECT_GE(with.empty_grasp_negatives, 10 * 5) << "most draws find a pose that misses the box";
+  EXPECT_LE(with.empty_grasp_negatives, 10 * 6);
+  int added = 0;
+  for (std::size_t s = 0; s < with.scenes.size(); ++s) {
+    const TrainingScene& a = plain.scenes[s];
+    const TrainingScene& b = with.scenes[s];
+    ASSERT_GE(b.world_T_tcp.size(), a.world_T_tcp.size());
+    for (std::size_t g = a.world_T_tcp.size(); g < b.world_T_tcp.size(); ++g, ++added) {
+      EXPECT_EQ(b.success[g], 0);
+      for (const TrainingMap& m : b.maps) {
+        const Eigen::Matrix3Xd target_world = m.points.target.colwise() + m.points.centre_world;
+        EXPECT_FALSE(inference::finger_sweep_holds_any(target_world, b.world_T_tcp[g], 0.0099));
+      }
+      double nearest = 1e9;  // 2-8 cm from one of the scene's labels
+      for (std::size_t l = 0; l < a.world_T_tcp.size(); ++l)
+        nearest = std::min(nearest, (a.world_T_tcp[l].translation() - b.world_T_tcp[g].translation()).norm());
+      EXPECT_LE(nearest, 0.08 + 1e-9);
+    }
+  }
+  EXPECT_EQ(added, with.empty_grasp_negatives);
+  const TrainingData again = load_training_data(list_shards(dir_->string()), with_settings, model);
+  EXPECT_EQ(again.hash, with.hash);
+  for (std::size_t s = 0; s < with.scenes.size(); ++s) {
+    ASSERT_EQ(again.scenes[s].world_T_tcp.size(), with.scenes[s].world_T_tcp.size());
+    for (std::size_t g = 0; g < with.scenes[s].world_T_tcp.size(); ++g)
+      EXPECT_TRUE(again.scenes[s].world_T_tcp[g].isApprox(with.scenes[s].world_T_tcp[g], 0.0));
+  }
 }
 
 // Seeds from kFirstHeldOutSeed are the benchmark's and the evaluations' unseen piles: a shard that

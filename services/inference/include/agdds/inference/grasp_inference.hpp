@@ -80,4 +80,9 @@ class GraspInference {
 /// z over the finger length, |x| < the stroke); 0 when none is there.
 double predicted_width_m(const ScenePoints& points, const Pose& centre_T_tcp);
 
+/// Whether any of `points` (columns, in the frame of parent_T_tcp's parent) lies inside the fingers'
+/// sweep of predicted_width_m grown by margin_m on every side: false means the closing fingers
+/// hold nothing of those points (training's empty-grasp negatives, docs/grasp_model.md).
+bool finger_sweep_holds_any(const Eigen::Matrix3Xd& points, const Pose& parent_T_tcp, double margin_m);
+
 }  // namespace agdds::inference
