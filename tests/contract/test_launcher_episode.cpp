@@ -26,13 +26,8 @@ struct LaunchRun {
 LaunchRun launch(const std::string& spec_text, int domain) {
   LaunchRun r;
   r.run_dir = testing::make_temp_dir("launch");
-  const std::string spec = r.run_dir + "/spec.yaml";
-  std::ofstream(spec) << spec_text;
-  const std::string bin_dir = fs::path(AGDDS_BIN_ARM_SIM_SERVICE).parent_path().string();
-  process::ChildProcess p({AGDDS_BIN_AGDDS_LAUNCH,
-                           {spec, "--bin-dir", bin_dir, "--run-dir", r.run_dir, "--domain", std::to_string(domain)},
-                           {},
-                           r.run_dir + "/launch.log"});
+  const auto launcher = testing::start_launcher(AGDDS_BIN_AGDDS_LAUNCH, spec_text, r.run_dir, domain);
+  process::ChildProcess& p = *launcher;
   auto code = p.wait(Millis(240000));
   r.exit_code = code ? *code : p.stop();
   r.log = p.log_tail(20000);

@@ -6,7 +6,6 @@
 
 #include <signal.h>
 
-#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -16,13 +15,12 @@
 namespace agdds {
 namespace {
 
-namespace fs = std::filesystem;
 using dds::Millis;
 
 TEST(LauncherRestart, AKilledServiceIsRestartedAndTheJobGoesOnUntilItsRestartsAreUsedUp) {
   testing::DomainLease domain;
   const std::string dir = testing::make_temp_dir("launch_restart");
-  std::ofstream(dir + "/spec.yaml") << R"(
+  const auto launcher_process = testing::start_launcher(AGDDS_BIN_AGDDS_LAUNCH, R"(
 name: contract_restart
 services:
   - name: arm_sim
@@ -44,12 +42,8 @@ job:
          "--candidates", "24", "--ig-grasps", "32", "--ig-steps", "10", "--ig-fit-steps", "5",
          "--exec-grasps", "64", "--exec-steps", "20", "--exec-fit-steps", "5", "--execute-top", "16",
          "--out", "${RUN_DIR}/episodes", "--results", "${RUN_DIR}/episodes.jsonl"]
-)";
-  const std::string bin_dir = fs::path(AGDDS_BIN_ARM_SIM_SERVICE).parent_path().string();
-  process::ChildProcess launcher({AGDDS_BIN_AGDDS_LAUNCH,
-                                  {dir + "/spec.yaml", "--bin-dir", bin_dir, "--run-dir", dir, "--domain", std::to_string(domain.id())},
-                                  {},
-                                  dir + "/launch.log"});
+)", dir, domain.id());
+  process::ChildProcess& launcher = *launcher_process;
   // First kill: while the first episode's map trains.
   ASSERT_TRUE(testing::wait_for_log(launcher, "mapping: map v1 step", Millis(180000))) << launcher.log_tail(20000);
   const int first = testing::launched_pid(launcher.log_tail(100000), "inference");

@@ -41,7 +41,7 @@ Interrupted interrupt_when(const std::string& when, const std::string& mapping_a
   Interrupted r;
   testing::DomainLease domain;
   const std::string dir = testing::make_temp_dir("launch_signals");
-  std::ofstream(dir + "/spec.yaml") << R"(
+  const std::string spec = R"(
 name: contract_signals
 services:
   - name: arm_sim
@@ -49,7 +49,7 @@ services:
     args: ["--width", "160", "--height", "120", "--scene-cache", "0", "--scene-cache-dir", "off"]
   - name: mapping
     executable: mapping_service
-    args: )" << mapping_args << R"(
+    args: )" + mapping_args + R"(
   - name: inference
     executable: inference_service
   - name: view_selection
@@ -59,12 +59,11 @@ job:
   args: ["--out", "${RUN_DIR}/episode", "--method", "activegrasp"]
 )";
   const std::set<std::string> shm_before = testing::shm_entries();
-  const std::string bin_dir = fs::path(AGDDS_BIN_ARM_SIM_SERVICE).parent_path().string();
-  std::vector<std::string> args{dir + "/spec.yaml", "--bin-dir", bin_dir, "--run-dir", dir, "--domain",
-                                std::to_string(domain.id()), "--"};
-  std::istringstream extra(job_args);
-  for (std::string a; extra >> a;) args.push_back(a);
-  process::ChildProcess launcher({AGDDS_BIN_AGDDS_LAUNCH, args, {}, dir + "/launch.log"});
+  std::vector<std::string> extra;
+  std::istringstream words(job_args);
+  for (std::string a; words >> a;) extra.push_back(a);
+  const auto launcher_process = testing::start_launcher(AGDDS_BIN_AGDDS_LAUNCH, spec, dir, domain.id(), {}, extra);
+  process::ChildProcess& launcher = *launcher_process;
   if (!testing::wait_for_log(launcher, when, Millis(180000))) {
     r.log = launcher.log_tail(20000);
     return r;
@@ -121,20 +120,15 @@ TEST(LauncherSignals, CtrlCWhileMappingTrainsStopsEverythingAndReportsTheEpisode
 TEST(LauncherSignals, SigkillOfTheLauncherStopsItsServices) {
   testing::DomainLease domain;
   const std::string dir = testing::make_temp_dir("launch_sigkill");
-  std::ofstream(dir + "/spec.yaml") << R"(
+  const auto launcher_process = testing::start_launcher(AGDDS_BIN_AGDDS_LAUNCH, R"(
 name: contract_sigkill
 services:
   - name: mapping
     executable: mapping_service
   - name: view_selection
     executable: view_selection_service
-)";
-  const std::string bin_dir = fs::path(AGDDS_BIN_ARM_SIM_SERVICE).parent_path().string();
-  process::ChildProcess launcher({AGDDS_BIN_AGDDS_LAUNCH,
-                                  {dir + "/spec.yaml", "--bin-dir", bin_dir, "--run-dir", dir, "--domain",
-                                   std::to_string(domain.id())},
-                                  {},
-                                  dir + "/launch.log"});
+)", dir, domain.id());
+  process::ChildProcess& launcher = *launcher_process;
   ASSERT_TRUE(testing::wait_for_log(launcher, "all services READY", Millis(60000))) << launcher.log_tail(5000);
   std::vector<int> pids;
   const std::string log = launcher.log_tail(5000);

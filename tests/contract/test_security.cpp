@@ -82,8 +82,6 @@ class SecurityContract : public ::testing::Test {
 TEST_F(SecurityContract, ASecuredEpisodeRunsAndAParticipantWithoutACertificateSeesNothingOfIt) {
   testing::DomainLease domain;
   const std::string run_dir = testing::make_temp_dir("secured_launch");
-  std::ofstream(run_dir + "/spec.yaml") << testing::short_episode_spec("secured_episode", 1);
-  const std::string bin_dir = fs::path(AGDDS_BIN_ARM_SIM_SERVICE).parent_path().string();
 
   // (b) The outsider: our default profile, same domain, listening the whole time.
   dds::DdsOptions plain;
@@ -104,11 +102,9 @@ TEST_F(SecurityContract, ASecuredEpisodeRunsAndAParticipantWithoutACertificateSe
   ASSERT_TRUE(testing::wait_for_log(recorder.child(), "recorder: recording", Millis(30000))) << recorder.log_tail();
 
   // (a) The episode, every process with its own identity.
-  process::ChildProcess launch({AGDDS_BIN_AGDDS_LAUNCH,
-                                {run_dir + "/spec.yaml", "--bin-dir", bin_dir, "--run-dir", run_dir, "--domain",
-                                 std::to_string(domain.id()), "--security-dir", secured().dir},
-                                {},
-                                run_dir + "/launch.log"});
+  const auto launcher = testing::start_launcher(AGDDS_BIN_AGDDS_LAUNCH, testing::short_episode_spec("secured_episode", 1),
+                                                run_dir, domain.id(), {"--security-dir", secured().dir});
+  process::ChildProcess& launch = *launcher;
   std::optional<int> code;
   for (int i = 0; i < 2400 && !code; ++i) {
     code = launch.wait(Millis(100));

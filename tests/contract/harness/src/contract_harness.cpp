@@ -129,6 +129,26 @@ ServiceProcess::ServiceProcess(const std::string& executable, const std::string&
   child_ = std::make_unique<process::ChildProcess>(spec);
 }
 
+std::unique_ptr<process::ChildProcess> start_launcher(const std::string& agdds_launch, const std::string& spec_text,
+                                                      const std::string& run_dir, int domain,
+                                                      const std::vector<std::string>& launcher_args,
+                                                      const std::vector<std::string>& job_args) {
+  const std::string spec_path = run_dir + "/spec.yaml";
+  std::ofstream(spec_path) << spec_text;
+  process::ChildSpec spec;
+  spec.executable = agdds_launch;
+  spec.args = {spec_path, "--bin-dir", std::filesystem::path(agdds_launch).parent_path().string(), "--run-dir", run_dir,
+               "--domain", std::to_string(domain)};
+  spec.args.insert(spec.args.end(), launcher_args.begin(), launcher_args.end());
+  if (!job_args.empty()) {
+    spec.args.push_back("--");
+    spec.args.insert(spec.args.end(), job_args.begin(), job_args.end());
+  }
+  spec.log_file = run_dir + "/launch.log";
+  spec.die_with_parent = true;
+  return std::make_unique<process::ChildProcess>(spec);
+}
+
 ServiceProcess::~ServiceProcess() { child_->stop(dds::Millis(10000)); }
 
 std::optional<msg::ServiceStatus> ServiceProcess::wait_ready(dds::Reader<msg::ServiceStatus>& status,

@@ -67,6 +67,15 @@ class ServiceProcess {
 /// A fresh temporary directory for a test's files (kept for inspection under /tmp).
 std::string make_temp_dir(const std::string& prefix);
 
+/// agdds_launch (the binary at `agdds_launch`; the services are taken from its folder) on
+/// `spec_text`, written to <run_dir>/spec.yaml, with --run-dir run_dir and --domain `domain`, then
+/// `launcher_args`, then `--` and `job_args` when there are any. Its output goes to
+/// <run_dir>/launch.log; it dies with the test process (so do its services, with it).
+std::unique_ptr<process::ChildProcess> start_launcher(const std::string& agdds_launch, const std::string& spec_text,
+                                                      const std::string& run_dir, int domain,
+                                                      const std::vector<std::string>& launcher_args = {},
+                                                      const std::vector<std::string>& job_args = {});
+
 /// The whole content of a text file ("" when it cannot be read).
 std::string read_text(const std::string& path);
 
