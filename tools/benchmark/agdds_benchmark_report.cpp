@@ -1,6 +1,6 @@
 // agdds_benchmark_report: the benchmark's tables and plots from episode lines (JSON Lines that the
 // orchestrator's --results writes; files or folders of *.jsonl, shards merge). Writes results.md
-// (the seed's Table 4 per policy, paired comparisons against the reference, ablation rows, time per
+// (the seed's Table 4 per policy with how well p_S ranks the executed grasps, paired comparisons against the reference, ablation rows, time per
 // module), results.json, sr.png (SR per policy with 95 % Wilson intervals), times.png (mean time
 // per module per policy) and reliability.png (p_S of the reference policy's executed grasps).
 // When some seeds make the same pile as a train or validation scene of the grasp dataset, results.md
@@ -10,6 +10,7 @@
 
 #include "agdds/cli/cli.hpp"
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -167,13 +168,14 @@ void plot_times(const std::vector<PolicyRow>& rows, const std::string& path) {
 }
 
 void write_policy_table(std::ofstream& md, const std::vector<PolicyRow>& rows) {
-  md << "| policy | episodes | Success | Drop | Fail | Invalid | not completed | SR (95 % CI) | ECE (executed) | view selection share |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|\n";
+  md << "| policy | episodes | Success | Drop | Fail | Invalid | not completed | SR (95 % CI) | ECE (executed) | AUC of p_S (executed) | view selection share |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|\n";
   for (const auto& r : rows)
     md << "| " << r.policy << " | " << r.episodes << " | " << r.success << " | " << r.drop << " | " << r.fail << " | "
        << r.invalid << " | " << r.not_completed << " | " << fmt("%.1f %%", 100 * r.sr) << " ("
        << fmt("%.1f", 100 * r.sr_ci.low) << "-" << fmt("%.1f", 100 * r.sr_ci.high) << ") | "
        << (r.executed ? fmt("%.3f", r.ece) : "-") << " (n=" << r.executed << ") | "
+       << (std::isnan(r.auc) ? std::string("-") : fmt("%.2f", r.auc)) << " | "
        << fmt("%.1f %%", 100 * r.view_selection_share) << " |\n";
 }
 
@@ -194,7 +196,7 @@ json table_json(const std::vector<PolicyRow>& rows, const std::vector<PairedComp
     j["policies"].push_back({{"policy", r.policy}, {"episodes", r.episodes}, {"success", r.success}, {"drop", r.drop},
                              {"fail", r.fail}, {"invalid", r.invalid}, {"not_completed", r.not_completed},
                              {"sr", r.sr}, {"sr_ci", {r.sr_ci.low, r.sr_ci.high}}, {"ece", r.ece},
-                             {"executed", r.executed}, {"mean_times", r.mean_times},
+                             {"auc", std::isnan(r.auc) ? json(nullptr) : json(r.auc)}, {"executed", r.executed}, {"mean_times", r.mean_times},
                              {"view_selection_share", r.view_selection_share}, {"grasp_models", r.grasp_models}});
   for (const auto& c : pairs)
     j["paired"].push_back({{"baseline", c.baseline}, {"common_seeds", c.common_seeds}, {"reference_wins", c.reference_wins},

@@ -127,6 +127,7 @@ std::vector<PolicyRow> policy_table(const std::vector<EpisodeLine>& lines) {
     r.executed_p = executed[name].first;
     r.executed_success = executed[name].second;
     r.ece = r.executed ? grasp_eval::calibrate(r.executed_p, r.executed_success, 10).expected_calibration_error : 0.0;
+    r.auc = grasp_eval::roc_auc(r.executed_p, r.executed_success);
     for (auto& [k, v] : r.mean_times) v /= std::max(1, timed[name]);
     const double total = r.mean_times.count("total_s") ? r.mean_times.at("total_s") : 0;
     r.view_selection_share = total > 0 && r.mean_times.count("view_selection_s") ? r.mean_times.at("view_selection_s") / total : 0;

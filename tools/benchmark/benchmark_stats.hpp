@@ -61,6 +61,9 @@ struct PolicyRow {
   double sr = 0;                    ///< success / episodes
   Interval sr_ci;
   double ece = 0;                   ///< over the executed grasps (success vs p_S), 10 bins; 0 when none
+  /// Whether p_S ranks the executed grasps: P(p_S of a success > p_S of a failure), ties half
+  /// (grasp_eval::roc_auc); 0.5 = no better than chance, NaN without a success or a failure.
+  double auc = 0;
   std::vector<double> executed_p;   ///< p_S of each executed grasp
   std::vector<bool> executed_success;
   int executed = 0;                 ///< grasps with a p_S (success, drop, fail)

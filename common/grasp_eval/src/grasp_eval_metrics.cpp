@@ -12,6 +12,28 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
+double roc_auc(const std::vector<double>& scores, const std::vector<bool>& positive) {
+  if (scores.size() != positive.size()) throw std::invalid_argument("roc_auc: sizes differ");
+  // Ranks with ties averaged; AUC = (sum of the positives' ranks - P (P + 1) / 2) / (P N).
+  std::vector<std::size_t> order(scores.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scores[a] < scores[b]; });
+  double positive_rank_sum = 0.0;
+  std::size_t positives = 0;
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && scores[order[j + 1]] == scores[order[i]]) ++j;
+    const double rank = 0.5 * static_cast<double>(i + j) + 1.0;  // 1-based mean rank of the tie group
+    for (std::size_t k = i; k <= j; ++k)
+      if (positive[order[k]]) positive_rank_sum += rank, ++positives;
+    i = j + 1;
+  }
+  const std::size_t negatives = scores.size() - positives;
+  if (positives == 0 || negatives == 0) return kNaN;
+  const double p = static_cast<double>(positives);
+  return (positive_rank_sum - 0.5 * p * (p + 1.0)) / (p * static_cast<double>(negatives));
+}
+
 double average_precision(const std::vector<double>& scores, const std::vector<bool>& positive) {
   if (scores.size() != positive.size()) throw std::invalid_argument("average_precision: sizes differ");
   const long positives = std::count(positive.begin(), positive.end(), true);

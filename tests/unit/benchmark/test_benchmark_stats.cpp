@@ -66,6 +66,7 @@ TEST(BenchmarkStats, TableCountsOutcomesKeepsTheLastLinePerSeedAndPairsOnCommonS
   EXPECT_EQ(ag.executed, 3);  // the invalid one executed nothing
   // 10 bins: 0.9 -> bin 9 (acc 1), 0.7 -> bin 7 (acc 1), 0.6 -> bin 6 (acc 0): (0.1 + 0.3 + 0.6) / 3
   EXPECT_NEAR(ag.ece, 1.0 / 3, 1e-12);
+  EXPECT_DOUBLE_EQ(ag.auc, 1.0) << "both successes above the drop";
   EXPECT_NEAR(ag.view_selection_share, 0.1, 1e-12);
   EXPECT_NEAR(rows[1].mean_times.at("mapping_s"), 5.0, 1e-12);
 

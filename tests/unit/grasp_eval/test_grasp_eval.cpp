@@ -47,6 +47,17 @@ TEST(AveragePrecision, GivenRankedScoresThenPrecisionAtEachPositiveIsAveraged) {
   EXPECT_THROW(average_precision({0.5}, {true, false}), std::invalid_argument);
 }
 
+TEST(RocAuc, GivenScoresThenItIsTheShareOfPositiveNegativePairsRankedRightTiesHalf) {
+  // Pairs (positive, negative): 0.9 beats 0.5 and 0.1; 0.5 ties 0.5 and beats 0.1 -> (2 + 1.5) / 4.
+  EXPECT_DOUBLE_EQ(roc_auc({0.9, 0.5, 0.5, 0.1}, {true, true, false, false}), 3.5 / 4);
+  EXPECT_DOUBLE_EQ(roc_auc({0.2, 0.8}, {true, false}), 0.0);
+  EXPECT_DOUBLE_EQ(roc_auc({0.7, 0.7, 0.7}, {true, false, true}), 0.5) << "all tied: no ranking";
+  EXPECT_DOUBLE_EQ(roc_auc({0.3, 0.1, 0.2, 0.9, 0.6}, {false, false, true, true, false}), 4.0 / 6);
+  EXPECT_TRUE(std::isnan(roc_auc({0.4, 0.6}, {true, true})));
+  EXPECT_TRUE(std::isnan(roc_auc({}, {})));
+  EXPECT_THROW(roc_auc({0.1}, {}), std::invalid_argument);
+}
+
 TEST(Calibration, GivenFourGraspsThenBinsAndEceAreTheHandComputedOnes) {
   // 15 bins: 0.05 -> bin 0 (conf 0.05, acc 0), 0.1 -> bin 1 (conf 0.1, acc 1),
   // 0.95 and 0.96 -> bin 14 (conf 0.955, acc 1). ECE = 0.05/4 + 0.9/4 + 2 x 0.045/4 = 0.26.

@@ -16,6 +16,12 @@ namespace agdds::grasp_eval {
 /// (std::invalid_argument).
 double average_precision(const std::vector<double>& scores, const std::vector<bool>& positive);
 
+/// Area under the ROC curve of `scores` for `positive`: the probability that a random positive
+/// scores above a random negative, ties counting one half (Mann-Whitney). 0.5 means the scores do
+/// not rank the labels at all. NaN without a positive or a negative. Precondition: same sizes
+/// (std::invalid_argument).
+double roc_auc(const std::vector<double>& scores, const std::vector<bool>& positive);
+
 struct CalibrationBin {
   int count = 0;
   double mean_confidence = 0.0;  ///< mean p of the bin (0 when empty)
