@@ -126,6 +126,9 @@ int run(int argc, char** argv) {
   log_resource_use();
   spdlog::info("recorder: write queue peak {:.1f} MiB, longest write of one sample {:.1f} ms",
                static_cast<double>(rec.peak_queue_bytes()) / 1048576.0, rec.max_write_ms());
+  if (rec.lost() > 0)
+    spdlog::warn("recorder: {} samples were LOST before they reached the recorder (DDS sample-lost status: the "
+                 "writers' histories moved on while the recorder fell behind)", rec.lost());
   if (rec.dropped() > 0)
     spdlog::warn("recorder: {} samples were DROPPED because the write queue was full (--max-queue-mb)", rec.dropped());
   const std::vector<std::string> files = rec.files();

@@ -61,6 +61,14 @@ class TopicRecorder::Tap : public fdds::DataReaderListener {
       owner_.on_sample(channel_, sequence_++, static_cast<uint64_t>(info.source_timestamp.to_ns()), sample_.bytes);
     }
   }
+  // Samples the writer no longer had when this reader asked for them (a KEEP_LAST writer's history
+  // moved on while the recorder fell behind): never in the file, so they are counted and said.
+  void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override {
+    const uint64_t before = owner_.lost_.fetch_add(static_cast<uint64_t>(s.total_count_change));
+    if (before == 0)
+      spdlog::warn("recorder: {}: {} sample(s) LOST before they reached the recorder (the writer's history moved on "
+                   "while the recorder fell behind); the total is logged at exit", topic_, s.total_count_change);
+  }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
     spdlog::info("recorder: {} matched {} writer(s)", topic_, s.current_count);
   }

@@ -63,6 +63,9 @@ class TopicRecorder {
   uint64_t messages() const { return messages_; }
   /// Samples dropped because the write queue was full.
   uint64_t dropped() const { return dropped_; }
+  /// Samples DDS reported lost to the recorder's readers (on_sample_lost): sent by a writer but
+  /// gone from its history before the recorder received them.
+  uint64_t lost() const { return lost_; }
   /// The most bytes that waited in the write queue at once.
   uint64_t peak_queue_bytes() const;
   /// Bytes of all files (parts) so far.
@@ -118,6 +121,7 @@ class TopicRecorder {
   std::atomic<bool> failed_{false};
   std::atomic<uint64_t> messages_{0};
   std::atomic<uint64_t> dropped_{0};
+  std::atomic<uint64_t> lost_{0};
   bool stopped_ = false;
 
   // The write queue; queue_mutex_ is never held while writing (mutex_ guards the writer).
