@@ -2,8 +2,11 @@
 # Runs the benchmark: seeded episodes per policy on the same scenes (paired), through the launcher
 # (every service its own process), then the tables and plots (agdds_benchmark_report).
 #   main    activegrasp, fisherrf, breyer, random, fixed: one after the other on each seed's scene
-#   lambda  activegrasp with lambda 1e-1, 1e-2, 1e-3, 1e-4
-#   n       activegrasp with N = 128, 256, 512 grasps for the entropy gradient
+#   lambda  activegrasp with lambda 1e-1, 1e-2, 1e-3, against 1e-4
+#   n       activegrasp with N = 128, 256 grasps for the entropy gradient, against 512
+# The reference of an ablation (lambda 1e-4, N 512) is the main setting's activegrasp: an episode
+# is bit-identical on rerun (seeded, thread-count independent; docs/results.md), so the ablations
+# reuse main's activegrasp lines for their seeds and run them (into main's file) only where missing.
 # Resumable: every episode appends a line to OUT/<setting>/seeds_A_B.jsonl and a rerun skips the
 # episodes already there. Shardable: run seed ranges anywhere (--seeds 0:50, --seeds 50:100) and
 # put their .jsonl files in one folder; the report merges every .jsonl under OUT/<setting>.
@@ -46,11 +49,14 @@ run() {  # setting, tag, orchestrator flags...
 for setting in ${settings//,/ }; do
   case "$setting" in
     main) run main "" --method activegrasp,fisherrf,breyer,random,fixed ;;
-    lambda) for l in 1e-1 1e-2 1e-3 1e-4; do run lambda "lambda$l" --method activegrasp --lambda "$l"; done ;;
-    n) for n in 128 256 512; do run n "n$n" --method activegrasp --ig-grasps "$n"; done ;;
+    lambda) run main "" --method activegrasp
+            for l in 1e-1 1e-2 1e-3; do run lambda "lambda$l" --method activegrasp --lambda "$l"; done ;;
+    n) run main "" --method activegrasp
+       for n in 128 256; do run n "n$n" --method activegrasp --ig-grasps "$n"; done ;;
     *) echo "unknown setting $setting (main, lambda, n)"; exit 2 ;;
   esac
-  "$BUILD_DIR/bin/agdds_benchmark_report" "$out/$setting" --out-dir "$out/$setting/report" \
-    --reference "$([ "$setting" = main ] && echo activegrasp || echo activegrasp-$( [ "$setting" = n ] && echo n512 || echo lambda1e-4))"
+  inputs=("$out/$setting")
+  [ "$setting" = main ] || inputs+=("$out/main")  # the reference's lines (and main's other policies)
+  "$BUILD_DIR/bin/agdds_benchmark_report" "${inputs[@]}" --out-dir "$out/$setting/report" --reference activegrasp
 done
 echo "== benchmark done in $(( $(date +%s) - start )) s; tables: $out/<setting>/report/results.md"
