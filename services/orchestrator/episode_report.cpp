@@ -40,6 +40,7 @@ json summary_line(const EpisodeRecord& r) {
     j["p_success"] = r.outcome->executed().p_success();
     j["executed_index"] = r.outcome->executed_index();
     j["executed_width_m"] = r.outcome->executed().width_m();
+    j["execution_details"] = r.outcome->details().to_string();  // arm_sim's why (pushed, lost in the lift, ...)
     j["mean_entropy_final"] = r.mean_entropy_final;
   } else {
     j["failure"] = {{"phase", r.failed_phase}, {"reason", r.failure}};

@@ -95,6 +95,9 @@ TEST(LauncherEpisode, TwoShortEpisodesAcrossEveryServiceEndInAnOutcomeWithTheirR
     for (const auto& p : map.at("psnr_at_views_db")) EXPECT_GT(p.get<double>(), 20.0) << map.dump();
     EXPECT_EQ(report.at("maps").at(2).at("view_ids"), nlohmann::json::array({0, 1, 2, 3}));
     EXPECT_EQ(report.at("execution").at("outcome"), outcome);
+    // The line carries arm_sim's account of the execution, so committed lines tell why a grasp failed.
+    EXPECT_FALSE(j.at("execution_details").get<std::string>().empty()) << line;
+    EXPECT_EQ(j.at("execution_details"), report.at("execution").at("details"));
     EXPECT_EQ(report.at("grasps").at("sampled"), 64);
     EXPECT_GT(j.at("times").at("view_selection_s").get<double>(), 0.0);
     for (const char* pic : {"views.png", "map_v1.png", "map_v3.png", "candidates_step0.png", "candidates_step1.png",
