@@ -1,7 +1,9 @@
 #pragma once
-// Fixed-width lane packs for the compositing loops: float runs on GCC/Clang vector extensions
-// (4 lanes), double runs one lane (the reference used by the tests). The
-// kernels are written once against this interface, so both scalar types share the same maths.
+// Fixed-width lane packs for the compositing loops (rasterization_kernels.hpp): float runs on
+// GCC/Clang vector extensions (4 lanes of one tile row, SSE2: the baseline x86-64 target), double
+// runs one lane (the reference used by the tests). The 8-lane AVX2 pack is lanes_avx2.hpp. The
+// kernels are written once against this interface, so every pack shares the same maths: a pack
+// covers kCols adjacent columns of kRows adjacent rows, lane k at column k % kCols, row k / kCols.
 // Internal to agdds_splat.
 
 #include <cmath>
@@ -17,7 +19,8 @@ template <>
 struct Lanes<float> {
   // Four lanes match SSE2, the baseline x86-64 target, and the ~6-pixel row segments of typical
   // splats in a 16-pixel tile row (wider groups waste more masked lanes).
-  static constexpr int kCount = 4;
+  using Scalar = float;
+  static constexpr int kCount = 4, kCols = 4, kRows = 1;
   typedef float V __attribute__((vector_size(kCount * sizeof(float))));
   typedef int32_t M __attribute__((vector_size(kCount * sizeof(int32_t))));  ///< masks are -1 / 0; also counters
 
@@ -35,11 +38,8 @@ struct Lanes<float> {
   }
   static void store(float* p, V v) { std::memcpy(p, &v, sizeof v); }
   static void store(int* p, M v) { std::memcpy(p, &v, sizeof v); }
-  static M iota() {
-    M m;
-    for (int k = 0; k < kCount; ++k) m[k] = k;
-    return m;
-  }
+  static M lane_col() { return M{0, 1, 2, 3}; }
+  static M lane_row() { return M{}; }
   static V to_scalar(M m) { return __builtin_convertvector(m, V); }
   /// 1 where the mask is set, 0 elsewhere (to count lanes).
   static M ones(M m) { return m & 1; }
@@ -83,7 +83,8 @@ struct Lanes<float> {
 
 template <>
 struct Lanes<double> {
-  static constexpr int kCount = 1;
+  using Scalar = double;
+  static constexpr int kCount = 1, kCols = 1, kRows = 1;
   using V = double;
   using M = int;  ///< 1 / 0
 
@@ -93,7 +94,8 @@ struct Lanes<double> {
   static M load(const int* p) { return *p; }
   static void store(double* p, V v) { *p = v; }
   static void store(int* p, M v) { *p = v; }
-  static M iota() { return 0; }
+  static M lane_col() { return 0; }
+  static M lane_row() { return 0; }
   static V to_scalar(M m) { return static_cast<double>(m); }
   static M ones(M m) { return m != 0; }
   static bool any(M m) { return m != 0; }

@@ -29,25 +29,34 @@ struct PixelState {
   }
 };
 
+/// Which lane pack runs the float kernels: the baseline x86-64 one (4 lanes, SSE2) or the AVX2
+/// one (8 lanes over 4 columns x 2 rows, rasterization_avx2.cpp). The double kernels always run
+/// one lane.
+enum class LanePath { kBaseline, kAvx2 };
+
+/// True when this build has the AVX2 kernels and this CPU (and its OS) runs AVX2.
+bool avx2_available();
+
 /// Forward: composites tile `tile` into `out` (sized beforehand) and records the pixel state.
 /// Returns the number of pixel-splat blends it composited.
 template <typename Scalar>
-long long rasterize_tile_forward(int tile, const std::vector<ProjectedSplat<Scalar>>& splats, const TileBins& bins,
-                            RenderImagesT<Scalar>& out, PixelState<Scalar>& state);
+long long rasterize_tile_forward(LanePath path, int tile, const std::vector<ProjectedSplat<Scalar>>& splats,
+                                 const TileBins& bins, RenderImagesT<Scalar>& out, PixelState<Scalar>& state);
 
 /// Backward: for every entry of tile `tile`, writes that splat's dL/d(2D quantities) over the
 /// tile's pixels into slots[splat.slot_offset + (tile index within the splat's tile box)].
 /// `grad` holds dL/d(rendered channels) (empty channel = 0).
 template <typename Scalar>
-void rasterize_tile_backward(int tile, const std::vector<ProjectedSplat<Scalar>>& splats, const TileBins& bins,
-                             const PixelState<Scalar>& state, const RenderImagesT<Scalar>& grad, std::vector<SplatGradient<Scalar>>& slots);
+void rasterize_tile_backward(LanePath path, int tile, const std::vector<ProjectedSplat<Scalar>>& splats,
+                             const TileBins& bins, const PixelState<Scalar>& state, const RenderImagesT<Scalar>& grad,
+                             std::vector<SplatGradient<Scalar>>& slots);
 
 /// Fisher: for every entry of tile `tile`, writes sum over the tile's pixels of the squared
 /// per-pixel gradient of expected depth w.r.t. the splat's world mean (plus color_weight times the
 /// same for each rgb channel) into slots as above. mean_maps[splat] from mean_gradient_map.
 template <typename Scalar>
-void rasterize_tile_fisher(int tile, const std::vector<ProjectedSplat<Scalar>>& splats, const TileBins& bins,
-                           const PixelState<Scalar>& state, int width, int height,
+void rasterize_tile_fisher(LanePath path, int tile, const std::vector<ProjectedSplat<Scalar>>& splats,
+                           const TileBins& bins, const PixelState<Scalar>& state, int width, int height,
                            const std::vector<Eigen::Matrix<Scalar, 3, 6>>& mean_maps, Scalar color_weight,
                            std::vector<std::array<Scalar, 3>>& slots);
 

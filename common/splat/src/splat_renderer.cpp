@@ -1,6 +1,8 @@
 #include "agdds/splat/splat_renderer.hpp"
 
 #include <array>
+#include <cstdlib>
+#include <type_traits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -16,6 +18,13 @@ namespace {
 constexpr int kGaussiansPerTask = 2048;
 
 int task_count_for(int n) { return (n + kGaussiansPerTask - 1) / kGaussiansPerTask; }
+
+detail::LanePath choose_lane_path(SimdLanes lanes) {
+  if (lanes == SimdLanes::kBaseline || !detail::avx2_available()) return detail::LanePath::kBaseline;
+  const char* env = std::getenv("AGDDS_SPLAT_LANES");
+  if (env != nullptr && std::string(env) == "baseline") return detail::LanePath::kBaseline;
+  return detail::LanePath::kAvx2;
+}
 
 bool same_intrinsics(const camera::PinholeCamera& a, const camera::PinholeCamera& b) {
   return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx &&
@@ -38,11 +47,19 @@ struct SplatRendererT<Scalar>::Workspace {
   bool has_validated_camera = false;
   int width = 0, height = 0;
   int map_size = -1;  // -1 until the first render
+  detail::LanePath lanes = detail::LanePath::kBaseline;
 };
 
 template <typename Scalar>
 SplatRendererT<Scalar>::SplatRendererT(const RenderSettings& settings)
-    : ws_(std::make_unique<Workspace>()), pool_(settings.thread_count) {}
+    : ws_(std::make_unique<Workspace>()), pool_(settings.thread_count) {
+  if constexpr (std::is_same_v<Scalar, float>) ws_->lanes = choose_lane_path(settings.lanes);
+}
+
+template <typename Scalar>
+const char* SplatRendererT<Scalar>::lane_path() const {
+  return ws_->lanes == detail::LanePath::kAvx2 ? "avx2" : "baseline";
+}
 
 template <typename Scalar>
 SplatRendererT<Scalar>::~SplatRendererT() = default;
@@ -84,7 +101,7 @@ void SplatRendererT<Scalar>::render(const GaussianMapT<Scalar>& map, const camer
   ws.state.resize(ws.width * ws.height);
   ws.tile_blends.assign(ws.bins.tile_count(), 0);
   pool_.parallel_for(ws.bins.tile_count(), [&](int tile, int) {
-    ws.tile_blends[tile] = detail::rasterize_tile_forward(tile, ws.splats, ws.bins, out, ws.state);
+    ws.tile_blends[tile] = detail::rasterize_tile_forward(ws.lanes, tile, ws.splats, ws.bins, out, ws.state);
   });
 }
 
@@ -106,7 +123,7 @@ void SplatRendererT<Scalar>::backward(const GaussianMapT<Scalar>& map, const Ren
 
   ws.slots.resize(ws.bins.slot_count);
   pool_.parallel_for(ws.bins.tile_count(), [&](int tile, int) {
-    detail::rasterize_tile_backward(tile, ws.splats, ws.bins, ws.state, dL_dimages, ws.slots);
+    detail::rasterize_tile_backward(ws.lanes, tile, ws.splats, ws.bins, ws.state, dL_dimages, ws.slots);
   });
 
   // Each Gaussian sums its own contiguous slots in a fixed order: no races, and the result does
@@ -146,7 +163,7 @@ void SplatRendererT<Scalar>::fisher_means(const GaussianMapT<Scalar>& map, const
   ws.fisher_slots.resize(ws.bins.slot_count);
   const Scalar color_weight = static_cast<Scalar>(settings.color_weight);
   pool_.parallel_for(ws.bins.tile_count(), [&](int tile, int) {
-    detail::rasterize_tile_fisher(tile, ws.splats, ws.bins, ws.state, ws.width, ws.height, ws.mean_maps,
+    detail::rasterize_tile_fisher(ws.lanes, tile, ws.splats, ws.bins, ws.state, ws.width, ws.height, ws.mean_maps,
                                   color_weight, ws.fisher_slots);
   });
 

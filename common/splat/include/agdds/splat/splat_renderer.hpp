@@ -15,8 +15,15 @@
 
 namespace agdds::splat {
 
+/// The lane pack of the float kernels. kBest takes 8 AVX2 lanes where the CPU has AVX2 (4 columns
+/// x 2 rows of a tile) and the baseline 4 SSE2 lanes elsewhere, or everywhere when the environment
+/// sets AGDDS_SPLAT_LANES=baseline. A render is the same bits either way; gradients and Fisher
+/// sums differ in float rounding only (their lanes add in another order): docs/splatting.md.
+enum class SimdLanes { kBest, kBaseline };
+
 struct RenderSettings {
   int thread_count = 2;  ///< threads used for every stage (the caller's thread counts as one)
+  SimdLanes lanes = SimdLanes::kBest;
 };
 
 /// Not thread-safe: one renderer serves one caller at a time (give each thread its own).
@@ -51,6 +58,9 @@ class SplatRendererT {
                     const geometry::Pose& world_T_camera, const FisherSettings& settings, FisherDiagonal& out);
 
   int thread_count() const { return pool_.thread_count(); }
+
+  /// "avx2" or "baseline": the lane pack this renderer's float kernels run on (double: "baseline").
+  const char* lane_path() const;
 
   /// Pixel-Gaussian pairs composited by the last render (blends; a speed measure).
   long long last_blend_count() const;
