@@ -33,6 +33,7 @@ class ArmSimContract : public ::testing::Test {
     timeouts.scene_reset_s = 120;
     timeouts.camera_move_s = 30;
     timeouts.grasp_execution_s = 120;
+    timeouts.wait_while_busy = false;  // RequestWhileBusyIsRefused looks at the refusal itself
     arm_sim_ = std::make_unique<service_clients::ArmSimClient>(*node_, timeouts);
     // No settled-scene cache: these tests need resets that settle (the BUSY gate below); the cache
     // has its own test at the end.
@@ -313,6 +314,29 @@ TEST_F(ArmSimContract, RequestWhileBusyIsRefused) {
   ASSERT_FALSE(second) << "expected a refusal";
   EXPECT_EQ(second.failure().status, msg::STATUS_BUSY);
   EXPECT_TRUE(slow.get().ok());
+}
+
+// The orchestrator's clients wait while a service is busy (an earlier request still runs, say
+// one whose reply it gave up on) and send again, within the call's timeout.
+TEST_F(ArmSimContract, AClientThatWaitsWhileBusyIsServedOnceTheServiceIsFree) {
+  service_clients::ServiceTimeouts waiting;
+  waiting.discovery_s = 10;
+  waiting.camera_move_s = 120;
+  ASSERT_TRUE(waiting.wait_while_busy);
+  service_clients::ArmSimClient patient(*node_, waiting);
+  auto slow = std::async(std::launch::async, [&] { return reset(12); });
+  const auto busy = status_->wait_for([](const msg::ServiceStatus& s) { return s.state() == msg::SERVICE_BUSY; },
+                                      Millis(30000));
+  ASSERT_TRUE(busy) << "no BUSY status while the reset runs";
+  msg::CameraMoveRequest r;
+  r.episode_id("ep1");
+  r.view_id(1);
+  r.target_camera_pose(msg_convert::to_msg(geometry::look_at({0.4, 0, 0.4}, {0.5, 0, 0})));
+  r.capture(false);
+  const auto moved = patient.move_camera(r);
+  ASSERT_TRUE(moved) << moved.failure().reason;
+  EXPECT_TRUE(moved->reached());
+  ASSERT_TRUE(slow.get().ok());
 }
 
 // Settled scenes persist across processes: a second arm_sim resets the seed from the cache folder

@@ -142,17 +142,20 @@ int main(int argc, char** argv) {
     const auto grasps = arm_sim::sample_antipodal_grasps(s, s.target_id, so);
     int counts[3] = {0, 0, 0};
     double cpu = 0.0, simulated = 0.0;
+    int max_steps = 0;
     std::vector<double> each;
     for (const auto& g : grasps) {
       const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(s, model.description(), {g.world_T_tcp});
       ++counts[static_cast<int>(r.outcome)];
       cpu += r.cpu_s;
       simulated += r.simulated_s;
+      max_steps = std::max(max_steps, r.integrator_steps);
       each.push_back(r.cpu_s);
     }
     std::printf("floating-gripper trials, %s (%s target): %zu in %.2f s CPU = %.2f trials/s, %.2fx real time "
-                "(success %d, drop %d, fail %d)\n", what, arm_sim::family_name(s.object(s.target_id).model.family),
-                grasps.size(), cpu, grasps.size() / cpu, simulated / cpu, counts[0], counts[1], counts[2]);
+                "(success %d, drop %d, fail %d; at most %d integrator steps)\n", what,
+                arm_sim::family_name(s.object(s.target_id).model.family), grasps.size(), cpu, grasps.size() / cpu,
+                simulated / cpu, counts[0], counts[1], counts[2], max_steps);
     return each;
   };
   arm_sim::Scene single = scene;

@@ -37,11 +37,11 @@ ArmSimClient::ArmSimClient(dds::Node& node, const ServiceTimeouts& timeouts)
       execute_(node, dds::topics::grasp_execute_request(), dds::topics::grasp_execute_reply()) {}
 
 Expected<msg::SceneDescription> ArmSimClient::reset_scene(const msg::SceneResetRequest& request) {
-  return call_service(scene_, request, "arm_sim", timeouts_.discovery_s, timeouts_.scene_reset_s);
+  return call_service(scene_, request, "arm_sim", timeouts_.discovery_s, timeouts_.scene_reset_s, timeouts_.wait_while_busy);
 }
 
 Expected<msg::CameraMoveReply> ArmSimClient::move_camera(const msg::CameraMoveRequest& request) {
-  return call_service(camera_, request, "arm_sim", timeouts_.discovery_s, timeouts_.camera_move_s);
+  return call_service(camera_, request, "arm_sim", timeouts_.discovery_s, timeouts_.camera_move_s, timeouts_.wait_while_busy);
 }
 
 Expected<CapturedView> ArmSimClient::capture(const std::string& episode, std::uint32_t view_id,
@@ -69,7 +69,7 @@ Expected<CapturedView> ArmSimClient::capture(const std::string& episode, std::ui
 }
 
 Expected<msg::GraspOutcome> ArmSimClient::execute_grasp(const msg::GraspExecuteRequest& request) {
-  return call_service(execute_, request, "arm_sim", timeouts_.discovery_s, timeouts_.grasp_execution_s);
+  return call_service(execute_, request, "arm_sim", timeouts_.discovery_s, timeouts_.grasp_execution_s, timeouts_.wait_while_busy);
 }
 
 MappingClient::MappingClient(dds::Node& node, const ServiceTimeouts& timeouts)
@@ -132,14 +132,14 @@ InferenceClient::InferenceClient(dds::Node& node, const ServiceTimeouts& timeout
     : timeouts_(timeouts), client_(node, dds::topics::grasp_sample_request(), dds::topics::grasp_sample_reply()) {}
 
 Expected<msg::GraspSet> InferenceClient::sample_grasps(const msg::GraspSampleRequest& request) {
-  return call_service(client_, request, "inference", timeouts_.discovery_s, timeouts_.inference_s);
+  return call_service(client_, request, "inference", timeouts_.discovery_s, timeouts_.inference_s, timeouts_.wait_while_busy);
 }
 
 ViewSelectionClient::ViewSelectionClient(dds::Node& node, const ServiceTimeouts& timeouts)
     : timeouts_(timeouts), client_(node, dds::topics::view_select_request(), dds::topics::view_select_reply()) {}
 
 Expected<msg::ViewSelectReply> ViewSelectionClient::select_view(const msg::ViewSelectRequest& request) {
-  return call_service(client_, request, "view_selection", timeouts_.discovery_s, timeouts_.view_selection_s);
+  return call_service(client_, request, "view_selection", timeouts_.discovery_s, timeouts_.view_selection_s, timeouts_.wait_while_busy);
 }
 
 }  // namespace agdds::service_clients

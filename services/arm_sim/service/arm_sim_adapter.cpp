@@ -181,9 +181,9 @@ Expected<msg::GraspOutcome> ArmSimAdapter::on_grasp_execute(const msg::GraspExec
   std::string details = "arm execution: " + t.detail;
   if (!ex.skipped.empty()) details += "; " + std::to_string(ex.skipped.size()) + " earlier candidate(s) skipped, first: " + ex.skipped.front();
   rep.details(dds::fit_reason(details));
-  spdlog::info("grasp {}: candidate {} of {} -> {} ({}), width {:.1f} mm, lift {:.1f} mm, {:.2f} s simulated in {:.2f} s",
+  spdlog::info("grasp {}: candidate {} of {} -> {} ({}), width {:.1f} mm, lift {:.1f} mm, {:.2f} s simulated in {:.2f} s, {} integrator steps",
                episode_id_, ex.executed_index, poses.size(), outcome_name(t.outcome), t.detail,
-               1000 * t.final_width_m, 1000 * t.target_lift_m, ex.simulated_s, ex.wall_s);
+               1000 * t.final_width_m, 1000 * t.target_lift_m, ex.simulated_s, ex.wall_s, t.integrator_steps);
   return rep;
 }
 

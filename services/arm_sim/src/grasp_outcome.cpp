@@ -23,6 +23,14 @@ ClassifiedOutcome classify_outcome(const TrialFacts& f) {
     case Stop::kLostDuringLift:
       return {GraspOutcome::kDrop, "target lost: the fingers closed on nothing during the lift (stopped at " +
                                        std::to_string(f.simulated_s) + " s)"};
+    case Stop::kStepBudget: {
+      // Judged as if the schedule had ended there (a Success still needs the target lifted).
+      TrialFacts ended = f;
+      ended.stop = Stop::kRanToEnd;
+      ClassifiedOutcome c = classify_outcome(ended);
+      c.detail = "the physics stopped at its step budget at " + std::to_string(f.simulated_s) + " s simulated; " + c.detail;
+      return c;
+    }
     case Stop::kRanToEnd:
       break;
   }

@@ -18,6 +18,18 @@ double preshape_opening(double width_m, double margin_m) {
 
 namespace {
 
+// Advances the trial to time t. False once the integrator has taken more than max_steps steps in
+// all (0: no limit). CPodes hands control back every 500 internal steps (its default step limit,
+// which the TimeStepper otherwise swallows), so the budget is checked that often; the integration
+// itself is the same as one plain stepTo(t).
+bool advance_to(SimTK::TimeStepper& ts, const SimTK::Integrator& integ, double t, int max_steps) {
+  while (true) {
+    const SimTK::Integrator::SuccessfulStepStatus status = ts.stepTo(t);
+    if (max_steps > 0 && integ.getNumStepsTaken() > max_steps) return false;
+    if (integ.getTime() >= t || status == SimTK::Integrator::EndOfSimulation) return true;
+  }
+}
+
 // One trial: the system built once (TrialSystem), then the schedule's 10 ms ticks; the hand is
 // floating (arm == nullptr) or moved by the whole arm along `plan`.
 GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& robot, const GraspCandidate& grasp,
@@ -34,6 +46,7 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   integ.setAllowInterpolation(false);
   integ.setMaximumStepSize(S::tick_s);
   SimTK::TimeStepper ts(sys.system(), integ);
+  ts.setReportAllSignificantStates(true);  // so advance_to sees each step-limit return
   ts.initialize(sys.initial_state());
 
   const size_t target = sys.target_index();
@@ -55,7 +68,11 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
       const S::HandSetPoint sp = S::floating_hand(t, pregrasp_F, lift_F);
       sys.set_hand_goal(to_vec3(sp.position_F), to_vec3(sp.velocity_F));
     }
-    ts.stepTo(t);
+    if (!advance_to(ts, integ, t, o.max_integrator_steps)) {
+      facts.stop = TrialFacts::Stop::kStepBudget;
+      r.step_budget_hit = true;
+      break;
+    }
     const SimTK::State& s = integ.getState();
     r.max_tracking_error_rad = std::max(r.max_tracking_error_rad, sys.tracking_error_rad(s));
     r.target_max_displacement_m = std::max(r.target_max_displacement_m, (sys.object_centre(s, target) - start[target]).norm());
@@ -84,6 +101,7 @@ GraspTrialResult run_trial(const Scene& scene, const robot::RobotDescription& ro
   for (size_t i = 0; i < scene.objects.size(); ++i)
     if (i != target && sys.object_centre(s, i).z() - start[i].z() > 0.5 * o.lift_m) r.lifted_other_id = scene.objects[i].id;
   r.simulated_s = s.getTime();
+  r.integrator_steps = integ.getNumStepsTaken();
   for (size_t i = 0; i < scene.objects.size(); ++i) r.final_world_T_object.push_back(sys.object_pose(s, i));
   r.final_world_T_hand = sys.hand_pose(s);
   r.final_finger_q_m[0] = sys.finger_q_m(s, 0);

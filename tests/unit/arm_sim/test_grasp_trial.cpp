@@ -60,6 +60,33 @@ TEST_F(FloatingGrasp, GivenATopDownGraspOfTheBoxThenItIsLiftedAndHeld) {
   EXPECT_TRUE(r.touched_other_ids.empty());
 }
 
+// The step budget bounds a trial's work without touching the integration: the default budget
+// gives the same trial as none, bit for bit; a budget below what the trial needs stops it where
+// it stands (before the lift, so not a Success) and says so.
+TEST_F(FloatingGrasp, GivenAStepBudgetThenATrialWithinItIsUnchangedAndOneBeyondItStopsAndSaysSo) {
+  GraspTrialOptions unlimited;
+  unlimited.max_integrator_steps = 0;
+  const GraspCandidate grasp{top_down({0.5, 0.0, 0.025})};
+  const GraspTrialResult free_run = run_floating_grasp_trial(scene, robot, grasp, unlimited);
+  const GraspTrialResult budgeted = run_floating_grasp_trial(scene, robot, grasp);
+  ASSERT_GT(free_run.integrator_steps, 130);  // at least one step per 10 ms tick
+  EXPECT_LT(free_run.integrator_steps, GraspTrialOptions{}.max_integrator_steps);
+  EXPECT_FALSE(budgeted.step_budget_hit);
+  EXPECT_EQ(budgeted.integrator_steps, free_run.integrator_steps);
+  EXPECT_EQ(budgeted.simulated_s, free_run.simulated_s);
+  EXPECT_EQ(budgeted.final_width_m, free_run.final_width_m);
+  EXPECT_EQ(budgeted.target_lift_m, free_run.target_lift_m);
+  EXPECT_TRUE(budgeted.final_world_T_hand.matrix() == free_run.final_world_T_hand.matrix());
+
+  GraspTrialOptions tight;
+  tight.max_integrator_steps = free_run.integrator_steps / 3;
+  const GraspTrialResult cut = run_floating_grasp_trial(scene, robot, grasp, tight);
+  EXPECT_TRUE(cut.step_budget_hit);
+  EXPECT_LT(cut.simulated_s, 0.9 * free_run.simulated_s);
+  EXPECT_NE(cut.outcome, GraspOutcome::kSuccess);
+  EXPECT_NE(cut.detail.find("step budget"), std::string::npos) << cut.detail;
+}
+
 TEST_F(FloatingGrasp, GivenAGraspInEmptySpaceThenFingersCloseOnNothing) {
   const GraspTrialResult r = run_floating_grasp_trial(scene, robot, {top_down({0.5, 0.2, 0.025})});
   EXPECT_EQ(r.outcome, GraspOutcome::kFail) << r.detail;

@@ -8,8 +8,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <algorithm>
+#include <chrono>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "agdds/dds/io.hpp"
@@ -29,7 +32,13 @@ struct ServiceTimeouts {
   double mapping_s = 600;       ///< the map of the captured views (training)
   double inference_s = 120;     ///< Langevin sampling (and the entropy gradient)
   double view_selection_s = 120;
-  double grasp_execution_s = 300;
+  /// Up to 64 plans and one arm trial; a pile trial can take minutes (seed 87's: 202 s under
+  /// load, 4000 integrator steps of heavy mesh contact), so 300 s was too short beside other jobs.
+  double grasp_execution_s = 900;
+  /// A BUSY reply (the service still runs an earlier request, e.g. one this client gave up on) is
+  /// sent again every 0.5 s until the call's own timeout, instead of failing at once. Off only
+  /// where a test wants to see the refusal itself.
+  bool wait_while_busy = true;
 };
 
 /// The Failure of a call cut short by SIGINT/SIGTERM (dds::shutdown_requested()): every wait of
@@ -39,11 +48,13 @@ Failure interrupted_failure(const std::string& service);
 bool is_interrupted(const Failure& failure);
 
 /// One request and its reply: waits up to `discovery_s` for the server, then `timeout_s` for the
-/// reply, either ended early by a shutdown signal. An error reply becomes a Failure with the
+/// reply, either ended early by a shutdown signal. With `wait_while_busy`, a BUSY refusal is
+/// retried every 0.5 s within the same `timeout_s`. An error reply becomes a Failure with the
 /// reply's status and "<service> refused (<STATUS>): <reason>".
 template <class Req, class Rep>
 Expected<Rep> call_service(dds::Client<Req, Rep>& client, const Req& request, const std::string& service,
-                           double discovery_s, double timeout_s) {
+                           double discovery_s, double timeout_s, bool wait_while_busy = false) {
+  using Clock = std::chrono::steady_clock;
   auto ms = [](double s) { return dds::Millis(static_cast<long long>(s * 1000)); };
   const std::function<bool()> stop = [] { return dds::shutdown_requested(); };
   if (!client.wait_for_server(ms(discovery_s), stop)) {
@@ -51,13 +62,28 @@ Expected<Rep> call_service(dds::Client<Req, Rep>& client, const Req& request, co
     return Failure{msg::STATUS_INTERNAL, service + " is not running (no server matched within " +
                                              std::to_string(static_cast<int>(discovery_s)) + " s)"};
   }
-  auto r = client.call(request, ms(timeout_s), stop);
-  if (r.stopped) return interrupted_failure(service);
-  if (!r) return Failure{msg::STATUS_INTERNAL, service + ": " + r.error};
-  if (!r.ok())
-    return Failure{r.reply->reply().status(),
-                   service + " refused (" + dds::to_string(r.reply->reply().status()) + "): " + r.reply->reply().reason().to_string()};
-  return std::move(*r.reply);
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  constexpr auto kBusyRetry = std::chrono::milliseconds(500);
+  while (true) {
+    const double left_s = std::chrono::duration<double>(deadline - Clock::now()).count();
+    auto r = client.call(request, ms(std::max(0.0, left_s)), stop);
+    if (r.stopped) return interrupted_failure(service);
+    if (!r) return Failure{msg::STATUS_INTERNAL, service + ": " + r.error};
+    if (r.ok()) return std::move(*r.reply);
+    const msg::ReplyStatus status = r.reply->reply().status();
+    if (status == msg::STATUS_BUSY && wait_while_busy && Clock::now() + kBusyRetry < deadline) {
+      for (auto until = Clock::now() + kBusyRetry; Clock::now() < until;) {
+        if (stop()) return interrupted_failure(service);
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+      continue;
+    }
+    std::string why = service + " refused (" + dds::to_string(status) + "): " + r.reply->reply().reason().to_string();
+    if (status == msg::STATUS_BUSY && wait_while_busy)
+      why += " (still busy after " + std::to_string(static_cast<int>(timeout_s)) + " s of retries)";
+    return Failure{status, why};
+  }
 }
 
 /// A captured view: the reply of the move and the frame rendered there.

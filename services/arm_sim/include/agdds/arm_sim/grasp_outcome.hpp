@@ -22,6 +22,7 @@ struct TrialFacts {
     kRanToEnd,          ///< the whole schedule ran
     kEmptyAfterClosing, ///< stopped after closing: the fingers closed on nothing, not touching the target
     kLostDuringLift,    ///< stopped during the lift: fingers that held something closed on nothing
+    kStepBudget,        ///< stopped at the integrator step budget: judged on the state reached
   };
   Stop stop = Stop::kRanToEnd;
   bool held_after_closing = false;   ///< opening >= kClosedOnNothingM or a finger on the target after closing

@@ -73,6 +73,11 @@ struct GraspTrialOptions {
   /// if the target did not move, else Drop), and during the lift when fingers that held
   /// something close on nothing (Drop).
   bool stop_when_decided = true;
+  /// Integrator steps a trial may take before it stops and is judged where it stands (0: no
+  /// limit). A contact that jams can shrink CPodes' steps until a trial runs for hours (seen once
+  /// in a benchmark: an arm trial of pile seed 87 still running after 5 min); a count, not a
+  /// clock, so the outcome is the same on every machine.
+  int max_integrator_steps = 20000;
 };
 
 
@@ -91,6 +96,8 @@ struct GraspTrialResult {
   int support_objects = 0;        ///< objects kept as fixed supports
   double simulated_s = 0.0;
   double cpu_s = 0.0;
+  int integrator_steps = 0;       ///< CPodes steps taken
+  bool step_budget_hit = false;   ///< stopped at max_integrator_steps
   /// Full arm only: largest |q_desired - q| of an arm joint (contact pushing the arm off its path).
   double max_tracking_error_rad = 0.0;
   std::string detail;
