@@ -16,6 +16,10 @@
 # share domain 0 (every binary's default) with an episode or a test run by hand meanwhile.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+# The committed lines (results/) were made on the splatting kernels' baseline lanes, which give the
+# same bits on every x86-64; the AVX2 lanes are faster but round gradients differently, so their
+# episodes are not those lines' (docs/splatting.md). AGDDS_SPLAT_LANES=best to take them anyway.
+export AGDDS_SPLAT_LANES=${AGDDS_SPLAT_LANES:-baseline}
 BUILD_DIR=${BUILD_DIR:-build}
 seeds=0:10 settings=main out=results/benchmark spec=deploy/launch/benchmark.yaml domain=200 extra=()
 while [ $# -gt 0 ]; do
