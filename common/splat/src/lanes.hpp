@@ -10,76 +10,19 @@
 #include <cstdint>
 #include <cstring>
 
+#include "vector_lanes.hpp"
+
 namespace agdds::splat::detail {
 
 template <typename Scalar>
 struct Lanes;
 
+// Four lanes match SSE2, the baseline x86-64 target, and the ~3-pixel row segments of typical
+// splats in a 16-pixel tile row (wider groups of one row waste more masked lanes).
+typedef float Float4 __attribute__((vector_size(4 * sizeof(float))));
+typedef int32_t Int4 __attribute__((vector_size(4 * sizeof(int32_t))));
 template <>
-struct Lanes<float> {
-  // Four lanes match SSE2, the baseline x86-64 target, and the ~6-pixel row segments of typical
-  // splats in a 16-pixel tile row (wider groups waste more masked lanes).
-  using Scalar = float;
-  static constexpr int kCount = 4, kCols = 4, kRows = 1;
-  typedef float V __attribute__((vector_size(kCount * sizeof(float))));
-  typedef int32_t M __attribute__((vector_size(kCount * sizeof(int32_t))));  ///< masks are -1 / 0; also counters
-
-  static V broadcast(float x) { return V{} + x; }
-  static M broadcast_int(int x) { return M{} + x; }
-  static V load(const float* p) {
-    V v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  }
-  static M load(const int* p) {
-    M v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  }
-  static void store(float* p, V v) { std::memcpy(p, &v, sizeof v); }
-  static void store(int* p, M v) { std::memcpy(p, &v, sizeof v); }
-  static M lane_col() { return M{0, 1, 2, 3}; }
-  static M lane_row() { return M{}; }
-  static V to_scalar(M m) { return __builtin_convertvector(m, V); }
-  /// 1 where the mask is set, 0 elsewhere (to count lanes).
-  static M ones(M m) { return m & 1; }
-  /// True when any lane of the mask is set.
-  static bool any(M m) {
-    uint64_t words[sizeof(M) / 8];
-    std::memcpy(words, &m, sizeof m);
-    uint64_t acc = 0;
-    for (uint64_t w : words) acc |= w;
-    return acc != 0;
-  }
-  static float sum(V v) {
-    float s = 0;
-    for (int k = 0; k < kCount; ++k) s += v[k];
-    return s;
-  }
-  static int sum(M v) {
-    int s = 0;
-    for (int k = 0; k < kCount; ++k) s += v[k];
-    return s;
-  }
-  /// exp(-s) for 0 <= s <= 80: a Cephes-style polynomial (about 1 ulp), branch-free.
-  static V exp_neg(V s) {
-    const V x = -s;
-    // Round x / ln 2 to the nearest integer with the 1.5 * 2^23 trick.
-    const V n = (x * 1.44269504088896341f + 12582912.f) - 12582912.f;
-    const V r = x - n * 0.693359375f + n * 2.12194440e-4f;  // x - n ln 2 in two parts
-    // exp(r) = 1 + r + r^2 P(r) with Cephes' P, evaluated in Estrin form (shorter dependency chain).
-    const V r2 = r * r;
-    const V q01 = 5.0000001201e-1f + 1.6666665459e-1f * r;
-    const V q23 = 4.1665795894e-2f + 8.3334519073e-3f * r;
-    const V q45 = 1.3981999507e-3f + 1.9875691500e-4f * r;
-    const V P = q01 + r2 * (q23 + r2 * q45);
-    const V p = (1.f + r) + r2 * P;
-    const M bits = (__builtin_convertvector(n, M) + 127) << 23;
-    V scale;
-    std::memcpy(&scale, &bits, sizeof scale);
-    return p * scale;
-  }
-};
+struct Lanes<float> : VectorLanes<Float4, Int4, 4, 4> {};
 
 template <>
 struct Lanes<double> {

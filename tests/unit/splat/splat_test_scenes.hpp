@@ -2,10 +2,12 @@
 // Small random scenes shared by the splatting tests.
 
 #include <random>
+#include <string>
 
 #include "agdds/camera/pinhole_camera.hpp"
 #include "agdds/geometry/se3.hpp"
 #include "agdds/splat/gaussian_map.hpp"
+#include "agdds/splat/splat_renderer.hpp"
 
 namespace agdds::splat::test {
 
@@ -40,6 +42,37 @@ GaussianMapT<Scalar> random_cluster(int n, unsigned seed, double spread_m = 0.06
     m.target_logits[i] = Scalar(2.0 * u(rng));
   }
   return m;
+}
+
+/// dL/d(image) weights uniform in [-1, 1] on every channel of a width x height image.
+inline RenderImages random_weights(int width, int height, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  RenderImages w;
+  w.resize_zero(width, height);
+  for (auto* ch : {&w.rgb, &w.depth_m, &w.alpha, &w.target})
+    for (float& x : *ch) x = u(rng);
+  return w;
+}
+
+/// What one renderer made with `settings` computes for a view: the render, the gradient of
+/// sum(w .* images) and the Fisher diagonal (colour weight 0.3).
+struct FullPass {
+  RenderImages img;
+  GaussianGradient grad;
+  FisherDiagonal fisher;
+  std::string lane_path;
+};
+
+inline FullPass full_pass(const RenderSettings& settings, const GaussianMap& map, const TestView& view,
+                          const RenderImages& w) {
+  SplatRenderer r(settings);
+  FullPass out;
+  out.lane_path = r.lane_path();
+  r.render(map, view.camera, view.world_T_camera, out.img);
+  r.backward(map, w, out.grad);
+  r.fisher_means(map, view.camera, view.world_T_camera, FisherSettings{0.3}, out.fisher);
+  return out;
 }
 
 }  // namespace agdds::splat::test

@@ -14,23 +14,6 @@
 namespace agdds::splat {
 namespace {
 
-struct Result {
-  RenderImages img;
-  GaussianGradient grad;
-  FisherDiagonal fisher;
-  std::string path;
-};
-
-Result run(SimdLanes lanes, const GaussianMap& map, const test::TestView& view, const RenderImages& w) {
-  SplatRenderer r(RenderSettings{2, lanes});
-  Result out;
-  out.path = r.lane_path();
-  r.render(map, view.camera, view.world_T_camera, out.img);
-  r.backward(map, w, out.grad);
-  r.fisher_means(map, view.camera, view.world_T_camera, FisherSettings{0.3}, out.fisher);
-  return out;
-}
-
 // Largest |a - b| over the largest |b|: 0 when equal.
 template <typename M>
 double relative_gap(const M& a, const M& b) {
@@ -44,17 +27,12 @@ TEST(LanePaths, Avx2MatchesTheBaselineLanes) {
   // Odd size: partial edge tiles, and boxes that start and end on odd rows.
   const test::TestView view = test::make_view(71, 45);
   const GaussianMap map = test::random_cluster<float>(900, 8, 0.15, 0.003, 0.03);
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<float> u(-1.f, 1.f);
-  RenderImages w;
-  w.resize_zero(71, 45);
-  for (auto* ch : {&w.rgb, &w.depth_m, &w.alpha, &w.target})
-    for (float& x : *ch) x = u(rng);
+  const RenderImages w = test::random_weights(71, 45, 4);
 
-  const Result base = run(SimdLanes::kBaseline, map, view, w);
-  const Result best = run(SimdLanes::kBest, map, view, w);
-  EXPECT_EQ(base.path, "baseline");
-  if (best.path != "avx2") GTEST_SKIP() << "this CPU (or build) has no AVX2: only the baseline lanes run here";
+  const test::FullPass base = test::full_pass(RenderSettings{2, SimdLanes::kBaseline}, map, view, w);
+  const test::FullPass best = test::full_pass(RenderSettings{2, SimdLanes::kBest}, map, view, w);
+  EXPECT_EQ(base.lane_path, "baseline");
+  if (best.lane_path != "avx2") GTEST_SKIP() << "this CPU (or build) has no AVX2: only the baseline lanes run here";
   ASSERT_GT(*std::max_element(base.img.alpha.begin(), base.img.alpha.end()), 0.5f);
   EXPECT_EQ(best.img.rgb, base.img.rgb);
   EXPECT_EQ(best.img.depth_m, base.img.depth_m);

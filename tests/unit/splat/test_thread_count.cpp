@@ -11,36 +11,16 @@
 namespace agdds::splat {
 namespace {
 
-struct Result {
-  RenderImages img;
-  GaussianGradient grad;
-  FisherDiagonal fisher;
-};
-
-Result run(int threads, const GaussianMap& map, const test::TestView& view, const RenderImages& w) {
-  SplatRenderer r(RenderSettings{threads});
-  Result out;
-  r.render(map, view.camera, view.world_T_camera, out.img);
-  r.backward(map, w, out.grad);
-  r.fisher_means(map, view.camera, view.world_T_camera, FisherSettings{0.3}, out.fisher);
-  return out;
-}
-
 TEST(ThreadCount, MultithreadedResultEqualsSingleThreaded) {
   // Non-multiple-of-16 size so edge tiles are partial; enough Gaussians that tiles hold many.
   const test::TestView view = test::make_view(70, 45);
   const GaussianMap map = test::random_cluster<float>(800, 21, 0.15, 0.004, 0.03);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> u(-1.f, 1.f);
-  RenderImages w;
-  w.resize_zero(70, 45);
-  for (auto* ch : {&w.rgb, &w.depth_m, &w.alpha, &w.target})
-    for (float& x : *ch) x = u(rng);
+  const RenderImages w = test::random_weights(70, 45, 3);
 
-  const Result one = run(1, map, view, w);
+  const test::FullPass one = test::full_pass(RenderSettings{1}, map, view, w);
   ASSERT_GT(*std::max_element(one.img.alpha.begin(), one.img.alpha.end()), 0.5f);
   for (int threads : {2, 3}) {
-    const Result many = run(threads, map, view, w);
+    const test::FullPass many = test::full_pass(RenderSettings{threads}, map, view, w);
     EXPECT_EQ(many.img.rgb, one.img.rgb) << threads;
     EXPECT_EQ(many.img.depth_m, one.img.depth_m) << threads;
     EXPECT_EQ(many.img.alpha, one.img.alpha) << threads;
