@@ -61,12 +61,13 @@ class InferenceContract : public ::testing::Test {
     timeouts.inference_s = 60;
     client_ = std::make_unique<service_clients::InferenceClient>(*node_, timeouts);
   }
-  void start(const std::string& model) {
-    service_ = std::make_unique<testing::ServiceProcess>(AGDDS_BIN_INFERENCE_SERVICE, "inference", domain_.id(),
-                                                         std::vector<std::string>{"--model", model});
+  void start(const std::string& model, double wait_s = 1.0) {
+    service_ = std::make_unique<testing::ServiceProcess>(
+        AGDDS_BIN_INFERENCE_SERVICE, "inference", domain_.id(),
+        std::vector<std::string>{"--model", model, "--wait-s", std::to_string(wait_s)});
   }
-  void start_ready() {
-    start(model_path_);
+  void start_ready(double wait_s = 1.0) {
+    start(model_path_, wait_s);
     std::string why;
     ASSERT_TRUE(service_->wait_ready(*status_, Millis(30000), &why)) << why;
     ASSERT_TRUE(maps_->wait_for_readers(1, Millis(10000)));
@@ -149,10 +150,10 @@ TEST_F(InferenceContract, GivenAMapThenASortedGraspSetAndItsEntropyGradientComeB
 
 TEST_F(InferenceContract, BadRequestsAreRefusedWithTheirReasons) {
   start_ready();
-  expect_refused(sample("ep1", 1), msg::STATUS_NOT_FOUND, "no map of episode 'ep1'");
+  expect_refused(sample("ep1", 1), msg::STATUS_NOT_FOUND, "no map of episode 'ep1' received within 1 s");
   publish(box_on_table_map("ep1", 1));
   publish(box_on_table_map("ep1", 2, false));
-  expect_refused(sample("ep1", 7), msg::STATUS_NOT_FOUND, "newest: 2");
+  expect_refused(sample("ep1", 7), msg::STATUS_NOT_FOUND, "is not here within 1 s (newest: 2");
   expect_refused(sample("other", 1), msg::STATUS_NOT_FOUND, "no map of episode 'other'");
   expect_refused(sample("", 1), msg::STATUS_INVALID_ARGUMENT, "episode_id is empty");
   expect_refused(sample("ep1", 1, 0), msg::STATUS_INVALID_ARGUMENT, "num_grasps must be in 1..4096");
@@ -166,6 +167,33 @@ TEST_F(InferenceContract, BadRequestsAreRefusedWithTheirReasons) {
   expect_refused(sample("ep1", 3), msg::STATUS_NOT_FOUND, "newest: 2");
   // Still serving after all of that.
   EXPECT_TRUE(sample("ep1", 1, 8, 5, 2).ok());
+  EXPECT_EQ(service_->stop(), 0);
+}
+
+// DDS does not order the map topic against the request topic: a request may arrive before the map
+// it names. It waits for it (--wait-s) instead of failing the episode; an older version than the
+// newest held is stale and refused at once.
+TEST_F(InferenceContract, ARequestThatOvertakesItsMapIsAnsweredOnceTheMapArrives) {
+  start_ready(20.0);
+  publish(box_on_table_map("ep1", 1));
+  std::thread late_map([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    EXPECT_TRUE(maps_->write(box_on_table_map("ep1", 2)));
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = sample("ep1", 2, 16, 10, 5);
+  const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  late_map.join();
+  ASSERT_TRUE(r.ok()) << r.failure().reason;
+  EXPECT_EQ(r->map_version(), 2u);
+  EXPECT_GE(waited_s, 1.4) << "answered before the map was published";
+  EXPECT_LT(waited_s, 15.0) << "the request should end once the map is there, not at the wait's end";
+  // A version older than the newest held will not come: refused at once, without the wait.
+  publish(box_on_table_map("ep1", 5));
+  const auto t1 = std::chrono::steady_clock::now();
+  expect_refused(sample("ep1", 4), msg::STATUS_NOT_FOUND, "map version 4 of episode 'ep1' is not here (newest: 5");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 10.0)
+      << "a stale version waited for the 20 s";
   EXPECT_EQ(service_->stop(), 0);
 }
 

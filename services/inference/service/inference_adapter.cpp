@@ -41,12 +41,24 @@ nlohmann::json InferenceAdapter::describe() const {
 Expected<msg::GraspSet> InferenceAdapter::on_sample(const msg::GraspSampleRequest& req) {
   const std::string episode = req.episode_id().to_string();
   if (episode.empty()) return Failure::invalid_argument("episode_id is empty");
-  const auto version = maps_.latest(episode, [&](const msg::GaussianMap& m) { return m.map_version() == req.map_version(); });
+  const auto wanted = [&](const msg::GaussianMap& m) { return m.map_version() == req.map_version(); };
+  auto version = maps_.latest(episode, wanted);
+  const auto newest = maps_.latest(episode);
+  const bool may_be_on_its_way = !newest || newest->map.map_version() < req.map_version();
+  if (!version && may_be_on_its_way) {
+    const auto wait = std::chrono::milliseconds(static_cast<std::int64_t>(config_.wait_s * 1000));
+    const auto t0 = std::chrono::steady_clock::now();
+    version = maps_.wait_latest(episode, wanted, wait);
+    spdlog::info("request for map v{} of episode '{}' came before its map: {} after {:.2f} s", req.map_version(), episode,
+                 version ? "the map arrived" : "no map", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
   if (!version) {
-    const auto newest = maps_.latest(episode);
-    if (!newest) return Failure::not_found("no map of episode '" + episode + "' received (is mapping running?)");
+    const auto now_newest = maps_.latest(episode);
+    const std::string waited = may_be_on_its_way ? fmt::format(" within {:g} s", config_.wait_s) : "";
+    if (!now_newest)
+      return Failure::not_found("no map of episode '" + episode + "' received" + waited + " (is mapping running?)");
     return Failure::not_found("map version " + std::to_string(req.map_version()) + " of episode '" + episode +
-                              "' is not here (newest: " + std::to_string(newest->map.map_version()) +
+                              "' is not here" + waited + " (newest: " + std::to_string(now_newest->map.map_version()) +
                               "; versions more than " + std::to_string(config_.maps_per_episode) +
                               " behind are dropped as stale)");
   }

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   config.model_path = std::string(AGDDS_INFERENCE_MODELS_DIR) + "/grasp_model.agdds-grasp-model";
   app.add_option("--model", config.model_path, "grasp model weights file");
   app.add_option("--threads", config.threads, "sampling threads")->check(agdds::cli::Range(1, 64));
+  app.add_option("--wait-s", config.wait_s, "how long a request waits for its map to arrive before it is refused")
+      ->check(agdds::cli::Range(0.0, 600.0))->capture_default_str();
   AGDDS_CLI_PARSE(app, argc, argv);
   agdds::dds::setup_logging("inference", dds_options.log_level);
   try {
