@@ -115,9 +115,6 @@ bool scene_from_record(const json& record, const TrainingDataSettings& settings,
   return true;
 }
 
-namespace {
-
-// Every map's target points of a scene, in the world frame.
 Eigen::Matrix3Xd scene_target_points_world(const TrainingScene& scene) {
   Eigen::Index n = 0;
   for (const TrainingMap& m : scene.maps) n += m.points.target.cols();
@@ -130,11 +127,8 @@ Eigen::Matrix3Xd scene_target_points_world(const TrainingScene& scene) {
   return out;
 }
 
-}  // namespace
-
-int add_empty_grasp_negatives(TrainingScene& scene, int count, double margin_m) {
+int add_empty_grasp_negatives(TrainingScene& scene, const Eigen::Matrix3Xd& target, int count, double margin_m) {
   if (count <= 0 || scene.world_T_tcp.empty() || scene.maps.empty()) return 0;
-  const Eigen::Matrix3Xd target = scene_target_points_world(scene);
   std::mt19937_64 rng(grasp::sample_stream_seed(scene.seed, 0xE6E6));
   std::uniform_int_distribution<std::size_t> pick(0, scene.world_T_tcp.size() - 1);
   std::uniform_real_distribution<double> distance(0.02, 0.08);
@@ -206,7 +200,7 @@ TrainingData load_training_data(const std::vector<std::string>& shard_paths, con
     for (std::size_t g = 0; g < scene.world_T_tcp.size(); ++g)
       if (!inference::finger_sweep_holds_any(target, scene.world_T_tcp[g], 0.0))
         ++data.empty_labels, data.empty_label_successes += scene.success[g];
-    data.empty_grasp_negatives += add_empty_grasp_negatives(scene, settings.empty_grasp_negatives, settings.empty_grasp_margin_m);
+    data.empty_grasp_negatives += add_empty_grasp_negatives(scene, target, settings.empty_grasp_negatives, settings.empty_grasp_margin_m);
     data.seeds.push_back(seed);
     data.scenes.push_back(std::move(scene));
   }

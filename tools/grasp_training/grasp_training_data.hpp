@@ -95,11 +95,14 @@ struct TrainingData {
 bool scene_from_record(const nlohmann::json& record, const TrainingDataSettings& settings,
                        const inference::GraspEnergyModel& model, TrainingScene* out, int* skipped_maps);
 
+/// Every map's target points of a scene (its maps must be loaded), in the world frame.
+Eigen::Matrix3Xd scene_target_points_world(const TrainingScene& scene);
+
 /// Adds up to `count` failures to `scene` (its maps must be loaded): each a labelled grasp of the
 /// scene, drawn from a stream of the scene's seed, moved 2-8 cm in a random direction and turned by
-/// up to about 0.3 rad, kept when no target point of any map (in the world) lies in its fingers'
-/// sweep grown by margin_m (at most 20 draws each). Returns how many were added.
-int add_empty_grasp_negatives(TrainingScene& scene, int count, double margin_m);
+/// up to about 0.3 rad, kept when no point of `target` (scene_target_points_world) lies in its
+/// fingers' sweep grown by margin_m (at most 20 draws each). Returns how many were added.
+int add_empty_grasp_negatives(TrainingScene& scene, const Eigen::Matrix3Xd& target, int count, double margin_m);
 
 /// Reads every shard (read_shard: a half-written last record is dropped), skips headers and records
 /// with an "error" field. "sampled" records (agdds_eval_grasp_model --export-labels: the model's own
