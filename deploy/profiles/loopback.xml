@@ -5,9 +5,6 @@
   - UDPv4 bound to 127.0.0.1 only, discovery by unicast to initial peer 127.0.0.1 (no multicast
     locators), maxInitialPeersRange raised so that up to 64 participants per domain find each other.
   - SHM with a 32 MiB segment: the default 512 KiB segment silently drops RGB-D-sized samples.
-    Its port watchdog waits 10 s, not the default 1 s, before it calls a listener dead: a port
-    called dead stays marked "not ok" ("SHM Port ... failure: the port is marked as not ok!"),
-    and on a loaded 2-core machine a live listener thread can miss its wake-up for over a second.
   Every binary of the project uses this participant profile (compiled in) unless given another
   file with the dds-profile flag or AGDDS_DDS_PROFILE; such a file must define a participant profile
   named "agdds_participant". QoS classes live in qos.xml and are always loaded.
@@ -19,7 +16,6 @@
         <transport_id>agdds_shm</transport_id>
         <type>SHM</type>
         <segment_size>33554432</segment_size>
-        <healthy_check_timeout_ms>10000</healthy_check_timeout_ms>
         <maxMessageSize>16777216</maxMessageSize>
       </transport_descriptor>
       <transport_descriptor>

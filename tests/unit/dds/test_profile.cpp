@@ -51,8 +51,6 @@ TEST(BuiltinProfile, ParsesToLoopbackOnlyTransportsWithoutMulticast) {
     if (auto* shm = dynamic_cast<rtps::SharedMemTransportDescriptor*>(t.get())) {
       has_shm = true;
       EXPECT_GE(shm->segment_size(), 32u * 1024 * 1024) << "512 KiB default drops RGB-D frames";
-      EXPECT_GE(shm->healthy_check_timeout_ms(), 10000u)
-          << "the 1 s default calls a starved listener dead and marks its port not ok for good";
     } else if (auto* udp = dynamic_cast<rtps::UDPv4TransportDescriptor*>(t.get())) {
       has_udp = true;
       EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
