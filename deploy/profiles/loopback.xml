@@ -5,6 +5,8 @@
   - UDPv4 bound to 127.0.0.1 only, discovery by unicast to initial peer 127.0.0.1 (no multicast
     locators), maxInitialPeersRange raised so that up to 64 participants per domain find each other.
   - SHM with a 32 MiB segment: the default 512 KiB segment silently drops RGB-D-sized samples.
+    Its port watchdog stays at Fast DDS's 1 s: 10 s (tried) kept peers pushing into a killed
+    process's old port for that long, so a restarted service missed its first map.
   Every binary of the project uses this participant profile (compiled in) unless given another
   file with the dds-profile flag or AGDDS_DDS_PROFILE; such a file must define a participant profile
   named "agdds_participant". QoS classes live in qos.xml and are always loaded.
