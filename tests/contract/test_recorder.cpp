@@ -265,6 +265,8 @@ main().catch((e) => { console.error("mcap_check: " + e.message); process.exit(1)
 struct RunCounts {
   uint64_t pings = 0, echoes = 0;
   std::string recorder_log;
+  bool bench_lost = false;  ///< dds_bench's own responder lost samples: the run says nothing of the recorder
+  std::string bench_log;
 };
 
 void record_bench_run(int domain, const std::string& file, const std::string& name, int size_mb, int rate_hz, int count,
@@ -276,7 +278,12 @@ void record_bench_run(int domain, const std::string& file, const std::string& na
                                  "--count", std::to_string(count), "--readers", "2"});
   const auto rc = bench.child().wait(Millis(90000));
   ASSERT_TRUE(rc.has_value()) << "dds_bench run did not end; log:\n" << bench.log_tail();
-  ASSERT_EQ(*rc, 0) << "dds_bench run lost samples itself; log:\n" << bench.log_tail();
+  if (*rc == 2) {  // dds_bench's exit code when its own responder lost samples
+    out->bench_lost = true;
+    out->bench_log = bench.log_tail();
+    return;
+  }
+  ASSERT_EQ(*rc, 0) << "dds_bench run failed; log:\n" << bench.log_tail();
   std::this_thread::sleep_for(Millis(300));  // the last echo reaches the recorder's queue
   rec.child().signal(SIGINT);
   const auto rec_rc = rec.child().wait(Millis(15000));
@@ -300,8 +307,18 @@ TEST(RecorderFromTheFirstSample, RecordsEveryPingAndEchoOfDdsBenchRunTenTimesInA
   const std::string dir = testing::make_temp_dir("recorder_first_sample");
   for (int run = 0; run < kRuns; ++run) {
     RunCounts c;
-    ASSERT_NO_FATAL_FAILURE(record_bench_run(domain.id(), dir + "/run" + std::to_string(run) + ".mcap",
-                                             "first_" + std::to_string(run), 1, 10, kCount, &c));
+    // Seen in the suite on a fresh machine (2026-12-25, twice, never alone): dds_bench's own
+    // responder lost its first sample ("Change 1 ... is overidden") after a ~3 s start-up stall,
+    // so that run checks nothing of the recorder. It is said and tried once more; twice fails.
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      c = RunCounts{};
+      const std::string name = "first_" + std::to_string(run) + (attempt ? "_again" : "");
+      ASSERT_NO_FATAL_FAILURE(record_bench_run(domain.id(), dir + "/" + name + ".mcap", name, 1, 10, kCount, &c));
+      if (!c.bench_lost) break;
+      std::printf("[ figures  ] run %d attempt %d: DDS_BENCH LOST SAMPLES ITSELF%s\n", run, attempt,
+                  attempt == 0 ? ", trying once more" : "");
+    }
+    ASSERT_FALSE(c.bench_lost) << "dds_bench run lost samples itself twice; log:\n" << c.bench_log;
     EXPECT_EQ(c.pings, static_cast<uint64_t>(kCount)) << "run " << run << ": pings recorded; recorder log:\n" << c.recorder_log;
     EXPECT_EQ(c.echoes, static_cast<uint64_t>(kCount)) << "run " << run << ": echoes recorded; recorder log:\n" << c.recorder_log;
   }
