@@ -1,5 +1,7 @@
 #include "agdds/msg_convert/map_versions.hpp"
 
+#include <sstream>
+
 namespace agdds::msg_convert {
 
 void MapVersionStore::trim(std::map<std::uint64_t, Entry>& versions) const {
@@ -67,6 +69,47 @@ std::optional<MapVersion> MapVersionStore::wait_latest(const std::string& episod
   std::optional<MapVersion> found;
   cv_.wait_for(lock, timeout, [&] { return (found = latest_locked(episode, accept)).has_value(); });
   return found;
+}
+
+std::optional<std::uint64_t> MapVersionStore::newest_locked(const std::string& episode) const {
+  const auto it = episodes_.find(episode);
+  if (it == episodes_.end()) return std::nullopt;
+  for (auto v = it->second.versions.rbegin(); v != it->second.versions.rend(); ++v)
+    if (v->second.map) return v->first;
+  return std::nullopt;
+}
+
+VersionLookup MapVersionStore::find_or_wait(const std::string& episode, std::uint64_t version,
+                                            std::chrono::milliseconds timeout) const {
+  const auto exact = [&](const msg::GaussianMap& m) { return m.map_version() == version; };
+  std::unique_lock<std::mutex> lock(mutex_);
+  VersionLookup out;
+  out.found = latest_locked(episode, exact);
+  const auto newest = newest_locked(episode);
+  if (!out.found && (!newest || *newest < version)) {
+    out.waited = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    cv_.wait_for(lock, timeout, [&] { return (out.found = latest_locked(episode, exact)).has_value(); });
+    out.waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  out.newest = newest_locked(episode);
+  return out;
+}
+
+std::string VersionLookup::reason(const std::string& episode, std::uint64_t version, double wait_s,
+                                  std::size_t kept) const {
+  if (found) return {};
+  std::ostringstream out;  // default float formatting: "2 s", "0.02 s"
+  if (!newest) {
+    out << "no map of episode '" << episode << "' received";
+    if (waited) out << " within " << wait_s << " s";
+    out << " (is mapping running?)";
+  } else {
+    out << "map version " << version << " of episode '" << episode << "' is not here";
+    if (waited) out << " within " << wait_s << " s";
+    out << " (newest: " << *newest << "; only the newest " << kept << " are kept)";
+  }
+  return out.str();
 }
 
 std::optional<msg::FisherDiagonal> MapVersionStore::wait_fisher(const std::string& episode, std::uint64_t version,

@@ -41,34 +41,20 @@ nlohmann::json InferenceAdapter::describe() const {
 Expected<msg::GraspSet> InferenceAdapter::on_sample(const msg::GraspSampleRequest& req) {
   const std::string episode = req.episode_id().to_string();
   if (episode.empty()) return Failure::invalid_argument("episode_id is empty");
-  const auto wanted = [&](const msg::GaussianMap& m) { return m.map_version() == req.map_version(); };
-  auto version = maps_.latest(episode, wanted);
-  const auto newest = maps_.latest(episode);
-  const bool may_be_on_its_way = !newest || newest->map.map_version() < req.map_version();
-  if (!version && may_be_on_its_way) {
-    const auto wait = std::chrono::milliseconds(static_cast<std::int64_t>(config_.wait_s * 1000));
-    const auto t0 = std::chrono::steady_clock::now();
-    version = maps_.wait_latest(episode, wanted, wait);
+  const auto wait = std::chrono::milliseconds(static_cast<std::int64_t>(config_.wait_s * 1000));
+  const msg_convert::VersionLookup lookup = maps_.find_or_wait(episode, req.map_version(), wait);
+  if (lookup.waited)
     spdlog::info("request for map v{} of episode '{}' came before its map: {} after {:.2f} s", req.map_version(), episode,
-                 version ? "the map arrived" : "no map", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  if (!version) {
-    const auto now_newest = maps_.latest(episode);
-    const std::string waited = may_be_on_its_way ? fmt::format(" within {:g} s", config_.wait_s) : "";
-    if (!now_newest)
-      return Failure::not_found("no map of episode '" + episode + "' received" + waited + " (is mapping running?)");
-    return Failure::not_found("map version " + std::to_string(req.map_version()) + " of episode '" + episode +
-                              "' is not here" + waited + " (newest: " + std::to_string(now_newest->map.map_version()) +
-                              "; versions more than " + std::to_string(config_.maps_per_episode) +
-                              " behind are dropped as stale)");
-  }
+                 lookup.found ? "the map arrived" : "no map", lookup.waited_s);
+  if (!lookup.found) return Failure::not_found(lookup.reason(episode, req.map_version(), config_.wait_s, config_.maps_per_episode));
+  const msg_convert::MapVersion& version = *lookup.found;
   GraspRequest r;
   r.num_grasps = static_cast<int>(std::min<std::uint32_t>(req.num_grasps(), 1u << 30));
   r.langevin_steps = static_cast<int>(std::min<std::uint32_t>(req.langevin_steps(), 1u << 30));
   r.fit_steps = static_cast<int>(std::min<std::uint32_t>(req.fit_steps(), 1u << 30));
   r.seed = req.seed();
   r.with_entropy_gradient = req.with_entropy_gradient();
-  const Expected<GraspSampleResult> result = inference_.sample(msg_convert::to_splat_map(version->map), r);
+  const Expected<GraspSampleResult> result = inference_.sample(msg_convert::to_splat_map(version.map), r);
   if (!result) return result.failure().within("map v" + std::to_string(req.map_version()) + ": ");
 
   msg::GraspSet rep;

@@ -267,26 +267,9 @@ Expected<msg::ViewSelectReply> ViewSelectionAdapter::on_select(const msg::ViewSe
   const bool needs_map = *method != Method::random;
   const bool needs_hd = *method == Method::activegrasp || *method == Method::fisherrf;
   if (needs_map) {
-    const auto newest = maps_.latest(episode);
-    if (newest && newest->map.map_version() > version) {
-      mv = maps_.latest(episode, [&](const msg::GaussianMap& m) { return m.map_version() == version; });
-      if (!mv)
-        return refuse(Failure::not_found(version_text(version) + " of episode '" + episode + "' is not here (newest: " +
-                                         std::to_string(newest->map.map_version()) + "; only the newest " +
-                                         std::to_string(config_.maps_per_episode) + " are kept)"));
-    } else {
-      mv = maps_.wait_latest(episode, [&](const msg::GaussianMap& m) { return m.map_version() == version; },
-                             millis_left(deadline));
-    }
-    if (!mv) {
-      const auto now_newest = maps_.latest(episode);
-      if (!now_newest)
-        return refuse(Failure::not_found("no map of episode '" + episode + "' received within " +
-                                         seconds_text(config_.wait_s) + " (is mapping running?)"));
-      return refuse(Failure::not_found(version_text(version) + " of episode '" + episode +
-                                       "' did not arrive within " + seconds_text(config_.wait_s) +
-                                       " (newest: " + std::to_string(now_newest->map.map_version()) + ")"));
-    }
+    const msg_convert::VersionLookup lookup = maps_.find_or_wait(episode, version, millis_left(deadline));
+    if (!lookup.found) return refuse(Failure::not_found(lookup.reason(episode, version, config_.wait_s, config_.maps_per_episode)));
+    mv = lookup.found;
     map = msg_convert::to_splat_map(mv->map);  // validated on arrival
   }
   if (needs_hd) {

@@ -98,5 +98,45 @@ TEST(MapVersionStore, WaitsForAMapAndItsFisherFromAnotherThread) {
   later.get();
 }
 
+TEST(MapVersionStore, FindOrWaitWaitsOnlyForAVersionThatMayStillBeOnItsWay) {
+  using std::chrono::milliseconds;
+  MapVersionStore store(2);
+  store.add(map("ep", 3, {0}));
+  store.add(map("ep", 5, {0, 1}));
+
+  const VersionLookup here = store.find_or_wait("ep", 3, milliseconds(5000));
+  ASSERT_TRUE(here.found);
+  EXPECT_EQ(here.found->map.map_version(), 3u);
+  EXPECT_FALSE(here.waited);
+
+  // Version 4 is older than the newest held: it never came or was dropped, so no wait at all.
+  const auto t0 = std::chrono::steady_clock::now();
+  const VersionLookup older = store.find_or_wait("ep", 4, milliseconds(5000));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, milliseconds(1000));
+  EXPECT_FALSE(older.found);
+  EXPECT_FALSE(older.waited);
+  EXPECT_EQ(older.reason("ep", 4, 5.0, 2), "map version 4 of episode 'ep' is not here (newest: 5; only the newest 2 are kept)");
+
+  // Version 6 may be on its way: it is waited for and found when it arrives from another thread.
+  auto later = std::async(std::launch::async, [&] {
+    std::this_thread::sleep_for(milliseconds(50));
+    store.add(map("ep", 6, {0, 1, 2}));
+  });
+  const VersionLookup newer = store.find_or_wait("ep", 6, milliseconds(5000));
+  later.get();
+  ASSERT_TRUE(newer.found);
+  EXPECT_EQ(newer.found->map.map_version(), 6u);
+  EXPECT_TRUE(newer.waited);
+  EXPECT_GT(newer.waited_s, 0.03);
+  EXPECT_EQ(newer.reason("ep", 6, 5.0, 2), "");
+
+  // Nothing arrives: the reason says how long it waited, and whether the episode has any map.
+  const VersionLookup never = store.find_or_wait("ep", 9, milliseconds(20));
+  EXPECT_TRUE(never.waited);
+  EXPECT_EQ(never.reason("ep", 9, 0.02, 2), "map version 9 of episode 'ep' is not here within 0.02 s (newest: 6; only the newest 2 are kept)");
+  const VersionLookup none = store.find_or_wait("other", 1, milliseconds(20));
+  EXPECT_EQ(none.reason("other", 1, 0.02, 2), "no map of episode 'other' received within 0.02 s (is mapping running?)");
+}
+
 }  // namespace
 }  // namespace agdds::msg_convert

@@ -27,6 +27,18 @@ struct MapVersion {
   std::optional<msg::FisherDiagonal> fisher;
 };
 
+/// What MapVersionStore::find_or_wait found of one requested version.
+struct VersionLookup {
+  std::optional<MapVersion> found;
+  std::optional<std::uint64_t> newest;  ///< the newest version held at the end; none: no map of the episode
+  bool waited = false;                  ///< it was not here and nothing newer was, so the call waited
+  double waited_s = 0.0;
+  /// Why it was not found, for an error reply: "no map of episode 'E' received[ within W s] (is mapping
+  /// running?)" or "map version V of episode 'E' is not here[ within W s] (newest: N; only the newest K
+  /// are kept)". `wait_s` is the wait the caller allowed (said only when the call waited).
+  std::string reason(const std::string& episode, std::uint64_t version, double wait_s, std::size_t kept) const;
+};
+
 class MapVersionStore {
  public:
   /// `keep_per_episode`: versions kept per episode (the oldest go first), >= 1. `max_episodes`:
@@ -47,6 +59,11 @@ class MapVersionStore {
   /// Waits up to `timeout` for latest(episode, accept).
   std::optional<MapVersion> wait_latest(const std::string& episode, const std::function<bool(const msg::GaussianMap&)>& accept,
                                         std::chrono::milliseconds timeout) const;
+  /// Version `version` of `episode`. DDS does not order the map topic against a request topic, so a
+  /// request may overtake its map: when the version is not here and nothing newer is, this waits up
+  /// to `timeout` for it. A missing version older than the newest held was dropped (or never came)
+  /// and is not waited for. One definition for every service that answers requests about a map.
+  VersionLookup find_or_wait(const std::string& episode, std::uint64_t version, std::chrono::milliseconds timeout) const;
   /// Waits up to `timeout` until version `version` of `episode` has its FisherDiagonal.
   std::optional<msg::FisherDiagonal> wait_fisher(const std::string& episode, std::uint64_t version,
                                                  std::chrono::milliseconds timeout) const;
@@ -71,6 +88,7 @@ class MapVersionStore {
   };
   void trim(std::map<std::uint64_t, Entry>& versions) const;  // mutex held
   Episode& episode_for_add(const std::string& episode);        // mutex held
+  std::optional<std::uint64_t> newest_locked(const std::string& episode) const;
   std::optional<MapVersion> latest_locked(const std::string& episode,
                                           const std::function<bool(const msg::GaussianMap&)>& accept) const;
 
