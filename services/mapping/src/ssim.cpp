@@ -83,6 +83,55 @@ void Ssim::blur_row_vertical(const T* g, const T* in, T* out, int r) const {
   }
 }
 
+template <typename T>
+const Ssim::Observed<T>& Ssim::observed(const float* y, std::size_t total) {
+  Buffers<T>& b = buffers<T>();
+  ++calls_;
+  for (Observed<T>& o : b.observed) {
+    if (o.key != y || o.width != width_ || o.height != height_ || o.channels != channels_) continue;
+    bool same = true;  // the caller may have refilled the same buffer with a new image
+    for (std::size_t i = 0; i < total && same; ++i) same = o.y[i] == static_cast<T>(y[i]);
+    if (!same) break;  // redo this entry
+    o.last_used = calls_;
+    ++cache_hits_;
+    return o;
+  }
+  Observed<T>* o = nullptr;
+  for (Observed<T>& e : b.observed)
+    if (e.key == y && e.width == width_ && e.height == height_ && e.channels == channels_) o = &e;
+  if (o == nullptr && b.observed.size() < kObservedCached) o = &b.observed.emplace_back();
+  if (o == nullptr) {
+    o = &b.observed.front();
+    for (Observed<T>& e : b.observed)
+      if (e.last_used < o->last_used) o = &e;
+  }
+  o->key = y;
+  o->width = width_;
+  o->height = height_;
+  o->channels = channels_;
+  o->last_used = calls_;
+  o->y.resize(total);
+  o->mu_y.resize(total);
+  o->p_yy.resize(total);
+  const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(width_) * channels_;
+  const T* g = b.window.data() + settings_.window_size_px / 2;
+  pool_.parallel_for(height_, [&](int r, int) {
+    const std::ptrdiff_t begin = r * stride;
+    for (std::ptrdiff_t i = begin; i < begin + stride; ++i) {
+      const T yv = static_cast<T>(y[i]);
+      o->y[i] = yv;
+      b.yy[i] = yv * yv;
+    }
+    blur_row_horizontal(g, o->y.data(), b.h_y.data(), r);
+    blur_row_horizontal(g, b.yy.data(), b.h_yy.data(), r);
+  });
+  pool_.parallel_for(height_, [&](int r, int) {
+    blur_row_vertical(g, b.h_y.data(), o->mu_y.data(), r);
+    blur_row_vertical(g, b.h_yy.data(), o->p_yy.data(), r);
+  });
+  return *o;
+}
+
 template <typename Scalar>
 double Ssim::compute(const Scalar* x, const float* y, int width, int height, int channels,
                      typename std::remove_cv<Scalar>::type* dssim_dx) {
@@ -98,46 +147,40 @@ double Ssim::compute(const Scalar* x, const float* y, int width, int height, int
   const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(width) * channels;
   const std::size_t total = static_cast<std::size_t>(stride) * static_cast<std::size_t>(height);
   Buffers<T>& b = buffers<T>();
-  for (auto* v : {&b.x, &b.y, &b.xx, &b.yy, &b.xy, &b.h_x, &b.h_y, &b.h_xx, &b.h_yy, &b.h_xy, &b.mu_x, &b.mu_y,
-                  &b.p_xx, &b.p_yy, &b.p_xy})
+  for (auto* v : {&b.x, &b.xx, &b.yy, &b.xy, &b.h_x, &b.h_y, &b.h_xx, &b.h_yy, &b.h_xy, &b.mu_x, &b.p_xx, &b.p_xy})
     v->resize(total);
+  const Observed<T>& obs = observed<T>(y, total);
   row_sums_.assign(static_cast<std::size_t>(height), 0.0);
   const T* g = b.window.data() + settings_.window_size_px / 2;  // g[k] for k in [-half, half]
   const T c1 = static_cast<T>(settings_.c1), c2 = static_cast<T>(settings_.c2);
   const T inv_count = static_cast<T>(1.0 / static_cast<double>(total));
 
-  // Pass 1: products of each row, then their horizontal blur.
+  // Pass 1: products of each row, then their horizontal blur (y's own are kept in `obs`).
   pool_.parallel_for(height, [&](int r, int) {
     const std::ptrdiff_t o = r * stride;
     for (std::ptrdiff_t i = o; i < o + stride; ++i) {
-      const T xv = x[i], yv = static_cast<T>(y[i]);
+      const T xv = x[i];
       b.x[i] = xv;
-      b.y[i] = yv;
       b.xx[i] = xv * xv;
-      b.yy[i] = yv * yv;
-      b.xy[i] = xv * yv;
+      b.xy[i] = xv * obs.y[i];
     }
     blur_row_horizontal(g, b.x.data(), b.h_x.data(), r);
-    blur_row_horizontal(g, b.y.data(), b.h_y.data(), r);
     blur_row_horizontal(g, b.xx.data(), b.h_xx.data(), r);
-    blur_row_horizontal(g, b.yy.data(), b.h_yy.data(), r);
     blur_row_horizontal(g, b.xy.data(), b.h_xy.data(), r);
   });
   // Pass 2: vertical blur of each row, the SSIM map there and its per-pixel partials.
   pool_.parallel_for(height, [&](int r, int) {
     blur_row_vertical(g, b.h_x.data(), b.mu_x.data(), r);
-    blur_row_vertical(g, b.h_y.data(), b.mu_y.data(), r);
     blur_row_vertical(g, b.h_xx.data(), b.p_xx.data(), r);
-    blur_row_vertical(g, b.h_yy.data(), b.p_yy.data(), r);
     blur_row_vertical(g, b.h_xy.data(), b.p_xy.data(), r);
     double row_sum = 0.0;
     const std::ptrdiff_t o = r * stride;
     for (std::ptrdiff_t i = o; i < o + stride; ++i) {
-      const T mx = b.mu_x[i], my = b.mu_y[i];
+      const T mx = b.mu_x[i], my = obs.mu_y[i];
       const T a1 = T(2) * mx * my + c1;
       const T a2 = T(2) * (b.p_xy[i] - mx * my) + c2;
       const T b1 = mx * mx + my * my + c1;
-      const T b2 = (b.p_xx[i] - mx * mx) + (b.p_yy[i] - my * my) + c2;
+      const T b2 = (b.p_xx[i] - mx * mx) + (obs.p_yy[i] - my * my) + c2;
       const T s = a1 * a2 / (b1 * b2);
       row_sum += static_cast<double>(s);
       if (dssim_dx != nullptr) {
@@ -164,7 +207,7 @@ double Ssim::compute(const Scalar* x, const float* y, int width, int height, int
       blur_row_vertical(g, b.h_xy.data(), b.p_xy.data(), r);
       const std::ptrdiff_t o = r * stride;
       for (std::ptrdiff_t i = o; i < o + stride; ++i)
-        dssim_dx[i] = b.mu_x[i] + T(2) * b.x[i] * b.p_xx[i] + b.y[i] * b.p_xy[i];
+        dssim_dx[i] = b.mu_x[i] + T(2) * b.x[i] * b.p_xx[i] + obs.y[i] * b.p_xy[i];
     });
   }
   double ssim_sum = 0.0;

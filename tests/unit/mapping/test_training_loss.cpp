@@ -107,6 +107,41 @@ TEST(Ssim, GradientMatchesFiniteDifferences) {
   }
 }
 
+// The observed image's local means are kept between calls; a kept entry must never outlive the
+// values it was made from (same buffer refilled), and every result equals a fresh Ssim's bit for bit.
+TEST(Ssim, KeptObservedMeansGiveTheSameBitsAndFollowARefilledImage) {
+  const int w = 21, h = 15;
+  const TrainingFrame x = random_frame(w, h, 7);
+  std::vector<TrainingFrame> views;
+  for (int v = 0; v < 10; ++v) views.push_back(random_frame(w, h, 100 + v));  // more than are kept
+  const auto fresh = [&](const std::vector<float>& y, std::vector<float>* grad) {
+    Ssim s;
+    return s.compute(x.rgb.data(), y.data(), w, h, 3, grad->data());
+  };
+  Ssim kept;
+  std::vector<float> g(x.rgb.size()), g_fresh(x.rgb.size());
+  for (int round = 0; round < 2; ++round)
+    for (const TrainingFrame& v : views) {
+      const double s = kept.compute(x.rgb.data(), v.rgb.data(), w, h, 3, g.data());
+      EXPECT_EQ(s, fresh(v.rgb, &g_fresh));
+      EXPECT_EQ(g, g_fresh);
+    }
+  EXPECT_EQ(kept.observed_cache_hits(), 0u);  // 10 views cycled through 8 entries: each one evicted before reuse
+  const std::vector<float>& y = views[9].rgb;
+  kept.compute(x.rgb.data(), y.data(), w, h, 3, g.data());
+  EXPECT_EQ(kept.observed_cache_hits(), 1u);
+
+  std::vector<float> buffer = views[0].rgb;  // one buffer, refilled like a camera frame
+  const double first = kept.compute(x.rgb.data(), buffer.data(), w, h, 3, g.data());
+  EXPECT_EQ(first, fresh(views[0].rgb, &g_fresh));
+  buffer[5] += 0.25f;  // one value changed
+  const double second = kept.compute(x.rgb.data(), buffer.data(), w, h, 3, g.data());
+  EXPECT_EQ(second, fresh(buffer, &g_fresh));
+  EXPECT_EQ(g, g_fresh);
+  EXPECT_NE(first, second);
+  EXPECT_EQ(kept.observed_cache_hits(), 1u);
+}
+
 TEST(Ssim, InvalidArgumentsThrow) {
   EXPECT_THROW(Ssim(SsimSettings{10}), std::invalid_argument);
   EXPECT_THROW(Ssim(SsimSettings{11, 0.0}), std::invalid_argument);

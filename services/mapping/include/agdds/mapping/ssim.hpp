@@ -4,6 +4,8 @@
 // convolution), C1 = 0.01^2, C2 = 0.03^2 for values in [0, 1], mean over every pixel and channel.
 // Also gives the exact gradient of that mean with respect to the first image, written by hand.
 
+#include <cstddef>
+#include <cstdint>
 #include <type_traits>
 #include <vector>
 
@@ -23,6 +25,10 @@ struct SsimSettings {
 /// task, in four passes: products + horizontal blur, vertical blur + SSIM map, and the same two for
 /// the gradient), so two threads are busy all the time; every value has one writer and the row
 /// sums are added in row order, so the result is bitwise the same for any thread count.
+/// The local means of the observed image y (mu_y, E[y^2]) do not change between training steps,
+/// so they are kept for the last kObservedCached observed images (keyed by address and size, and
+/// used only while y's values are still those they were made from: a changed image is redone).
+/// That saves 4 of the 16 blur passes of a step; the result is bitwise the same as without it.
 /// Not thread-safe.
 class Ssim {
  public:
@@ -41,19 +47,36 @@ class Ssim {
   double compute(const Scalar* x, const float* y, int width, int height, int channels,
                  typename std::remove_cv<Scalar>::type* dssim_dx);
 
+  /// Observed images whose local means are kept (a trainer cycles through an episode's views).
+  static constexpr std::size_t kObservedCached = 8;
+  /// Calls that found y's local means kept (for tests and benchmarks).
+  std::size_t observed_cache_hits() const { return cache_hits_; }
+
   /// The normalised 1D window (window_size_px taps, sums to 1).
   const std::vector<double>& window() const { return window_; }
 
  private:
   // Work images, channels interleaved like the input; one set shared by all threads (every task
   // writes its own rows).
+  // An observed image's values and local means.
+  template <typename T>
+  struct Observed {
+    const float* key = nullptr;
+    int width = 0, height = 0, channels = 0;
+    std::uint64_t last_used = 0;
+    std::vector<T> y, mu_y, p_yy;
+  };
   template <typename T>
   struct Buffers {
     std::vector<T> window;
-    std::vector<T> x, y, xx, yy, xy;               // inputs and their products (later: partials)
+    std::vector<T> x, yy, xx, xy;                  // inputs and their products (later: partials)
     std::vector<T> h_x, h_y, h_xx, h_yy, h_xy;     // after the horizontal pass
-    std::vector<T> mu_x, mu_y, p_xx, p_yy, p_xy;   // after both passes (local means)
+    std::vector<T> mu_x, p_xx, p_xy;               // after both passes (local means)
+    std::vector<Observed<T>> observed;             // at most kObservedCached
   };
+  // The kept local means of y, made (in place of the least recently used) when not kept.
+  template <typename T>
+  const Observed<T>& observed(const float* y, std::size_t total);
   template <typename T>
   Buffers<T>& buffers();
   // One row of the separable window with zero padding, on channel-interleaved rows.
@@ -71,6 +94,8 @@ class Ssim {
   Buffers<float> float_;
   Buffers<double> double_;
   std::vector<double> row_sums_;
+  std::uint64_t calls_ = 0;
+  std::size_t cache_hits_ = 0;
 };
 
 }  // namespace agdds::mapping
