@@ -181,16 +181,23 @@ void project_gaussian_backward(const GaussianMapT<Scalar>& map, int i, const Cam
 template <typename Scalar>
 Eigen::Matrix<Scalar, 3, 6> mean_gradient_map(const GaussianMapT<Scalar>& map, int i, const CameraView<Scalar>& cam) {
   const Geometry<Scalar> geo = geometry_of(map, i, cam);
-  Eigen::Matrix<Scalar, 3, 6> m;
-  for (int j = 0; j < 6; ++j) {
-    Scalar e[6] = {0, 0, 0, 0, 0, 0};
-    e[j] = 1;
+  // Column j is geometry_backward with the j-th input gradient 1, the others 0. The 2D mean and the
+  // depth columns are written out (what geometry_backward gives with those zeros, without its conic
+  // arithmetic on zeros); the conic columns need it. Candidate-view Fisher calls this per visible
+  // Gaussian per view.
+  const Scalar iz = geo.inv_z;
+  Eigen::Matrix<Scalar, 3, 6> camera_cols;
+  camera_cols.col(0) << cam.fx * iz, Scalar(0), -(cam.fx * geo.p.x()) * iz * iz;
+  camera_cols.col(1) << Scalar(0), cam.fy * iz, -(cam.fy * geo.p.y()) * iz * iz;
+  for (int j = 2; j < 5; ++j) {
     Eigen::Matrix<Scalar, 3, 1> g_p;
     Scalar unused;
-    geometry_backward(geo, cam, e[0], e[1], e[2], e[3], e[4], e[5], g_p, unused);
-    m.col(j) = cam.camera_R_world.transpose() * g_p;
+    geometry_backward(geo, cam, Scalar(0), Scalar(0), Scalar(j == 2), Scalar(j == 3), Scalar(j == 4), Scalar(0), g_p,
+                      unused);
+    camera_cols.col(j) = g_p;
   }
-  return m;
+  camera_cols.col(5) << Scalar(0), Scalar(0), Scalar(1);
+  return cam.camera_R_world.transpose() * camera_cols;
 }
 
 #define AGDDS_INSTANTIATE(S)                                                                                      \
