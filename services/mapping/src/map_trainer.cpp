@@ -47,10 +47,7 @@ MapTrainer::MapTrainer(splat::GaussianMap initial_map, const MapTrainerSettings&
                                                                  "MapTrainer: " + settings.validate())),
             map_.size(), std::max(1, settings.thread_count)),
       renderer_(splat::RenderSettings{settings.thread_count}),
-      // The loss on the calling thread alone: its passes (SSIM blurs, per-pixel terms) are memory
-      // bound, and on 2 threads each vertical blur reads rows the other core just wrote, so it
-      // ran slower than on one (docs/mapping.md, Speed). Same bits for any thread count.
-      loss_(settings.loss, SsimSettings{}, 1),
+      loss_(settings.loss, SsimSettings{}, settings.thread_count),
       rng_state_(settings.seed) {
   if (const std::string m = map_.validate(); !m.empty()) throw std::invalid_argument("MapTrainer: initial map: " + m);
   const std::size_t n = static_cast<std::size_t>(map_.size());

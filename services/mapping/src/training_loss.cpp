@@ -29,7 +29,9 @@ double sign(double d) { return d > 0.0 ? 1.0 : (d < 0.0 ? -1.0 : 0.0); }
 }  // namespace
 
 TrainingLoss::TrainingLoss(const LossWeights& weights, const SsimSettings& ssim, int thread_count)
-    : weights_(weights), ssim_(ssim, thread_count), pool_(std::max(1, thread_count)) {
+    : weights_(weights), ssim_(ssim, 1), pool_(std::clamp(thread_count, 1, 2)) {
+  if (thread_count < 1)
+    throw std::invalid_argument("TrainingLoss: thread_count must be >= 1, got " + std::to_string(thread_count));
   if (!finite_non_negative(weights.rgb_l1) || !finite_non_negative(weights.rgb_dssim) ||
       !finite_non_negative(weights.depth_l1) || !finite_non_negative(weights.target_bce))
     throw std::invalid_argument("TrainingLoss: every weight must be finite and >= 0");
@@ -69,44 +71,58 @@ LossTerms TrainingLoss::evaluate(const splat::RenderImagesT<Scalar>& rendered, c
   LossTerms t;
   std::vector<Scalar>& dssim_dx = dssim<Scalar>();
   dssim_dx.resize(3 * n);
-  t.ssim = ssim_.compute(rendered.rgb.data(), observed.rgb.data(), w, h, 3,
-                         weights_.rgb_dssim > 0.0 ? dssim_dx.data() : nullptr);
 
-  // The per-pixel terms, one task per image row; each row's sums in double, added in row order
-  // below, so any thread count gives the same bits. The depth gradient needs the number of valid
-  // pixels of the whole image: rows store its sign, scaled once the count is known.
+  // SSIM on one thread and the depth and target terms on the other: each pass is memory bound,
+  // and splitting the SSIM's rows over two cores made it slower (its vertical blurs read rows the
+  // other core wrote). Then the rgb terms, which need SSIM's gradient. Each row's sums are in
+  // double and added in row order below, so any thread count gives the same bits. The depth
+  // gradient needs the number of valid pixels of the whole image: rows store its sign, scaled
+  // once the count is known.
   const double inv_rgb = 1.0 / static_cast<double>(3 * n);
   const double inv_n = 1.0 / static_cast<double>(n);
   row_sums_.assign(static_cast<std::size_t>(h), RowSums{});
-  pool_.parallel_for(h, [&](int row, int) {
+  const auto depth_and_target = [&] {
+    for (int row = 0; row < h; ++row) {
+      RowSums& rs = row_sums_[static_cast<std::size_t>(row)];
+      const std::size_t i0 = static_cast<std::size_t>(row) * static_cast<std::size_t>(w), i1 = i0 + static_cast<std::size_t>(w);
+      for (std::size_t i = i0; i < i1; ++i) {
+        // Depth: L1 over valid pixels.
+        if (is_valid_depth(observed.depth_m[i])) {
+          const double d = static_cast<double>(rendered.depth_m[i]) - static_cast<double>(observed.depth_m[i]);
+          rs.depth_l1 += std::abs(d);
+          ++rs.valid;
+          dL.depth_m[i] = static_cast<Scalar>(sign(d));
+        } else {
+          dL.depth_m[i] = Scalar(0);
+        }
+        // Target: BCE against the mask (one log where the mask is exactly 0 or 1: same value).
+        const double p_raw = static_cast<double>(rendered.target[i]);
+        const double p = std::min(std::max(p_raw, kBceClamp), 1.0 - kBceClamp);
+        const double m = static_cast<double>(observed.target_mask[i]);
+        rs.bce -= m == 0.0 ? std::log(1.0 - p) : (m == 1.0 ? std::log(p) : m * std::log(p) + (1.0 - m) * std::log(1.0 - p));
+        const bool clamped = p_raw < kBceClamp || p_raw > 1.0 - kBceClamp;
+        dL.target[i] = clamped ? Scalar(0) : static_cast<Scalar>(weights_.target_bce * inv_n * (p - m) / (p * (1.0 - p)));
+      }
+    }
+  };
+  pool_.parallel_for(2, [&](int task, int) {
+    if (task == 0)
+      t.ssim = ssim_.compute(rendered.rgb.data(), observed.rgb.data(), w, h, 3,
+                             weights_.rgb_dssim > 0.0 ? dssim_dx.data() : nullptr);
+    else
+      depth_and_target();
+  });
+  // RGB: L1 and SSIM's gradient.
+  for (int row = 0; row < h; ++row) {
     RowSums& rs = row_sums_[static_cast<std::size_t>(row)];
     const std::size_t i0 = static_cast<std::size_t>(row) * static_cast<std::size_t>(w), i1 = i0 + static_cast<std::size_t>(w);
-    // RGB: L1 (and SSIM's gradient).
     for (std::size_t i = 3 * i0; i < 3 * i1; ++i) {
       const double d = static_cast<double>(rendered.rgb[i]) - static_cast<double>(observed.rgb[i]);
       rs.rgb_l1 += std::abs(d);
       const double g_ssim = weights_.rgb_dssim > 0.0 ? -weights_.rgb_dssim * static_cast<double>(dssim_dx[i]) : 0.0;
       dL.rgb[i] = static_cast<Scalar>(weights_.rgb_l1 * inv_rgb * sign(d) + g_ssim);
     }
-    for (std::size_t i = i0; i < i1; ++i) {
-      // Depth: L1 over valid pixels.
-      if (is_valid_depth(observed.depth_m[i])) {
-        const double d = static_cast<double>(rendered.depth_m[i]) - static_cast<double>(observed.depth_m[i]);
-        rs.depth_l1 += std::abs(d);
-        ++rs.valid;
-        dL.depth_m[i] = static_cast<Scalar>(sign(d));
-      } else {
-        dL.depth_m[i] = Scalar(0);
-      }
-      // Target: BCE against the mask (one log where the mask is exactly 0 or 1: same value).
-      const double p_raw = static_cast<double>(rendered.target[i]);
-      const double p = std::min(std::max(p_raw, kBceClamp), 1.0 - kBceClamp);
-      const double m = static_cast<double>(observed.target_mask[i]);
-      rs.bce -= m == 0.0 ? std::log(1.0 - p) : (m == 1.0 ? std::log(p) : m * std::log(p) + (1.0 - m) * std::log(1.0 - p));
-      const bool clamped = p_raw < kBceClamp || p_raw > 1.0 - kBceClamp;
-      dL.target[i] = clamped ? Scalar(0) : static_cast<Scalar>(weights_.target_bce * inv_n * (p - m) / (p * (1.0 - p)));
-    }
-  });
+  }
   double l1 = 0.0, dl1 = 0.0, bce = 0.0;
   int valid = 0;
   for (const RowSums& rs : row_sums_) {

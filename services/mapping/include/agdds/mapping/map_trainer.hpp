@@ -38,7 +38,7 @@ namespace agdds::mapping {
 struct MapTrainerSettings {
   AdamSettings adam;                     ///< optimiser (set means_decay_steps to the run length)
   LossWeights loss;                      ///< reference weights by default
-  int thread_count = 1;                  ///< renderer and Adam threads, >= 1 (the loss runs on one)
+  int thread_count = 1;                  ///< renderer, Adam and loss threads, >= 1
   int refine_every = 500;                ///< steps between refinements, >= 1
   double prune_opacity = 0.005;          ///< prune below this opacity, in [0, 1)
   double densify_grad_threshold = 2e-4;  ///< duplicate above this mean ||dL/d mean||, >= 0

@@ -36,7 +36,8 @@ struct LossTerms {
 class TrainingLoss {
  public:
   /// Precondition (throws std::invalid_argument): weights finite and >= 0, ssim settings valid,
-  /// thread_count >= 1 (threads of the SSIM, one colour channel each; same bits for any count).
+  /// thread_count >= 1 (2 or more: the SSIM on one thread beside the depth and target terms on
+  /// another; same bits for any count).
   explicit TrainingLoss(const LossWeights& weights = {}, const SsimSettings& ssim = {}, int thread_count = 1);
 
   /// Evaluates L for `rendered` (rgb, depth_m and target channels of a SplatRenderer render; alpha
@@ -53,7 +54,7 @@ class TrainingLoss {
  private:
   LossWeights weights_;
   Ssim ssim_;
-  splat::ThreadPool pool_;  ///< the per-pixel terms, split over rows
+  splat::ThreadPool pool_;  ///< SSIM beside the depth and target terms (1 or 2 threads)
   struct RowSums {
     double rgb_l1 = 0, depth_l1 = 0, bce = 0;
     int valid = 0;
