@@ -24,6 +24,15 @@ void GaussianMapT<Scalar>::set_zero(int n) {
 
 template <typename Scalar>
 std::string GaussianMapT<Scalar>::validate() const {
+  if (std::string why = validate_sizes(); !why.empty()) return why;
+  if (!means.allFinite() || !log_scales.allFinite() || !opacity_logits.allFinite() || !colors.allFinite() ||
+      !target_logits.allFinite())
+    return "non-finite parameter";
+  return {};
+}
+
+template <typename Scalar>
+std::string GaussianMapT<Scalar>::validate_sizes() const {
   // Called on every render: the common (valid) path must not allocate.
   const Eigen::Index n = means.rows();
   if (log_scales.size() != n || opacity_logits.size() != n || colors.rows() != n || target_logits.size() != n) {
@@ -33,9 +42,6 @@ std::string GaussianMapT<Scalar>::validate() const {
         << target_logits.size() << ")";
     return why.str();
   }
-  if (!means.allFinite() || !log_scales.allFinite() || !opacity_logits.allFinite() || !colors.allFinite() ||
-      !target_logits.allFinite())
-    return "non-finite parameter";
   return {};
 }
 

@@ -1,6 +1,7 @@
 #include "agdds/splat/splat_renderer.hpp"
 
 #include <array>
+#include <atomic>
 #include <cstdlib>
 #include <type_traits>
 #include <numeric>
@@ -81,7 +82,9 @@ void SplatRendererT<Scalar>::render(const GaussianMapT<Scalar>& map, const camer
     ws.validated_camera = camera;
     ws.has_validated_camera = true;
   }
-  if (const std::string why = map.validate(); !why.empty())
+  // Sizes here; finiteness row by row in the projection's tasks (a serial scan of every value
+  // before them cost about 1 % of a training step's CPU, all on one core).
+  if (const std::string why = map.validate_sizes(); !why.empty())
     throw std::invalid_argument("SplatRenderer::render: map: " + why);
   const int n = map.size();
   ws.cam = detail::make_camera_view<Scalar>(camera, world_T_camera);
@@ -90,10 +93,24 @@ void SplatRendererT<Scalar>::render(const GaussianMapT<Scalar>& map, const camer
   ws.map_size = n;
 
   ws.splats.resize(n);
+  std::atomic<bool> non_finite{false};
   pool_.parallel_for(task_count_for(n), [&](int task, int) {
     const int end = std::min(n, (task + 1) * kGaussiansPerTask);
-    for (int i = task * kGaussiansPerTask; i < end; ++i) detail::project_gaussian(map, i, ws.cam, ws.splats[i]);
+    bool finite = true;
+    for (int i = task * kGaussiansPerTask; i < end; ++i) {
+      if (map.finite_row(i)) {
+        detail::project_gaussian(map, i, ws.cam, ws.splats[i]);
+      } else {
+        ws.splats[i].visible = false;
+        finite = false;
+      }
+    }
+    if (!finite) non_finite.store(true, std::memory_order_relaxed);
   });
+  if (non_finite.load()) {
+    ws.map_size = -1;  // nothing for backward() to use
+    throw std::invalid_argument("SplatRenderer::render: map: non-finite parameter");
+  }
 
   detail::bin_splats_to_tiles(ws.splats, ws.width, ws.height, ws.bins);
 

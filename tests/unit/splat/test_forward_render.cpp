@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "agdds/splat/splat_renderer.hpp"
 
@@ -158,6 +159,45 @@ TEST(ForwardRender, InvalidInputsAreRejectedLoudly) {
   RenderImagesT<float> wrong_size;
   wrong_size.resize_zero(5, 5);
   EXPECT_THROW(renderer.backward(map, wrong_size, grad), std::invalid_argument);
+}
+
+// Finiteness is checked inside the projection's tasks: a non-finite value in any member of any
+// Gaussian (the last of many tasks too) is refused with the reason, and backward() refuses to run
+// on what that render left.
+TEST(ForwardRender, ANonFiniteParameterAnywhereIsRefusedWithItsReason) {
+  SplatRendererT<float> renderer(RenderSettings{2});
+  const int n = 5000;  // three projection tasks
+  GaussianMapT<float> good;
+  good.resize(n);
+  for (int i = 0; i < n; ++i) good.means.row(i) << 0.001f * (i % 100), 0.001f * (i / 100), 1.0f;
+  good.log_scales.setConstant(std::log(0.005f));
+  good.opacity_logits.setZero();
+  good.colors.setZero();
+  good.target_logits.setZero();
+  RenderImagesT<float> img;
+  GaussianGradientT<float> grad;
+  const float bad_values[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()};
+  for (float bad : bad_values)
+    for (int member = 0; member < 5; ++member)
+      for (int row : {0, n - 1}) {
+        GaussianMapT<float> map = good;
+        switch (member) {
+          case 0: map.means(row, 2) = bad; break;
+          case 1: map.log_scales[row] = bad; break;
+          case 2: map.opacity_logits[row] = bad; break;
+          case 3: map.colors(row, 1) = bad; break;
+          default: map.target_logits[row] = bad; break;
+        }
+        try {
+          renderer.render(map, centred_camera(), geometry::Pose::Identity(), img);
+          ADD_FAILURE() << "member " << member << " row " << row << ": no throw";
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("non-finite parameter"), std::string::npos) << e.what();
+        }
+        EXPECT_THROW(renderer.backward(map, img, grad), std::invalid_argument);
+      }
+  renderer.render(good, centred_camera(), geometry::Pose::Identity(), img);  // and a good map still renders
+  EXPECT_GT(renderer.last_blend_count(), 0);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // and the Fisher diagonal index into).
 
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 
 namespace agdds::splat {
@@ -32,6 +33,14 @@ struct GaussianMapT {
   void set_zero(int n);
   /// Empty string when all members have the same row count and finite entries, else the reason.
   std::string validate() const;
+  /// validate() without the finiteness scan: empty when every member has the same row count.
+  std::string validate_sizes() const;
+  /// Whether every parameter of Gaussian i is finite (i in [0, size())).
+  bool finite_row(int i) const {
+    return std::isfinite(means(i, 0)) && std::isfinite(means(i, 1)) && std::isfinite(means(i, 2)) &&
+           std::isfinite(log_scales[i]) && std::isfinite(opacity_logits[i]) && std::isfinite(colors(i, 0)) &&
+           std::isfinite(colors(i, 1)) && std::isfinite(colors(i, 2)) && std::isfinite(target_logits[i]);
+  }
 
   /// The same map converted to another scalar type.
   template <typename Other>
