@@ -4,7 +4,8 @@
 // module), results.json, sr.png (SR per policy with 95 % Wilson intervals), times.png (mean time
 // per module per policy) and reliability.png (p_S of the reference policy's executed grasps).
 // When some seeds make the same pile as a train or validation scene of the grasp dataset, results.md
-// names them and repeats the tables over the other (held-out) seeds.
+// names them and repeats the tables over the other (held-out) seeds. --seeds FIRST:END restricts
+// everything to those seeds (an ablation on 50 seeds against a main table of 100).
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -214,17 +215,33 @@ int main(int argc, char** argv) {
   app.add_option("inputs", inputs, "files or folders of *.jsonl (shards merge)")->required();
   app.add_option("--out-dir", out_dir, "where results.md, results.json and the plots go");
   app.add_option("--reference", reference, "the policy every other one is compared with on the same seeds");
+  std::string seeds;
+  app.add_option("--seeds", seeds, "FIRST:END: only the lines of seeds FIRST to END - 1 (every table and plot)");
   AGDDS_CLI_PARSE(app, argc, argv);
   try {
-    const std::vector<EpisodeLine> lines = read_lines(inputs);
+    std::vector<EpisodeLine> lines = read_lines(inputs);
     if (lines.empty()) throw std::runtime_error("no episode lines in the inputs");
+    std::string seed_note;
+    if (!seeds.empty()) {
+      unsigned long first = 0, end = 0;
+      char tail = 0;
+      if (std::sscanf(seeds.c_str(), "%lu:%lu%c", &first, &end, &tail) != 2 || first >= end || end > 0xffffffffUL)
+        throw std::runtime_error("--seeds wants FIRST:END with FIRST < END, got '" + seeds + "'");
+      const std::size_t all = lines.size();
+      lines = lines_in_seed_range(lines, static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(end));
+      if (lines.empty()) throw std::runtime_error("no episode lines of seeds " + seeds);
+      seed_note = "Seeds " + std::to_string(first) + " to " + std::to_string(end - 1) + " only (`--seeds " + seeds +
+                  "`): " + std::to_string(lines.size()) + " of " + std::to_string(all) + " lines.\n\n";
+    }
     fs::create_directories(out_dir);
     const auto rows = policy_table(lines);
     const auto pairs = paired_comparisons(lines, reference);
 
     std::ofstream md(fs::path(out_dir) / "results.md");
-    md << "# Benchmark results\n\n" << lines.size() << " episode lines from " << inputs.size() << " input(s).\n\n";
+    md << "# Benchmark results\n\n" << lines.size() << " episode lines from " << inputs.size() << " input(s).\n\n"
+       << seed_note;
     json j = table_json(rows, pairs);
+    if (!seeds.empty()) j["seeds"] = seeds;
     write_policy_table(md, rows);
     // Which weights each policy's grasps came from: a comparison across models is not a
     // comparison of view policies.

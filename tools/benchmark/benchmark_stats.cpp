@@ -75,6 +75,13 @@ std::vector<EpisodeLine> held_out_lines(const std::vector<EpisodeLine>& lines) {
   return out;
 }
 
+std::vector<EpisodeLine> lines_in_seed_range(const std::vector<EpisodeLine>& lines, std::uint32_t first, std::uint32_t end) {
+  std::vector<EpisodeLine> out;
+  for (const auto& l : lines)
+    if (l.seed >= first && l.seed < end) out.push_back(l);
+  return out;
+}
+
 Interval wilson_interval(int k, int n) {
   if (n <= 0) return {0, 1};
   const double z = 1.96, p = double(k) / n, z2 = z * z;

@@ -45,6 +45,10 @@ bool may_be_trained_on(const EpisodeLine& line);
 /// The lines whose scene is not a train or validation scene of the grasp dataset.
 std::vector<EpisodeLine> held_out_lines(const std::vector<EpisodeLine>& lines);
 
+/// The lines whose seed is in [first, end): an ablation run on fewer seeds than the main table is
+/// compared with the main table's lines of the same seeds only.
+std::vector<EpisodeLine> lines_in_seed_range(const std::vector<EpisodeLine>& lines, std::uint32_t first, std::uint32_t end);
+
 struct Interval {
   double low = 0, high = 0;
 };

@@ -173,9 +173,9 @@ std::string report_dir() {
 
 // Runs agdds_benchmark_report on dir/in into dir/out (its output in dir/log.txt); returns its exit
 // status and, in `md`, the results.md it wrote.
-int run_report(const std::string& dir, std::string& md) {
-  const std::string cmd = std::string(AGDDS_BIN_BENCHMARK_REPORT) + " " + dir + "/in --out-dir " + dir + "/out > " + dir +
-                          "/log.txt 2>&1";
+int run_report(const std::string& dir, std::string& md, const std::string& extra = "") {
+  const std::string cmd = std::string(AGDDS_BIN_BENCHMARK_REPORT) + " " + dir + "/in --out-dir " + dir + "/out " + extra +
+                          " > " + dir + "/log.txt 2>&1";
   const int rc = std::system(cmd.c_str());
   std::ifstream in(dir + "/out/results.md");
   md.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -232,6 +232,36 @@ TEST(BenchmarkReport, TwoShardsMergeIntoOneTableWithPlots) {
   std::ifstream log(dir + "/log.txt");
   const std::string l((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(l.find("seeds_2_4.jsonl:2 skipped"), std::string::npos) << l;
+}
+
+// An ablation on fewer seeds than the main table: --seeds keeps every table to the same seeds.
+TEST(BenchmarkReport, SeedsRestrictEveryTableToThatRange) {
+  const std::string dir = report_dir();
+  ASSERT_FALSE(dir.empty());
+  std::filesystem::create_directories(dir + "/in");
+  std::ofstream out(dir + "/in/lines.jsonl");
+  for (int seed = 0; seed < 6; ++seed) {
+    out << line("activegrasp", seed, seed < 3 ? "success" : "drop", 0.9).dump() << "\n";
+    if (seed < 3) out << line("activegrasp-n128", seed, seed == 0 ? "drop" : "success", 0.8).dump() << "\n";
+  }
+  out.close();
+  std::string text;
+  ASSERT_EQ(run_report(dir, text), 0);
+  EXPECT_NE(text.find("| activegrasp | 6 | 3 | 3 |"), std::string::npos) << "all seeds:\n" << text;
+  ASSERT_EQ(run_report(dir, text, "--seeds 0:3"), 0);
+  EXPECT_NE(text.find("Seeds 0 to 2 only (`--seeds 0:3`): 6 of 9 lines."), std::string::npos) << text;
+  EXPECT_NE(text.find("| activegrasp | 3 | 3 | 0 |"), std::string::npos) << "seeds 0-2 only:\n" << text;
+  EXPECT_NE(text.find("| activegrasp-n128 | 3 | 2 | 1 |"), std::string::npos) << text;
+  std::ifstream js(dir + "/out/results.json");
+  EXPECT_EQ(json::parse(js).at("seeds"), "0:3");
+  for (const char* bad : {"--seeds 3:3", "--seeds 4", "--seeds 2:1", "--seeds 1:2x", "--seeds 10:20"}) {
+    EXPECT_NE(run_report(dir, text, bad), 0) << bad;
+    std::ifstream log(dir + "/log.txt");
+    const std::string l((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    const bool says_why = l.find("--seeds wants FIRST:END") != std::string::npos ||
+                          l.find("no episode lines of seeds 10:20") != std::string::npos;
+    EXPECT_TRUE(says_why) << bad << ": " << l;
+  }
 }
 
 }  // namespace
