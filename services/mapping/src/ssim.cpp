@@ -115,7 +115,7 @@ const Ssim::Observed<T>& Ssim::observed(const float* y, std::size_t total) {
   o->p_yy.resize(total);
   const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(width_) * channels_;
   const T* g = b.window.data() + settings_.window_size_px / 2;
-  pool_.parallel_for(height_, [&](int r, int) {
+  for_rows(height_, [&](int r) {
     const std::ptrdiff_t begin = r * stride;
     for (std::ptrdiff_t i = begin; i < begin + stride; ++i) {
       const T yv = static_cast<T>(y[i]);
@@ -125,7 +125,7 @@ const Ssim::Observed<T>& Ssim::observed(const float* y, std::size_t total) {
     blur_row_horizontal(g, o->y.data(), b.h_y.data(), r);
     blur_row_horizontal(g, b.yy.data(), b.h_yy.data(), r);
   });
-  pool_.parallel_for(height_, [&](int r, int) {
+  for_rows(height_, [&](int r) {
     blur_row_vertical(g, b.h_y.data(), o->mu_y.data(), r);
     blur_row_vertical(g, b.h_yy.data(), o->p_yy.data(), r);
   });
@@ -156,7 +156,7 @@ double Ssim::compute(const Scalar* x, const float* y, int width, int height, int
   const T inv_count = static_cast<T>(1.0 / static_cast<double>(total));
 
   // Pass 1: products of each row, then their horizontal blur (y's own are kept in `obs`).
-  pool_.parallel_for(height, [&](int r, int) {
+  for_rows(height, [&](int r) {
     const std::ptrdiff_t o = r * stride;
     for (std::ptrdiff_t i = o; i < o + stride; ++i) {
       const T xv = x[i];
@@ -169,7 +169,7 @@ double Ssim::compute(const Scalar* x, const float* y, int width, int height, int
     blur_row_horizontal(g, b.xy.data(), b.h_xy.data(), r);
   });
   // Pass 2: vertical blur of each row, the SSIM map there and its per-pixel partials.
-  pool_.parallel_for(height, [&](int r, int) {
+  for_rows(height, [&](int r) {
     blur_row_vertical(g, b.h_x.data(), b.mu_x.data(), r);
     blur_row_vertical(g, b.h_xx.data(), b.p_xx.data(), r);
     blur_row_vertical(g, b.h_xy.data(), b.p_xy.data(), r);
@@ -196,12 +196,12 @@ double Ssim::compute(const Scalar* x, const float* y, int width, int height, int
   if (dssim_dx != nullptr) {
     // The zero-padded symmetric window is a symmetric linear operator, so its transpose is
     // itself: blur the partials back (horizontal buffers reused), then combine per pixel.
-    pool_.parallel_for(height, [&](int r, int) {
+    for_rows(height, [&](int r) {
       blur_row_horizontal(g, b.xx.data(), b.h_xx.data(), r);
       blur_row_horizontal(g, b.yy.data(), b.h_yy.data(), r);
       blur_row_horizontal(g, b.xy.data(), b.h_xy.data(), r);
     });
-    pool_.parallel_for(height, [&](int r, int) {
+    for_rows(height, [&](int r) {
       blur_row_vertical(g, b.h_xx.data(), b.mu_x.data(), r);
       blur_row_vertical(g, b.h_yy.data(), b.p_xx.data(), r);
       blur_row_vertical(g, b.h_xy.data(), b.p_xy.data(), r);

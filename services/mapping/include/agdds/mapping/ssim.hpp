@@ -21,9 +21,9 @@ struct SsimSettings {
 };
 
 /// Holds the window, a thread pool and work buffers (they keep their capacity, so repeated calls at
-/// one image size do not allocate). Work is split over image rows (all channels of a row in one
-/// task, in four passes: products + horizontal blur, vertical blur + SSIM map, and the same two for
-/// the gradient), so two threads are busy all the time; every value has one writer and the row
+/// one image size do not allocate). Work is split over image rows, one contiguous block of rows per
+/// thread (all channels of a row together, in four passes: products + horizontal blur, vertical
+/// blur + SSIM map, and the same two for the gradient); every value has one writer and the row
 /// sums are added in row order, so the result is bitwise the same for any thread count.
 /// The local means of the observed image y (mu_y, E[y^2]) do not change between training steps,
 /// so they are kept for the last kObservedCached observed images (keyed by address and size, and
@@ -84,6 +84,17 @@ class Ssim {
   void blur_row_horizontal(const T* g, const T* in, T* out, int row) const;
   template <typename T>
   void blur_row_vertical(const T* g, const T* in, T* out, int row) const;
+
+  // f(row) for every row, the rows in one contiguous block per thread (each pass's vertical blur
+  // then reads rows its own core wrote, but for the few at a block's edge).
+  template <typename F>
+  void for_rows(int height, F&& f) {
+    const int parts = pool_.thread_count();
+    pool_.parallel_for(parts, [&](int part, int) {
+      const int end = static_cast<int>(static_cast<long long>(height) * (part + 1) / parts);
+      for (int r = static_cast<int>(static_cast<long long>(height) * part / parts); r < end; ++r) f(r);
+    });
+  }
 
   SsimSettings settings_;
   std::vector<double> window_;

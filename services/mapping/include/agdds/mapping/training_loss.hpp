@@ -36,8 +36,8 @@ struct LossTerms {
 class TrainingLoss {
  public:
   /// Precondition (throws std::invalid_argument): weights finite and >= 0, ssim settings valid,
-  /// thread_count >= 1 (2 or more: the SSIM on one thread beside the depth and target terms on
-  /// another; same bits for any count).
+  /// thread_count >= 1 (the SSIM's and the per-pixel terms' threads, a block of rows each; same
+  /// bits for any count).
   explicit TrainingLoss(const LossWeights& weights = {}, const SsimSettings& ssim = {}, int thread_count = 1);
 
   /// Evaluates L for `rendered` (rgb, depth_m and target channels of a SplatRenderer render; alpha
@@ -54,7 +54,7 @@ class TrainingLoss {
  private:
   LossWeights weights_;
   Ssim ssim_;
-  splat::ThreadPool pool_;  ///< SSIM beside the depth and target terms (1 or 2 threads)
+  splat::ThreadPool pool_;  ///< the per-pixel terms, a block of rows per thread (at most 2)
   struct RowSums {
     double rgb_l1 = 0, depth_l1 = 0, bce = 0;
     int valid = 0;
