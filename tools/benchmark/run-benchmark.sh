@@ -60,7 +60,9 @@ for setting in ${settings//,/ }; do
     *) echo "unknown setting $setting (main, lambda, n)"; exit 2 ;;
   esac
   inputs=("$out/$setting")
-  [ "$setting" = main ] || inputs+=("$out/main")  # the reference's lines (and main's other policies)
+  # An ablation's report: its lines and the reference's (main's other policies too), over this
+  # run's seeds only, so a main table of more seeds is not plotted beside it.
+  [ "$setting" = main ] || inputs+=("$out/main" --seeds "$seeds")
   "$BUILD_DIR/bin/agdds_benchmark_report" "${inputs[@]}" --out-dir "$out/$setting/report" --reference activegrasp
 done
 echo "== benchmark done in $(( $(date +%s) - start )) s; tables: $out/<setting>/report/results.md"
