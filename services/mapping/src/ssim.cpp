@@ -87,20 +87,20 @@ template <typename T>
 const Ssim::Observed<T>& Ssim::observed(const float* y, std::size_t total) {
   Buffers<T>& b = buffers<T>();
   ++calls_;
-  for (Observed<T>& o : b.observed) {
-    if (o.key != y || o.width != width_ || o.height != height_ || o.channels != channels_) continue;
-    bool same = true;  // the caller may have refilled the same buffer with a new image
-    for (std::size_t i = 0; i < total && same; ++i) same = o.y[i] == static_cast<T>(y[i]);
-    if (!same) break;  // redo this entry
-    o.last_used = calls_;
-    ++cache_hits_;
-    return o;
-  }
   Observed<T>* o = nullptr;
   for (Observed<T>& e : b.observed)
     if (e.key == y && e.width == width_ && e.height == height_ && e.channels == channels_) o = &e;
-  if (o == nullptr && b.observed.size() < kObservedCached) o = &b.observed.emplace_back();
-  if (o == nullptr) {
+  if (o != nullptr) {
+    bool same = true;  // the caller may have refilled the same buffer with a new image
+    for (std::size_t i = 0; i < total && same; ++i) same = o->y[i] == static_cast<T>(y[i]);
+    if (same) {
+      o->last_used = calls_;
+      ++cache_hits_;
+      return *o;
+    }
+  } else if (b.observed.size() < kObservedCached) {
+    o = &b.observed.emplace_back();
+  } else {  // the least recently used
     o = &b.observed.front();
     for (Observed<T>& e : b.observed)
       if (e.last_used < o->last_used) o = &e;

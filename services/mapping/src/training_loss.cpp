@@ -29,7 +29,7 @@ double sign(double d) { return d > 0.0 ? 1.0 : (d < 0.0 ? -1.0 : 0.0); }
 }  // namespace
 
 TrainingLoss::TrainingLoss(const LossWeights& weights, const SsimSettings& ssim, int thread_count)
-    : weights_(weights), ssim_(ssim, thread_count < 1 ? 1 : thread_count), pool_(std::clamp(thread_count, 1, 2)) {
+    : weights_(weights), ssim_(ssim, std::max(1, thread_count)), pool_(std::max(1, thread_count)) {
   if (thread_count < 1)
     throw std::invalid_argument("TrainingLoss: thread_count must be >= 1, got " + std::to_string(thread_count));
   if (!finite_non_negative(weights.rgb_l1) || !finite_non_negative(weights.rgb_dssim) ||
@@ -72,19 +72,27 @@ LossTerms TrainingLoss::evaluate(const splat::RenderImagesT<Scalar>& rendered, c
   std::vector<Scalar>& dssim_dx = dssim<Scalar>();
   dssim_dx.resize(3 * n);
 
-  // SSIM, then the depth and target terms, then the rgb terms (they need SSIM's gradient), each
-  // with one contiguous block of rows per thread: the passes are memory bound, and rows handed
-  // out one at a time made two threads slower than one (each vertical blur read rows the other
-  // core had just written). Each row's sums are in double and added in row order below, so any
+  // SSIM, then the per-pixel terms (rgb needs SSIM's gradient), each with one contiguous block of
+  // rows per thread: the passes are memory bound, and rows handed out one at a time made two
+  // threads slower than one (each vertical blur read rows the other core had just written). Each row's sums are in double and added in row order below, so any
   // thread count gives the same bits. The depth gradient needs the number of valid pixels of the
   // whole image: rows store its sign, scaled once the count is known.
   const double inv_rgb = 1.0 / static_cast<double>(3 * n);
   const double inv_n = 1.0 / static_cast<double>(n);
   row_sums_.assign(static_cast<std::size_t>(h), RowSums{});
-  const auto depth_and_target = [&](int row_begin, int row_end) {
+  t.ssim = ssim_.compute(rendered.rgb.data(), observed.rgb.data(), w, h, 3,
+                         weights_.rgb_dssim > 0.0 ? dssim_dx.data() : nullptr);
+  pool_.parallel_for_blocks(h, [&](int row_begin, int row_end) {
     for (int row = row_begin; row < row_end; ++row) {
       RowSums& rs = row_sums_[static_cast<std::size_t>(row)];
       const std::size_t i0 = static_cast<std::size_t>(row) * static_cast<std::size_t>(w), i1 = i0 + static_cast<std::size_t>(w);
+      // RGB: L1 and SSIM's gradient.
+      for (std::size_t i = 3 * i0; i < 3 * i1; ++i) {
+        const double d = static_cast<double>(rendered.rgb[i]) - static_cast<double>(observed.rgb[i]);
+        rs.rgb_l1 += std::abs(d);
+        const double g_ssim = weights_.rgb_dssim > 0.0 ? -weights_.rgb_dssim * static_cast<double>(dssim_dx[i]) : 0.0;
+        dL.rgb[i] = static_cast<Scalar>(weights_.rgb_l1 * inv_rgb * sign(d) + g_ssim);
+      }
       for (std::size_t i = i0; i < i1; ++i) {
         // Depth: L1 over valid pixels.
         if (is_valid_depth(observed.depth_m[i])) {
@@ -102,28 +110,6 @@ LossTerms TrainingLoss::evaluate(const splat::RenderImagesT<Scalar>& rendered, c
         rs.bce -= m == 0.0 ? std::log(1.0 - p) : (m == 1.0 ? std::log(p) : m * std::log(p) + (1.0 - m) * std::log(1.0 - p));
         const bool clamped = p_raw < kBceClamp || p_raw > 1.0 - kBceClamp;
         dL.target[i] = clamped ? Scalar(0) : static_cast<Scalar>(weights_.target_bce * inv_n * (p - m) / (p * (1.0 - p)));
-      }
-    }
-  };
-  t.ssim = ssim_.compute(rendered.rgb.data(), observed.rgb.data(), w, h, 3,
-                         weights_.rgb_dssim > 0.0 ? dssim_dx.data() : nullptr);
-  const int parts = pool_.thread_count();
-  const auto rows_of = [&](int part) { return std::pair<int, int>(h * part / parts, h * (part + 1) / parts); };
-  pool_.parallel_for(parts, [&](int part, int) {
-    const auto [b, e] = rows_of(part);
-    depth_and_target(b, e);
-  });
-  // RGB: L1 and SSIM's gradient.
-  pool_.parallel_for(parts, [&](int part, int) {
-    const auto [row_begin, row_end] = rows_of(part);
-    for (int row = row_begin; row < row_end; ++row) {
-      RowSums& rs = row_sums_[static_cast<std::size_t>(row)];
-      const std::size_t i0 = static_cast<std::size_t>(row) * static_cast<std::size_t>(w), i1 = i0 + static_cast<std::size_t>(w);
-      for (std::size_t i = 3 * i0; i < 3 * i1; ++i) {
-        const double d = static_cast<double>(rendered.rgb[i]) - static_cast<double>(observed.rgb[i]);
-        rs.rgb_l1 += std::abs(d);
-        const double g_ssim = weights_.rgb_dssim > 0.0 ? -weights_.rgb_dssim * static_cast<double>(dssim_dx[i]) : 0.0;
-        dL.rgb[i] = static_cast<Scalar>(weights_.rgb_l1 * inv_rgb * sign(d) + g_ssim);
       }
     }
   });

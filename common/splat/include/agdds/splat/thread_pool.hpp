@@ -34,6 +34,18 @@ class ThreadPool {
     run(task_count, &task, trampoline);
   }
 
+  /// Calls block(begin, end) for thread_count() contiguous blocks that cover [0, count) in order
+  /// (one parallel_for task each). For memory-bound passes over image rows: a thread then reads
+  /// back mostly what it wrote itself, where rows handed out one at a time bounce between cores.
+  template <typename Block>
+  void parallel_for_blocks(int count, Block&& block) {
+    const int parts = thread_count();
+    parallel_for(parts, [&](int part, int) {
+      block(static_cast<int>(static_cast<long long>(count) * part / parts),
+            static_cast<int>(static_cast<long long>(count) * (part + 1) / parts));
+    });
+  }
+
  private:
   using TaskFn = void (*)(void*, int, int);
   void run(int task_count, void* ctx, TaskFn fn);

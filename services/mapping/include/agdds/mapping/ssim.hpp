@@ -85,14 +85,12 @@ class Ssim {
   template <typename T>
   void blur_row_vertical(const T* g, const T* in, T* out, int row) const;
 
-  // f(row) for every row, the rows in one contiguous block per thread (each pass's vertical blur
-  // then reads rows its own core wrote, but for the few at a block's edge).
+  // f(row) for every row, one contiguous block of rows per thread (each pass's vertical blur then
+  // reads rows its own core wrote, but for the few at a block's edge).
   template <typename F>
   void for_rows(int height, F&& f) {
-    const int parts = pool_.thread_count();
-    pool_.parallel_for(parts, [&](int part, int) {
-      const int end = static_cast<int>(static_cast<long long>(height) * (part + 1) / parts);
-      for (int r = static_cast<int>(static_cast<long long>(height) * part / parts); r < end; ++r) f(r);
+    pool_.parallel_for_blocks(height, [&](int begin, int end) {
+      for (int r = begin; r < end; ++r) f(r);
     });
   }
 

@@ -54,7 +54,7 @@ class TrainingLoss {
  private:
   LossWeights weights_;
   Ssim ssim_;
-  splat::ThreadPool pool_;  ///< the per-pixel terms, a block of rows per thread (at most 2)
+  splat::ThreadPool pool_;  ///< the per-pixel terms, a block of rows per thread
   struct RowSums {
     double rgb_l1 = 0, depth_l1 = 0, bce = 0;
     int valid = 0;
