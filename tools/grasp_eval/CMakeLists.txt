@@ -6,3 +6,8 @@ target_link_libraries(agdds_eval_grasp_model PRIVATE agdds_grasp_eval agdds_gras
 
 add_executable(agdds_grasp_pictures agdds_grasp_pictures.cpp)
 target_link_libraries(agdds_grasp_pictures PRIVATE agdds_grasp_eval agdds_grasp_dataset_scene agdds_inference agdds_splat agdds_cli)
+
+# How far the dataset's labels hold under small perturbations of the grasp (docs/grasp_model.md,
+# "How sharp the labels are"): the AP a model at that resolution could reach.
+add_executable(agdds_label_resolution agdds_label_resolution.cpp)
+target_link_libraries(agdds_label_resolution PRIVATE agdds_grasp_eval agdds_grasp_dataset_scene agdds_splat agdds_cli)

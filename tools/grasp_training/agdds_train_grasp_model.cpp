@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   app.add_option("--pose-feature-scale", architecture.pose_feature_scale_m,
                  "the TCP offset from the target centre enters as t / this, in metres (0 = not an input)")
       ->check(agdds::cli::Range(0.0, 10.0))->capture_default_str();
+  app.add_flag("--gravity-features", architecture.gravity_features,
+               "the closing axis's tilt and the target's height above the table as inputs");
   app.add_option("--head", head, "unnormalized or normalized")->check(agdds::cli::IsMember({"unnormalized", "normalized"}))->capture_default_str();
   app.add_option("--threads", threads, "threads (results do not depend on it)")->check(agdds::cli::Range(1, 256))->capture_default_str();
   AGDDS_CLI_PARSE(app, argc, argv);

@@ -62,6 +62,7 @@ std::string GraspEnergyArchitecture::first_difference(const GraspEnergyArchitect
   else if (hidden_units != o.hidden_units) s << "hidden_units: " << hidden_units << " vs " << o.hidden_units;
   else if (head != o.head) s << "head: " << to_string(head) << " vs " << to_string(o.head);
   else if (pose_feature_scale_m != o.pose_feature_scale_m) s << "pose_feature_scale_m: " << pose_feature_scale_m << " vs " << o.pose_feature_scale_m;
+  else if (gravity_features != o.gravity_features) s << "gravity_features: " << gravity_features << " vs " << o.gravity_features;
   return s.str();
 }
 
@@ -128,6 +129,7 @@ GraspLogits GraspEnergyModel::forward(const ScenePointIndex& index, const Pose& 
   ws.query_points.noalias() = g.linear() * query_points_tcp_;
   ws.query_points.colwise() += g.translation();
   ws.approach = g.linear().col(2);
+  ws.closing = g.linear().col(0);
   ws.densities.setZero();
   ws.pairs.clear();
   for (int i = 0; i < Q; ++i) {
@@ -154,6 +156,11 @@ GraspLogits GraspEnergyModel::forward(const ScenePointIndex& index, const Pose& 
   for (int f = 0; f < F; ++f) ws.input(f) = std::log1p(ws.densities(f));
   ws.input.segment<3>(F) = ws.approach;
   if (a.has_pose_features()) ws.input.segment<3>(F + 3) = g.translation() / a.pose_feature_scale_m;
+  if (a.gravity_features) {
+    const int G = a.gravity_input_offset();
+    ws.input(G) = ws.closing.z() * ws.closing.z();
+    ws.input(G + 1) = index.centre_world().z() / GraspEnergyArchitecture::kGravityHeightScaleM;
+  }
   const double log_sigma = std::log(sigma);
   ws.input(N) = log_sigma;
   for (int k = 0; k < a.noise_frequency_count; ++k) {
@@ -246,6 +253,9 @@ void GraspEnergyModel::backward(const ScenePointIndex& index, const Pose& g, dou
       d_rot += (ws.query_points.col(i) - g.translation()).cross(d_query.col(i));
     }
     d_rot += ws.approach.cross(ws.d_input.segment<3>(F));
+    // d(R e_x) = delta_rot x (R e_x) under the left perturbation; the height does not move with g.
+    if (a.gravity_features)
+      d_rot += ws.closing.cross(Eigen::Vector3d(0.0, 0.0, 2.0 * ws.closing.z() * ws.d_input(a.gravity_input_offset())));
     if (a.has_pose_features()) d_t += ws.d_input.segment<3>(F + 3) / a.pose_feature_scale_m;
     sinks.pose->head<3>() += d_t;
     sinks.pose->tail<3>() += d_rot;

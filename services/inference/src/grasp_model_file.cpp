@@ -15,7 +15,8 @@ nlohmann::json architecture_json(const GraspEnergyArchitecture& a) {
           {"kernel_radius_count", a.kernel_radius_count}, {"kernel_cutoff_factor", a.kernel_cutoff_factor},
           {"noise_frequency_count", a.noise_frequency_count}, {"hidden_units", a.hidden_units},
           {"hidden_layers", 2},                          {"activation", "silu"},
-          {"head", to_string(a.head)},                   {"pose_feature_scale_m", a.pose_feature_scale_m}};
+          {"head", to_string(a.head)},                   {"pose_feature_scale_m", a.pose_feature_scale_m},
+          {"gravity_features", a.gravity_features}};
 }
 
 GraspEnergyArchitecture architecture_from_json(const nlohmann::json& j) {
@@ -33,6 +34,7 @@ GraspEnergyArchitecture architecture_from_json(const nlohmann::json& j) {
   else if (head == "normalized") a.head = ProbabilityHead::kNormalized;
   else throw std::runtime_error("unknown head '" + head + "'");
   a.pose_feature_scale_m = j.value("pose_feature_scale_m", 0.0);  // absent in files made before it: off
+  a.gravity_features = j.value("gravity_features", false);         // the same
   return a;
 }
 

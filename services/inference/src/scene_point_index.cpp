@@ -9,6 +9,8 @@ namespace agdds::inference {
 ScenePointIndex::ScenePointIndex(const ScenePoints& points, double cell_size_m) {
   if (!(cell_size_m > 0.0) || !std::isfinite(cell_size_m))
     throw std::invalid_argument("ScenePointIndex: cell_size_m must be finite and > 0");
+  if (!points.centre_world.allFinite()) throw std::invalid_argument("ScenePointIndex: centre_world is not finite");
+  centre_world_ = points.centre_world;
   const Eigen::Matrix3Xd* sets[2] = {&points.target, &points.background};
   const char* names[2] = {"target", "background"};
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);

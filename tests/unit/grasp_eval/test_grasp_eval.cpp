@@ -1,6 +1,7 @@
 // tools/grasp_eval: AP and ECE against hand-computed values, the grasp set distances on constructed
 // grasps, the stored-map -> ScenePoints conversion, and agdds_eval_grasp_model / agdds_grasp_pictures
-// as processes on a tiny synthetic shard with randomly initialised weights files.
+// as processes on a tiny synthetic shard with randomly initialised weights files; and
+// agdds_label_resolution on labels made by the trial itself.
 
 #include <gtest/gtest.h>
 
@@ -14,7 +15,10 @@
 
 #include <unistd.h>
 
+#include "agdds/arm_sim/grasp_precheck.hpp"
+#include "agdds/arm_sim/grasp_trial.hpp"
 #include "agdds/geometry/se3.hpp"
+#include "agdds/robot/robot_description.hpp"
 #include "agdds/grasp/gripper.hpp"
 #include "agdds/inference/grasp_model_file.hpp"
 #include "agdds/splat/ply_io.hpp"
@@ -338,6 +342,72 @@ TEST_F(EvalTool, GivenATinyShardAndTwoRandomModelsThenEveryColumnIsWrittenForBot
             0)
       << std::ifstream(dir / "log3.txt").rdbuf();
   EXPECT_GT(std::filesystem::file_size(png2), 1000u);
+}
+
+}  // namespace
+}  // namespace agdds::grasp_eval
+
+namespace agdds::grasp_eval {
+namespace {
+
+// Labels made here the way the dataset makes them (pre-check, then the floating trial): the tool
+// replays each one to the same outcome; unperturbed copies never flip and their local rate ranks
+// the labels perfectly (AP 1); perturbed copies are the same for 1 and 2 threads.
+TEST_F(EvalTool, LabelResolutionReplaysTheLabelsAndItsFiguresDoNotDependOnThreads) {
+  const std::uint64_t seed = single_object_test_seed();
+  const arm_sim::Scene scene = grasp_dataset::generate_dataset_scene(seed);
+  const auto& target = scene.object(scene.target_id);
+  const Eigen::Vector3d centre = target.world_T_object * target.model.bounds_centre_m;
+  const robot::RobotDescription robot = robot::parse_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
+  const arm_sim::GraspTrialOptions trial;
+  const arm_sim::HandClearanceCheck precheck(scene, robot, trial);
+  json grasps = json::array();
+  int successes = 0;
+  // Top-down grasps at the centre, then higher and higher above it (the last ones close on air).
+  for (int i = 0; i < 4; ++i) {
+    const Pose g = grasp::make_tcp_frame(centre + Eigen::Vector3d(0.0, 0.0, 0.03 * i), -Eigen::Vector3d::UnitZ(),
+                                         Eigen::Vector3d::UnitX());
+    const arm_sim::GraspCandidate c{g, 2 * arm_sim::kFingerStrokeM};
+    const bool blocked = !precheck.check(c).empty();
+    const bool ok = !blocked && arm_sim::run_floating_grasp_trial(scene, robot, c, trial).outcome == arm_sim::GraspOutcome::kSuccess;
+    successes += ok;
+    grasps.push_back({{"world_T_tcp", grasp_dataset::pose_json(g)}, {"opening_m", c.opening_m}, {"source", "test"},
+                      {"by", blocked ? "precheck" : "physics"}, {"outcome", ok ? "success" : "fail"}});
+  }
+  ASSERT_GT(successes, 0);
+  ASSERT_LT(successes, 4);
+  const std::string shard = (dir / "shard_labels.zst").string();
+  grasp_dataset::append_record(shard, {{"type", "header"}, {"tool", "test"}});
+  grasp_dataset::append_record(shard, {{"type", "scene"}, {"seed", seed}, {"split", "test"}, {"kind", "single"},
+                                       {"pose_hash", std::to_string(scene.pose_hash())}, {"grasps", grasps}});
+  auto run = [&](const std::string& name, const std::string& args) {
+    const std::string out = (dir / name).string();
+    const int rc = run_command(std::string(AGDDS_BIN_LABEL_RESOLUTION) + " --shards " + shard + " --copies 2 " + args +
+                               " --out-dir " + out + " > " + out + ".log 2>&1");
+    EXPECT_EQ(rc, 0) << std::ifstream(out + ".log").rdbuf();
+    json j;
+    std::ifstream(out + "/resolution.json") >> j;
+    return j;
+  };
+  const json exact = run("exact", "--translation-mm 0 --rotation-deg 0 --threads 1");
+  EXPECT_EQ(exact["all"]["labels"], 4);
+  EXPECT_EQ(exact["all"]["successes"], successes);
+  EXPECT_EQ(exact["all"]["replay_agree"], 4);
+  EXPECT_EQ(exact["all"]["copies"], 8);
+  EXPECT_EQ(exact["all"]["flips"], 0);
+  EXPECT_DOUBLE_EQ(exact["all"]["local_rate_ap"].get<double>(), 1.0);
+
+  json one = run("one", "--translation-mm 5 --rotation-deg 5 --threads 1");
+  json two = run("two", "--translation-mm 5 --rotation-deg 5 --threads 2");
+  EXPECT_EQ(one["all"]["replay_agree"], 4);
+  for (json* j : {&one, &two}) {
+    j->erase("seconds");
+    for (json& s : (*j)["scenes"]) s.erase("seconds");
+  }
+  EXPECT_EQ(one, two);
+  std::stringstream md;
+  md << std::ifstream(dir / "one" / "resolution.md").rdbuf();
+  EXPECT_NE(md.str().find("| all | 4 |"), std::string::npos) << md.str();
 }
 
 }  // namespace

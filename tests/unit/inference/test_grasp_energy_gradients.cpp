@@ -142,6 +142,55 @@ TEST(GraspEnergyGradients, PoseGradientsOfTheFailureEnergyAndOfPSuccessMatchCent
   }
 }
 
+TEST(GraspEnergyGradients, WithGravityFeaturesThePoseGradientsStillMatchCentralDifferences) {
+  GraspEnergyArchitecture a = small_architecture();
+  a.gravity_features = true;
+  GraspEnergyModel m(a, 8);
+  m.mutable_parameters()(m.log_temperature_index()) = 0.2;
+  ScenePoints s = test::synthetic_scene(128, 128);
+  s.centre_world = Eigen::Vector3d(0.5, 0.05, 0.04);
+  const ScenePointIndex index = m.make_index(s);
+  GraspEnergyWorkspace ws(a);
+  // Tilted grasps (closing axis well off horizontal), near the target and beyond every kernel.
+  for (Pose g : test::grasps_near_target(3, 11)) {
+    g.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix() * g.linear();
+    ASSERT_GT(std::abs(g.linear()(2, 0)), 0.05);
+    expect_success_energy_pose_gradient_matches(m, index, g, ws, "gravity, near");
+    g.translation() += Eigen::Vector3d(0.2, 0.1, 0.15);
+    expect_success_energy_pose_gradient_matches(m, index, g, ws, "gravity, far");
+  }
+}
+
+TEST(GraspEnergyGradients, OnlyGravityFeaturesTellTheClosingAxisTiltAndTheTargetHeight) {
+  // A grasp far from every point with a horizontal approach: turning it about its approach axis
+  // tilts the closing axis and changes nothing else the model sees; lifting the whole scene
+  // changes only centre_world.z.
+  ScenePoints s = test::synthetic_scene(64, 64);
+  s.centre_world = Eigen::Vector3d(0.5, 0.0, 0.03);
+  ScenePoints lifted = s;
+  lifted.centre_world.z() += 0.05;
+  Pose level = Pose::Identity();
+  level.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();  // approach along +x
+  level.translation() = Eigen::Vector3d(0.0, 0.3, 0.1);
+  ASSERT_NEAR(level.linear().col(0).z(), -1.0, 1e-12);  // closing axis vertical
+  Pose turned = level;
+  turned.linear() = Eigen::AngleAxisd(M_PI / 2, level.linear().col(2)).toRotationMatrix() * level.linear();
+  ASSERT_NEAR(turned.linear().col(0).z(), 0.0, 1e-12);
+  for (bool gravity : {false, true}) {
+    GraspEnergyArchitecture a = small_architecture();
+    a.gravity_features = gravity;
+    const GraspEnergyModel m(a, 9);
+    const GraspLogits base = logits_at(m, s, level), t = logits_at(m, s, turned), up = logits_at(m, lifted, level);
+    if (gravity) {
+      EXPECT_NE(base.a_success, t.a_success);
+      EXPECT_NE(base.a_success, up.a_success);
+    } else {
+      EXPECT_EQ(base.a_success, t.a_success);
+      EXPECT_EQ(base.a_success, up.a_success);
+    }
+  }
+}
+
 TEST(GraspEnergyGradients, PointGradientsMatchCentralDifferences) {
   const GraspEnergyModel m(small_architecture(), 4);
   const ScenePoints s = test::synthetic_scene(64, 64);

@@ -110,6 +110,23 @@ TEST(GraspModelFile, GivenAFileFromBeforePoseFeaturesThenItLoadsWithoutThem) {
   std::filesystem::remove(path);
 }
 
+TEST(GraspModelFile, GravityFeaturesAreStoredAndAFileWithoutTheFieldLoadsWithoutThem) {
+  GraspEnergyArchitecture a;
+  a.hidden_units = 8;
+  a.gravity_features = true;
+  const std::string path = temp_path("gravity.bin");
+  const GraspEnergyModel m(a, 3);
+  EXPECT_EQ(m.architecture().input_size(), GraspEnergyArchitecture{}.input_size() + 2);
+  save_grasp_model(path, m, "h", "c");
+  EXPECT_TRUE(load_grasp_model(path).model.architecture().gravity_features);
+  GraspEnergyArchitecture without = a;
+  without.gravity_features = false;
+  EXPECT_NE(load_error(path, without).find("gravity_features: 1 vs 0"), std::string::npos) << load_error(path, without);
+  std::filesystem::remove(path);
+  // The shipped file predates the field.
+  EXPECT_FALSE(GraspEnergyArchitecture{}.gravity_features);
+}
+
 TEST(GraspModelFile, TruncatedOtherVersionAndForeignFilesAreRefused) {
   GraspEnergyArchitecture a;
   a.hidden_units = 8;

@@ -13,6 +13,11 @@
 //      (3 features, when pose_feature_scale_m > 0: the kernels see nothing beyond 30 mm, so
 //      without it a grasp farther out has no gradient towards the target), and a noise embedding
 //      of sigma (log sigma, sin/cos(2^k log sigma), k < noise_frequency_count).
+//      With gravity_features, 2 more before the noise embedding: the closing axis's vertical
+//      component squared ((R e_x).z^2: the hand is symmetric under a half turn about its approach)
+//      and the target centre's height above the table (centre_world.z / kGravityHeightScaleM; the
+//      world's table top is z = 0). Every other input is unchanged when the map is turned about
+//      the vertical, and none of them says how the fingers sit against gravity.
 //   4. MLP: input -> hidden -> hidden -> 2 logits, SiLU activations.
 // Pose convention (the grasp tangent): g = centre_T_tcp (world_T_tcp with centre_world subtracted
 // from the translation); a pose gradient is (dL/dt in metres (3), dL/d delta_rot (3)) for the
@@ -53,11 +58,17 @@ struct GraspEnergyArchitecture {
   /// The TCP offset from the target centre enters as t / this (3 inputs); 0: not an input (the
   /// models trained before it; their files have no such field).
   double pose_feature_scale_m = 0.1;
+  /// The closing axis's tilt and the target's height above the table as 2 inputs; false in the
+  /// files made before it (no such field).
+  bool gravity_features = false;
+  static constexpr double kGravityHeightScaleM = 0.1;
 
   bool has_pose_features() const { return pose_feature_scale_m > 0.0; }
   int density_feature_count() const { return query_point_count * 2 * kernel_radius_count; }
-  /// Where the noise embedding starts in the input (after densities, approach, offset).
-  int noise_input_offset() const { return density_feature_count() + 3 + (has_pose_features() ? 3 : 0); }
+  /// Where the gravity inputs start (after densities, approach, offset).
+  int gravity_input_offset() const { return density_feature_count() + 3 + (has_pose_features() ? 3 : 0); }
+  /// Where the noise embedding starts in the input (after the gravity inputs, when on).
+  int noise_input_offset() const { return gravity_input_offset() + (gravity_features ? 2 : 0); }
   int input_size() const { return noise_input_offset() + 1 + 2 * noise_frequency_count; }
   int parameter_count() const;
   double largest_cutoff_m() const;
@@ -90,7 +101,7 @@ class GraspEnergyWorkspace {
   };
   std::vector<Pair> pairs;
   Eigen::Matrix3Xd query_points;  // q_i of the last forward
-  Eigen::Vector3d approach;
+  Eigen::Vector3d approach, closing;
   Eigen::VectorXd densities;      // raw sums, per (query, set, radius) as the feature order
   Eigen::VectorXd input, z1, s1, h1, z2, s2, h2;  // s = sigmoid(z), h = z s
   Eigen::VectorXd d_input, d_z1, d_h1, d_z2;

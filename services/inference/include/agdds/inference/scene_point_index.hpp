@@ -53,6 +53,8 @@ class ScenePointIndex {
   }
 
   double cell_size_m() const { return cell_size_m_; }
+  /// ScenePoints::centre_world of the indexed points.
+  const Eigen::Vector3d& centre_world() const { return centre_world_; }
   int point_count(PointSet set) const { return static_cast<int>(grids_[static_cast<int>(set)].columns.size()); }
 
  private:
@@ -62,6 +64,7 @@ class ScenePointIndex {
     std::vector<int> cell_start;   // cells + 1 offsets into points
   };
   double cell_size_m_ = 0.0;
+  Eigen::Vector3d centre_world_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   int dims_[3] = {1, 1, 1};
   Grid grids_[2];
