@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   agdds::cli::App app{"arm_sim renderer and scene benchmark"};
   int width = 320, height = 240, frames = 200, objects = 10, trials = 10, piles = 1;
   std::uint64_t seed = 1;
+  bool against_reference = false;
   app.add_option("--width", width);
   app.add_option("--height", height);
   app.add_option("--frames", frames, "frames per configuration")->check(agdds::cli::PositiveNumber);
@@ -43,6 +44,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed);
   app.add_option("--trials", trials, "sampled grasp candidates per trial benchmark (per pile)")->check(agdds::cli::PositiveNumber);
   app.add_option("--piles", piles, "piles to settle and run the pile trials in (seeds --seed onwards)")->check(agdds::cli::PositiveNumber);
+  app.add_flag("--against-reference", against_reference,
+               "run every pile trial again with the reference settings (accuracy 1e-2, transition velocity 1e-3, "
+               "default hand meshes, no early stops) and report how often the outcomes agree");
   AGDDS_CLI_PARSE(app, argc, argv);
 
   arm_sim::SceneOptions so;
@@ -135,7 +139,16 @@ int main(int argc, char** argv) {
   // pile's target alone on the table, then inside the pile (target free, touching neighbours
   // fixed: GraspTrialOptions::Clutter::kTargetOnly).
   // Returns each trial's CPU seconds.
-  auto time_trials = [&](const arm_sim::Scene& s, std::uint64_t sampling_seed, const char* what) {
+  // The settings the speed work started from (docs/arm_sim.md): the defaults must give the same
+  // outcomes on nearly every pile grasp.
+  arm_sim::GraspTrialOptions reference;
+  reference.accuracy = 1e-2;
+  reference.transition_velocity_mps = 1e-3;
+  reference.hand_box_divisions = 0;
+  reference.stop_when_decided = false;
+  std::vector<double> reference_cpu;
+  int compared = 0, agreed = 0;
+  auto time_trials = [&](const arm_sim::Scene& s, std::uint64_t sampling_seed, const char* what, bool compare) {
     arm_sim::GraspSamplingOptions so;
     so.count = trials;
     so.seed = sampling_seed;
@@ -151,6 +164,15 @@ int main(int argc, char** argv) {
       simulated += r.simulated_s;
       max_steps = std::max(max_steps, r.integrator_steps);
       each.push_back(r.cpu_s);
+      if (compare) {
+        const arm_sim::GraspTrialResult ref = arm_sim::run_floating_grasp_trial(s, model.description(), {g.world_T_tcp}, reference);
+        reference_cpu.push_back(ref.cpu_s);
+        ++compared;
+        agreed += ref.outcome == r.outcome;
+        if (ref.outcome != r.outcome)
+          std::printf("  %s: outcome %s, reference %s (%.2f s against %.2f s CPU)\n", what, arm_sim::outcome_name(r.outcome),
+                      arm_sim::outcome_name(ref.outcome), r.cpu_s, ref.cpu_s);
+      }
     }
     std::printf("floating-gripper trials, %s (%s target): %zu in %.2f s CPU = %.2f trials/s, %.2fx real time "
                 "(success %d, drop %d, fail %d; at most %d integrator steps)\n", what,
@@ -160,14 +182,18 @@ int main(int argc, char** argv) {
   };
   arm_sim::Scene single = scene;
   single.objects = {scene.object(scene.target_id)};
-  time_trials(single, seed, "target alone");
+  time_trials(single, seed, "target alone", false);
   std::vector<double> pile_trial_cpu;
   for (int k = 0; k < piles; ++k) {
     const std::string what = piles > 1 ? "in pile " + std::to_string(seed + k) : std::string("in the pile");
-    for (double c : time_trials(pile_scenes[k], seed + k, what.c_str())) pile_trial_cpu.push_back(c);
+    for (double c : time_trials(pile_scenes[k], seed + k, what.c_str(), against_reference)) pile_trial_cpu.push_back(c);
   }
   if (piles > 1 && !pile_trial_cpu.empty())
     std::printf("pile trials over %d piles: %zu trials, median %.3f s CPU per trial = %.2f trials/s per core\n", piles,
                 pile_trial_cpu.size(), median(pile_trial_cpu), 1.0 / median(pile_trial_cpu));
+  if (compared > 0)
+    std::printf("reference settings on the same %d pile trials: median %.3f s CPU per trial = %.2f trials/s per core; "
+                "outcomes equal on %d of %d (%.1f %%)\n", compared, median(reference_cpu), 1.0 / median(reference_cpu), agreed,
+                compared, 100.0 * agreed / compared);
   return 0;
 }

@@ -49,6 +49,7 @@ struct Options {
   std::vector<std::string> shards = {"data/grasp_dataset"};
   std::string split = "test";
   int max_scenes = 0;
+  std::uint64_t first_seed = 0, end_seed = ~0ull;  ///< --seeds FIRST:END
   int max_labels_per_scene = 0;  ///< 0 = all
   int copies = 4;
   double translation_mm = 2.0, rotation_deg = 2.0;
@@ -83,6 +84,8 @@ int run(int argc, char** argv) {
   Options o;
   app.add_option("--shards", o.shards, "shard files or folders of shard_*.zst (read only)");
   app.add_option("--split", o.split, "records of this split are used")->capture_default_str();
+  std::string seeds;
+  app.add_option("--seeds", seeds, "only scenes with FIRST <= seed < END (FIRST:END), e.g. to split a run over machines");
   app.add_option("--max-scenes", o.max_scenes, "at most this many scenes, in seed order (0 = all)")->check(cli::Range(0, 1000000));
   app.add_option("--max-labels-per-scene", o.max_labels_per_scene, "every (n / this)-th label of a scene (0 = all)")
       ->check(cli::Range(0, 100000));
@@ -95,6 +98,8 @@ int run(int argc, char** argv) {
   app.add_option("--seed", o.seed, "perturbation seed")->capture_default_str();
   app.add_option("--out-dir", o.out_dir, "resolution.json and resolution.md go here")->capture_default_str();
   AGDDS_CLI_PARSE(app, argc, argv);
+  if (!seeds.empty() && (std::sscanf(seeds.c_str(), "%lu:%lu", &o.first_seed, &o.end_seed) != 2 || o.end_seed <= o.first_seed))
+    throw std::runtime_error("--seeds must be FIRST:END with END > FIRST");
 
   const auto t0 = Clock::now();
   const robot::RobotDescription robot = robot::parse_urdf_file(std::string(AGDDS_ARM_SIM_MODELS_DIR) + "/panda_like.urdf");
@@ -105,14 +110,16 @@ int run(int argc, char** argv) {
   for (const std::string& file : grasp_dataset::shard_files(o.shards))
     for (json& rec : grasp_dataset::read_shard(file)) {
       if (o.max_scenes && static_cast<int>(records.size()) >= o.max_scenes) break;
-      if (rec.value("type", "") == "scene" && rec.value("split", "") == o.split && rec.contains("grasps")) records.push_back(std::move(rec));
+      if (rec.value("type", "") != "scene" || rec.value("split", "") != o.split || !rec.contains("grasps")) continue;
+      const std::uint64_t seed = rec.at("seed").get<std::uint64_t>();
+      if (seed >= o.first_seed && seed < o.end_seed) records.push_back(std::move(rec));
     }
   if (records.empty()) throw std::runtime_error("no " + o.split + " scene in the shards");
   std::fprintf(stderr, "%zu %s scenes; %d perturbed copies per label at %.1f mm / %.1f deg per axis\n", records.size(),
                o.split.c_str(), o.copies, o.translation_mm, o.rotation_deg);
 
   std::vector<LabelRun> runs;
-  json scenes = json::array();
+  json scenes = json::array(), replay_mismatches = json::array();
   int scenes_skipped = 0;
   for (std::size_t k = 0; k < records.size(); ++k) {
     const json& rec = records[k];
@@ -154,6 +161,9 @@ int run(int argc, char** argv) {
       r.success = g.at("outcome").get<std::string>() == "success";
       r.replay_success = outcome[i * per] != 0;
       replay_ok += r.replay_success == r.success;
+      if (r.replay_success != r.success)
+        replay_mismatches.push_back({{"seed", seed}, {"label", chosen[i]}, {"source", r.source}, {"by", r.by},
+                                     {"outcome", g.at("outcome")}, {"replay_success", r.replay_success}});
       for (int c = 1; c < per; ++c) {
         r.copy_success.push_back(outcome[i * per + c] != 0);
         flips += r.copy_success.back() != r.success;
@@ -191,7 +201,8 @@ int run(int argc, char** argv) {
     j["local_rate_ap"] = std::isfinite(ap) ? json(ap) : json(nullptr);
     return j;
   };
-  json result = {{"split", o.split}, {"scenes", scenes}, {"scenes_skipped", scenes_skipped}, {"copies", o.copies},
+  json result = {{"split", o.split}, {"scenes", scenes}, {"scenes_skipped", scenes_skipped},
+                 {"replay_mismatches", replay_mismatches}, {"copies", o.copies},
                  {"translation_mm", o.translation_mm}, {"rotation_deg", o.rotation_deg}, {"seed", o.seed},
                  {"all", figures([](const LabelRun&) { return true; })},
                  {"physics", figures([](const LabelRun& r) { return r.by == "physics"; })}};
