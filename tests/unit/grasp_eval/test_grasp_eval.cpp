@@ -352,7 +352,7 @@ namespace {
 
 // Labels made here the way the dataset makes them (pre-check, then the floating trial): the tool
 // replays each one to the same outcome; unperturbed copies never flip and their local rate ranks
-// the labels perfectly (AP 1); perturbed copies are the same for 1 and 2 threads.
+// the labels perfectly (AP 1); copies moved far flip, the same for 1 and 2 threads.
 TEST_F(EvalTool, LabelResolutionReplaysTheLabelsAndItsFiguresDoNotDependOnThreads) {
   const std::uint64_t seed = single_object_test_seed();
   const arm_sim::Scene scene = grasp_dataset::generate_dataset_scene(seed);
@@ -397,9 +397,11 @@ TEST_F(EvalTool, LabelResolutionReplaysTheLabelsAndItsFiguresDoNotDependOnThread
   EXPECT_EQ(exact["all"]["flips"], 0);
   EXPECT_DOUBLE_EQ(exact["all"]["local_rate_ap"].get<double>(), 1.0);
 
-  json one = run("one", "--translation-mm 5 --rotation-deg 5 --threads 1");
-  json two = run("two", "--translation-mm 5 --rotation-deg 5 --threads 2");
+  // Copies 3 cm / 20 degrees off: the successful grasp's copies miss, so outcomes flip.
+  json one = run("one", "--translation-mm 30 --rotation-deg 20 --threads 1");
+  json two = run("two", "--translation-mm 30 --rotation-deg 20 --threads 2");
   EXPECT_EQ(one["all"]["replay_agree"], 4);
+  EXPECT_GT(one["all"]["flips"].get<int>(), 0);
   for (json* j : {&one, &two}) {
     j->erase("seconds");
     for (json& s : (*j)["scenes"]) s.erase("seconds");
