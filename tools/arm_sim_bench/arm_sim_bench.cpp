@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   int width = 320, height = 240, frames = 200, objects = 10, trials = 10, piles = 1;
   std::uint64_t seed = 1;
   bool against_reference = false;
+  arm_sim::GraspTrialOptions trial;  // the measured trials' settings: the defaults unless overridden
+  bool no_early_stops = false;
   app.add_option("--width", width);
   app.add_option("--height", height);
   app.add_option("--frames", frames, "frames per configuration")->check(agdds::cli::PositiveNumber);
@@ -47,7 +49,14 @@ int main(int argc, char** argv) {
   app.add_flag("--against-reference", against_reference,
                "run every pile trial again with the reference settings (accuracy 1e-2, transition velocity 1e-3, "
                "default hand meshes, no early stops) and report how often the outcomes agree");
+  app.add_option("--trial-accuracy", trial.accuracy, "the measured trials' CPodes accuracy")->capture_default_str();
+  app.add_option("--trial-transition-velocity", trial.transition_velocity_mps, "the measured trials' friction transition velocity (m/s)")
+      ->capture_default_str();
+  app.add_option("--trial-hand-divisions", trial.hand_box_divisions, "the measured trials' quads per hand box edge (0 = default meshes)")
+      ->capture_default_str();
+  app.add_flag("--trial-no-early-stops", no_early_stops, "the measured trials run to the end of the schedule");
   AGDDS_CLI_PARSE(app, argc, argv);
+  trial.stop_when_decided = !no_early_stops;
 
   arm_sim::SceneOptions so;
   so.object_count = objects;
@@ -158,7 +167,7 @@ int main(int argc, char** argv) {
     int max_steps = 0;
     std::vector<double> each;
     for (const auto& g : grasps) {
-      const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(s, model.description(), {g.world_T_tcp});
+      const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(s, model.description(), {g.world_T_tcp}, trial);
       ++counts[static_cast<int>(r.outcome)];
       cpu += r.cpu_s;
       simulated += r.simulated_s;
