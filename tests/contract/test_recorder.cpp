@@ -380,6 +380,13 @@ TEST(RecorderFreeRunning, ARecorderJoiningA2MiBWriterAt80HzRecordsOrReportsEvery
       if (!rc)
         std::printf("[ figures  ] run %d attempt %d: THE WRITER STALLED (dds_bench's writes refused for 45 s; "
                     "docs/recording.md)%s\n", run, attempt, attempt == 0 ? ", trying once more" : "");
+      // dds_bench's own responder can lose samples too (seen in a fresh-clone CI run on
+      // 2026-12-25: "overtook reader in datasharing pool", 236 of 400 lost at its start), which
+      // says nothing of the recorder: said and tried once more, as above.
+      if (rc && *rc == 2 && attempt == 0) {
+        std::printf("[ figures  ] run %d attempt %d: DDS_BENCH LOST SAMPLES ITSELF, trying once more\n", run, attempt);
+        rc.reset();
+      }
     }
     ASSERT_TRUE(rc.has_value()) << "dds_bench run did not end twice; log:\n" << bench->log_tail() << "\nrecorder log:\n"
                                 << rec->log_tail();

@@ -7,9 +7,12 @@
 
 #include <signal.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "agdds/mcap/reader.hpp"
 #include "agdds/msg_convert/convert.hpp"
 #include "agdds/service_clients/service_clients.hpp"
 #include "agdds/testing/contract_harness.hpp"
@@ -31,12 +34,36 @@ service_clients::ServiceTimeouts timeouts() {
   return t;
 }
 
+// Messages of `topic` in the recording `file` (0 when it cannot be read).
+int messages_of(const std::string& file, const std::string& topic) {
+  try {
+    const mcap::Reader r(file);
+    int id = -1, n = 0;
+    for (const auto& [cid, ch] : r.channels())
+      if (ch.topic == topic) id = cid;
+    r.for_each_message([&](const mcap::Message& m) { n += m.channel_id == id; });
+    return n;
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
 TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) {
   const std::string dir = testing::make_temp_dir("replay_mapping");
   const std::string file = dir + "/live.mcap";
   testing::DomainLease replay_domain;  // held from the start, so it differs from the live one
   msg_convert::MapVersion live;
-  {
+  std::string recorder_log;
+  // The recorder logs "matched 1 writer" when its reader has matched; the writer side matches on
+  // its own, and a frame written before it has is not delivered (volatile). In a fresh-clone CI
+  // run on 2026-12-25 the recording held the scene but neither frame: said and the live part
+  // tried once more; two recordings without the frames fail.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (attempt > 0) {
+      std::printf("[ figures  ] attempt 0: THE RECORDING HOLDS %d OF 2 FRAMES, trying once more\n",
+                  messages_of(file, "ag/arm_sim/rgbd"));
+      std::filesystem::remove(file);
+    }
     testing::DomainLease domain;
     dds::DdsOptions o;
     o.domain_id = domain.id();
@@ -78,7 +105,10 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
     recorder.child().signal(SIGINT);
     const auto rc = recorder.child().wait(Millis(15000));
     ASSERT_TRUE(rc.has_value() && *rc == 0) << recorder.log_tail();
+    recorder_log = recorder.log_tail();
+    if (messages_of(file, "ag/arm_sim/rgbd") >= 2) break;
   }
+  ASSERT_GE(messages_of(file, "ag/arm_sim/rgbd"), 2) << "twice the recording missed frames; recorder log:\n" << recorder_log;
 
   // Replay the episode's scene and the frames into a fresh mapping service elsewhere.
   dds::DdsOptions o;
