@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
   reference.hand_box_divisions = 0;
   reference.stop_when_decided = false;
   std::vector<double> reference_cpu;
-  int compared = 0, agreed = 0;
+  int agreed = 0;
   auto time_trials = [&](const arm_sim::Scene& s, std::uint64_t sampling_seed, const char* what, bool compare) {
     arm_sim::GraspSamplingOptions so;
     so.count = trials;
@@ -176,7 +176,6 @@ int main(int argc, char** argv) {
       if (compare) {
         const arm_sim::GraspTrialResult ref = arm_sim::run_floating_grasp_trial(s, model.description(), {g.world_T_tcp}, reference);
         reference_cpu.push_back(ref.cpu_s);
-        ++compared;
         agreed += ref.outcome == r.outcome;
         if (ref.outcome != r.outcome)
           std::printf("  %s: outcome %s, reference %s (%.2f s against %.2f s CPU)\n", what, arm_sim::outcome_name(r.outcome),
@@ -200,7 +199,7 @@ int main(int argc, char** argv) {
   if (piles > 1 && !pile_trial_cpu.empty())
     std::printf("pile trials over %d piles: %zu trials, median %.3f s CPU per trial = %.2f trials/s per core\n", piles,
                 pile_trial_cpu.size(), median(pile_trial_cpu), 1.0 / median(pile_trial_cpu));
-  if (compared > 0)
+  if (const int compared = static_cast<int>(reference_cpu.size()); compared > 0)
     std::printf("reference settings on the same %d pile trials: median %.3f s CPU per trial = %.2f trials/s per core; "
                 "outcomes equal on %d of %d (%.1f %%)\n", compared, median(reference_cpu), 1.0 / median(reference_cpu), agreed,
                 compared, 100.0 * agreed / compared);

@@ -118,6 +118,29 @@ int run(int argc, char** argv) {
   std::fprintf(stderr, "%zu %s scenes; %d perturbed copies per label at %.1f mm / %.1f deg per axis\n", records.size(),
                o.split.c_str(), o.copies, o.translation_mm, o.rotation_deg);
 
+  // Figures of the runs that `keep` takes: counts, replay agreement, flips, the local rate's AP.
+  auto figures = [](const std::vector<LabelRun>& of, auto&& keep) {
+    std::vector<double> local;
+    std::vector<bool> label;
+    int n = 0, replay = 0, copies = 0, flips = 0, successes = 0;
+    for (const LabelRun& r : of) {
+      if (!keep(r)) continue;
+      ++n;
+      successes += r.success;
+      replay += r.replay_success == r.success;
+      int ok = 0;
+      for (bool c : r.copy_success) ok += c, flips += c != r.success, ++copies;
+      local.push_back(static_cast<double>(ok) / r.copy_success.size());
+      label.push_back(r.success);
+    }
+    json j = {{"labels", n}, {"successes", successes}, {"replay_agree", replay}, {"copies", copies}, {"flips", flips},
+              {"flip_rate", copies ? static_cast<double>(flips) / copies : 0.0}};
+    const double ap = n ? grasp_eval::average_precision(local, label) : NAN;
+    j["local_rate_ap"] = std::isfinite(ap) ? json(ap) : json(nullptr);
+    return j;
+  };
+  const auto every = [](const LabelRun&) { return true; };
+
   std::vector<LabelRun> runs;
   json scenes = json::array(), replay_mismatches = json::array();
   int scenes_skipped = 0;
@@ -152,7 +175,6 @@ int run(int argc, char** argv) {
       // Labels without an opening (the model's own samples) were tried with the hand fully open.
       outcome[task] = succeeds(scene, robot, precheck, trial, {p, g.value("opening_m", 2 * arm_sim::kFingerStrokeM)});
     });
-    int flips = 0, copies = 0, replay_ok = 0;
     for (std::size_t i = 0; i < chosen.size(); ++i) {
       const json& g = grasps[chosen[i]];
       LabelRun& r = scene_runs[i];
@@ -160,16 +182,13 @@ int run(int argc, char** argv) {
       r.by = g.value("by", "?");
       r.success = g.at("outcome").get<std::string>() == "success";
       r.replay_success = outcome[i * per] != 0;
-      replay_ok += r.replay_success == r.success;
       if (r.replay_success != r.success)
         replay_mismatches.push_back({{"seed", seed}, {"label", chosen[i]}, {"source", r.source}, {"by", r.by},
                                      {"outcome", g.at("outcome")}, {"replay_success", r.replay_success}});
-      for (int c = 1; c < per; ++c) {
-        r.copy_success.push_back(outcome[i * per + c] != 0);
-        flips += r.copy_success.back() != r.success;
-        ++copies;
-      }
+      for (int c = 1; c < per; ++c) r.copy_success.push_back(outcome[i * per + c] != 0);
     }
+    const json f = figures(scene_runs, every);
+    const int replay_ok = f["replay_agree"], flips = f["flips"], copies = f["copies"];
     const double s = std::chrono::duration<double>(Clock::now() - ts).count();
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     std::fprintf(stderr, "seed %llu (%zu of %zu): %zu labels, replay %d/%zu, %d of %d copies flip; %.0f s, ETA %.0f s\n",
@@ -181,36 +200,16 @@ int run(int argc, char** argv) {
   }
 
   // Figures overall and by (source, by).
-  auto figures = [&](auto&& keep) {
-    std::vector<double> local;
-    std::vector<bool> label;
-    int n = 0, replay = 0, copies = 0, flips = 0, successes = 0;
-    for (const LabelRun& r : runs) {
-      if (!keep(r)) continue;
-      ++n;
-      successes += r.success;
-      replay += r.replay_success == r.success;
-      int ok = 0;
-      for (bool c : r.copy_success) ok += c, flips += c != r.success, ++copies;
-      local.push_back(static_cast<double>(ok) / r.copy_success.size());
-      label.push_back(r.success);
-    }
-    json j = {{"labels", n}, {"successes", successes}, {"replay_agree", replay}, {"copies", copies}, {"flips", flips},
-              {"flip_rate", copies ? static_cast<double>(flips) / copies : 0.0}};
-    const double ap = n ? grasp_eval::average_precision(local, label) : NAN;
-    j["local_rate_ap"] = std::isfinite(ap) ? json(ap) : json(nullptr);
-    return j;
-  };
   json result = {{"split", o.split}, {"scenes", scenes}, {"scenes_skipped", scenes_skipped},
                  {"replay_mismatches", replay_mismatches}, {"copies", o.copies},
                  {"translation_mm", o.translation_mm}, {"rotation_deg", o.rotation_deg}, {"seed", o.seed},
-                 {"all", figures([](const LabelRun&) { return true; })},
-                 {"physics", figures([](const LabelRun& r) { return r.by == "physics"; })}};
+                 {"all", figures(runs, every)},
+                 {"physics", figures(runs, [](const LabelRun& r) { return r.by == "physics"; })}};
   std::map<std::string, int> sources;
   for (const LabelRun& r : runs) ++sources[r.source];
   for (const auto& [source, count] : sources) {
     (void)count;
-    result["by_source"][source] = figures([&](const LabelRun& r) { return r.source == source; });
+    result["by_source"][source] = figures(runs, [&](const LabelRun& r) { return r.source == source; });
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   result["seconds"] = seconds;

@@ -54,14 +54,14 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
   testing::DomainLease replay_domain;  // held from the start, so it differs from the live one
   msg_convert::MapVersion live;
   std::string recorder_log;
+  int frames = 0;  // camera frames in the recording
   // The recorder logs "matched 1 writer" when its reader has matched; the writer side matches on
   // its own, and a frame written before it has is not delivered (volatile). In a fresh-clone CI
   // run on 2026-12-25 the recording held the scene but neither frame: said and the live part
   // tried once more; two recordings without the frames fail.
   for (int attempt = 0; attempt < 2; ++attempt) {
     if (attempt > 0) {
-      std::printf("[ figures  ] attempt 0: THE RECORDING HOLDS %d OF 2 FRAMES, trying once more\n",
-                  messages_of(file, "ag/arm_sim/rgbd"));
+      std::printf("[ figures  ] attempt 0: THE RECORDING HOLDS %d OF 2 FRAMES, trying once more\n", frames);
       std::filesystem::remove(file);
     }
     testing::DomainLease domain;
@@ -106,9 +106,10 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
     const auto rc = recorder.child().wait(Millis(15000));
     ASSERT_TRUE(rc.has_value() && *rc == 0) << recorder.log_tail();
     recorder_log = recorder.log_tail();
-    if (messages_of(file, "ag/arm_sim/rgbd") >= 2) break;
+    frames = messages_of(file, "ag/arm_sim/rgbd");
+    if (frames >= 2) break;
   }
-  ASSERT_GE(messages_of(file, "ag/arm_sim/rgbd"), 2) << "twice the recording missed frames; recorder log:\n" << recorder_log;
+  ASSERT_GE(frames, 2) << "twice the recording missed frames; recorder log:\n" << recorder_log;
 
   // Replay the episode's scene and the frames into a fresh mapping service elsewhere.
   dds::DdsOptions o;
