@@ -334,7 +334,7 @@ TEST_F(ArmSimContract, AClientThatWaitsWhileBusyIsServedOnceTheServiceIsFree) {
   r.target_camera_pose(msg_convert::to_msg(geometry::look_at({0.4, 0, 0.4}, {0.5, 0, 0})));
   r.capture(false);
   const auto moved = patient.move_camera(r);
-  ASSERT_TRUE(moved) << moved.failure().reason;
+  ASSERT_TRUE(moved) << moved.failure().reason << "\n" << service_->log_tail();
   EXPECT_TRUE(moved->reached());
   ASSERT_TRUE(slow.get().ok());
 }

@@ -171,6 +171,27 @@ TEST_F(ServiceRuntimeContract, ShutdownCommandIsAnsweredThenTheServiceExits) {
   EXPECT_EQ(*code, 0);
 }
 
+// The other side of the same gap: a fresh client of a server that is already running. The client
+// sees the server's request reader before that reader sees the client's writer; a request written
+// then must still arrive. With Fast DDS's default data-sharing (bounded types, one host) a volatile
+// reader counts what its writer wrote before the match as lost and nothing repairs it, so a
+// client's first request vanished (contract_arm_sim waited 120 s for a camera move once in CI);
+// the request, reply, event, state and status classes turn data-sharing off (deploy/profiles/qos.xml).
+// Each round: a fresh client on the test's node, which waits for the server and calls at once.
+TEST_F(ServiceRuntimeContract, TheFirstCallOfAFreshClientToARunningServerIsAnswered) {
+  constexpr int kRounds = 40;
+  int answered = 0;
+  for (int round = 0; round < kRounds; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    CommandClient client(*node_, dds::topics::service_command_request(), dds::topics::service_command_reply());
+    ASSERT_TRUE(client.wait_for_server(Millis(10000)));
+    const auto r = client.call(command("dds_bench_echo", msg::COMMAND_PING), Millis(3000));
+    EXPECT_TRUE(r.ok()) << r.error;
+    answered += r.ok();
+  }
+  std::printf("[ figures  ] %d of %d first calls of fresh clients were answered\n", answered, kRounds);
+}
+
 // A call made the moment a server appears is answered, never lost in the gap where the client has
 // matched the server but the server's reply writer has not yet matched the client (replies are
 // TRANSIENT_LOCAL, deploy/profiles/qos.xml). Each round: a fresh service process and a fresh

@@ -367,7 +367,7 @@ int run(int argc, char** argv) {
   while (!unmatched().empty() && Clock::now() < wait_end && !dds::wait_for_shutdown(std::chrono::milliseconds(20))) {
   }
   for (const std::string& t : unmatched()) spdlog::warn("player: {} has no matched reader; playing anyway", t);
-  if (node.secured()) std::this_thread::sleep_for(dds::kSecureMatchSettle);  // the keys of the new matches
+  std::this_thread::sleep_for(node.match_settle());  // the other sides match these writers back (node.hpp)
 
   Control control;
   if (start_paused) {

@@ -66,7 +66,7 @@ int send_command(dds::Node& node, const std::string& command,
   const int n = static_cast<int>(live.size());
   dds::poll_until([&] { return dds::shutdown_requested() || (requests.matched_readers() >= n && replies.matched_writers() >= n); },
                   dds::Millis(5000));
-  if (node.secured()) std::this_thread::sleep_for(dds::kSecureMatchSettle);  // the keys of the new matches
+  std::this_thread::sleep_for(node.match_settle());  // the other sides match these writers back (node.hpp)
 
   msg::ServiceCommandRequest req;
   req.service_name(service);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <future>
+#include <set>
 
 #include "agdds/dds/request_reply.hpp"
 #include "agdds/dds/status_publisher.hpp"
@@ -29,14 +30,23 @@ TEST(RequestReply, RepliesEchoIdsAndCarryTheHandlersPayload) {
                           });
   Client<Req, Rep> client(node, topics::service_command_request(), topics::service_command_reply());
   ASSERT_TRUE(client.wait_for_server(Millis(5000)));
+  std::set<uint64_t> ids;
   for (int i = 0; i < 3; ++i) {
-    const uint64_t expected_id = client.next_request_id();
     auto r = client.call(named("n" + std::to_string(i)), Millis(3000));
     ASSERT_TRUE(r.ok()) << r.error;
-    EXPECT_EQ(r.reply->reply().request_id(), expected_id);
+    ids.insert(r.reply->reply().request_id());
     EXPECT_EQ(r.reply->reply().client_id(), node.client_id());
     EXPECT_EQ(r.reply->info(), "hello n" + std::to_string(i));
   }
+  EXPECT_EQ(ids.size(), 3u) << "each call has its own request id";
+  // A client made later on the same node (the same client_id) draws fresh ids: the server keeps
+  // its last replies for late readers, and one of them must never pass for the new client's reply.
+  Client<Req, Rep> later(node, topics::service_command_request(), topics::service_command_reply());
+  ASSERT_TRUE(later.wait_for_server(Millis(5000)));
+  auto r = later.call(named("later"), Millis(3000));
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.reply->info(), "hello later");
+  EXPECT_EQ(ids.count(r.reply->reply().request_id()), 0u) << "request id " << r.reply->reply().request_id() << " reused";
 }
 
 TEST(RequestReply, FullExecutorAnswersBusyAndStatusCountsIt) {

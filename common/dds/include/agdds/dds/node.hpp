@@ -2,6 +2,7 @@
 // A Node is the one DomainParticipant of a process, created from our XML profile, with one
 // publisher and one subscriber and the topics its readers and writers use.
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -20,10 +21,13 @@
 
 namespace agdds::dds {
 
-/// Under DDS Security a writer reports a new match before the other side has the keys and has
-/// matched it back: a sample written at once can be dropped there (seen: an orchestrator's scene
-/// reset request never reached arm_sim). A secured writer whose first sample matters (a request,
-/// a command, a replay) waits until its match is this old.
+/// A writer reports a new match before the other side has matched it back (discovery is not
+/// symmetric in time), and a volatile sample written in that gap can be dropped there for good.
+/// Seen under load in CI: a client made just before its first camera move waited 120 s for a
+/// reply that never came; under DDS Security, where the other side also needs the keys, an
+/// orchestrator's scene reset never reached arm_sim. A writer whose first sample matters (a
+/// request, a command, a replay) waits until its match is Node::match_settle() old.
+inline constexpr std::chrono::milliseconds kMatchSettle{500};
 inline constexpr std::chrono::milliseconds kSecureMatchSettle{1500};
 
 class Node {
@@ -39,10 +43,16 @@ class Node {
   int domain_id() const { return domain_id_; }
   /// Unique per process and node: "<name>@<hostname>:<pid>#<n>". Used as client_id in requests.
   const std::string& client_id() const { return client_id_; }
+  /// Request ids are drawn per node, not per client: replies are kept (TRANSIENT_LOCAL), so a
+  /// client made later on the same node (the same client_id) must never reuse an id whose reply
+  /// an earlier client left in a server's history.
+  uint64_t take_request_id() { return next_request_id_++; }
   /// Where the profile came from (for the start-up log line).
   const std::string& profile_source() const { return profile_source_; }
   /// True when the profile turns DDS Security on (deploy/security/make-security.sh).
   bool secured() const { return secured_; }
+  /// How old a new match must be before a first sample that matters is written (kMatchSettle).
+  std::chrono::milliseconds match_settle() const { return secured_ ? kSecureMatchSettle : kMatchSettle; }
   /// Said after "cannot create writer/reader for T": under DDS Security the usual reason is the
   /// identity's grants; "" otherwise.
   std::string refusal_hint(const char* action) const {
@@ -69,6 +79,7 @@ class Node {
   std::string name_;
   int domain_id_ = 0;
   std::string client_id_;
+  std::atomic<uint64_t> next_request_id_{1};
   std::string profile_source_;
   bool secured_ = false;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;

@@ -55,7 +55,8 @@ class Client {
         reader_(node, reply_topic, [this](const Rep& r) { on_reply(r); }) {}
 
   /// Waits until a server's request reader and reply writer are both matched (or `stop`, polled
-  /// every few ms, turns true); under DDS Security also until that match is kSecureMatchSettle old (node.hpp).
+  /// every few ms, turns true), and until that match is Node::match_settle() old (node.hpp: the
+  /// server may not have matched this client back yet). Later calls find the match old and go on.
   bool wait_for_server(Millis timeout, const std::function<bool()>& stop = nullptr) {
     auto now_ns = [] {
       return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -67,10 +68,9 @@ class Client {
                    matched_since_ns_ = 0;
                    return false;
                  }
-                 if (!node_.secured()) return true;
                  int64_t expected = 0;
                  matched_since_ns_.compare_exchange_strong(expected, now_ns());
-                 return now_ns() - matched_since_ns_.load() >= std::chrono::nanoseconds(kSecureMatchSettle).count();
+                 return now_ns() - matched_since_ns_.load() >= std::chrono::nanoseconds(node_.match_settle()).count();
                },
                timeout) &&
            !(stop && stop());
@@ -81,7 +81,7 @@ class Client {
   /// does not sit out a 10-minute timeout), and so does the server's going away; a reply arriving
   /// later is logged as late. Safe to call from several threads.
   CallResult<Rep> call(Req request, Millis timeout, const std::function<bool()>& stop = nullptr) {
-    const uint64_t id = next_id_++;
+    const uint64_t id = node_.take_request_id();
     request.request().client_id(node_.client_id());
     request.request().request_id(id);
     request.request().stamp(now_stamp());
@@ -130,8 +130,6 @@ class Client {
     }
   }
 
-  /// Request ids are per client; the next one this client will use.
-  uint64_t next_request_id() const { return next_id_; }
 
  private:
   void on_reply(const Rep& r) {
@@ -153,7 +151,6 @@ class Client {
   Node& node_;
   Writer<Req> writer_;
   Reader<Rep> reader_;
-  std::atomic<uint64_t> next_id_{1};
   std::atomic<int64_t> matched_since_ns_{0};  ///< steady clock; 0 while no server is matched
   std::mutex mutex_;
   std::map<uint64_t, std::shared_ptr<std::promise<Rep>>> pending_;
