@@ -70,12 +70,15 @@ class Capture {
     for (int i = 0; i < 100 && child_->log_tail().find("listening on") == std::string::npos; ++i)
       std::this_thread::sleep_for(Millis(50));
   }
-  /// Stops the capture and returns the packets it saw, or -1 when tcpdump did not report.
+  /// Stops the capture and returns the packets its filter matched, or -1 when tcpdump did not
+  /// report. "received by filter", not "captured": tcpdump reads the kernel's buffer in blocks
+  /// (about once a second), so packets of the last second may be matched but never printed.
   int stop_and_count() {
     child_->signal(SIGINT);
     child_->wait(Millis(5000));
     log_ = child_->log_tail(100000);
     std::smatch m;
+    if (std::regex_search(log_, m, std::regex(R"((\d+) packets? received by filter)"))) return std::stoi(m[1]);
     if (std::regex_search(log_, m, std::regex(R"((\d+) packets? captured)"))) return std::stoi(m[1]);
     return -1;
   }

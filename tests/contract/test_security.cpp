@@ -239,7 +239,10 @@ TEST_F(SecurityContract, PayloadsAreEncryptedOnTheWire) {
                                "describe", "--service", "dds_bench_echo"},
                               dir + "/" + mode + "_describe.log", Millis(60000));
     *reply = r.log;
-    std::this_thread::sleep_for(Millis(500));
+    // tcpdump reads the kernel's buffer in blocks handed over at least once a second; a packet of
+    // the last second is still there when SIGINT comes sooner (seen once the tool's first request
+    // came 0.5 s later: the reply was counted by the filter, never written).
+    std::this_thread::sleep_for(Millis(1500));
     capture.signal(SIGINT);
     capture.wait(Millis(5000));
     const std::string bytes = testing::read_text(pcap);

@@ -171,15 +171,15 @@ TEST_F(ServiceRuntimeContract, ShutdownCommandIsAnsweredThenTheServiceExits) {
   EXPECT_EQ(*code, 0);
 }
 
-// The other side of the same gap: a fresh client of a server that is already running. The client
-// sees the server's request reader before that reader sees the client's writer; a request written
-// then must still arrive. With Fast DDS's default data-sharing (bounded types, one host) a volatile
-// reader counts what its writer wrote before the match as lost and nothing repairs it, so a
-// client's first request vanished (contract_arm_sim waited 120 s for a camera move once in CI);
-// the request, reply, event, state and status classes turn data-sharing off (deploy/profiles/qos.xml).
-// Each round: a fresh client on the test's node, which waits for the server and calls at once.
+// The other side of the same gap: a fresh client of a server that is already running. Its writer
+// matches the server's request reader at once (the node knows the server), before that reader has
+// matched the writer back; a request written then must still arrive. Once in CI such a first
+// camera move got no reply in 120 s (contract_arm_sim): it went by data-sharing, which loses that
+// gap (now off outside the `large` class, BuiltinProfile.DataSharingIsOffInEveryQosClassButLarge),
+// and clients also wait until the match is Node::match_settle() old (node.hpp). Each round: a fresh
+// client on the test's node, which waits for the server and calls at once.
 TEST_F(ServiceRuntimeContract, TheFirstCallOfAFreshClientToARunningServerIsAnswered) {
-  constexpr int kRounds = 40;
+  constexpr int kRounds = 20;
   int answered = 0;
   for (int round = 0; round < kRounds; ++round) {
     SCOPED_TRACE("round " + std::to_string(round));

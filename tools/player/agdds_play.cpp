@@ -345,6 +345,10 @@ int run(int argc, char** argv) {
       throw std::runtime_error("no DDS profile '" + profile + "' for topic " + c.topic);
     // The opaque type has no fixed size: payloads are sized per sample.
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    // No data-sharing, even for the `large` class: a player writes right after its readers match,
+    // and a data-sharing reader that matches back later counts those samples as lost and acks
+    // them (docs/architecture.md, QoS classes); through the transports they are repaired.
+    qos.data_sharing().off();
     const uint32_t initial = static_cast<uint32_t>(c.max_size);
     fdds::Topic* t = node.topic_by_type(c.topic, [&] { return fdds::TypeSupport(new recorder::OpaqueType(c.type_name, initial)); });
     c.writer = node.publisher()->create_datawriter(t, qos);

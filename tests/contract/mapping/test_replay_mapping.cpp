@@ -124,7 +124,15 @@ TEST(ReplayIntoMapping, AFreshMappingServiceFedTheRecordingPublishesTheLiveMap) 
                                  {file, "--include", "ag/episode/scene", "--include", "ag/arm_sim/rgbd",
                                   "--wait-readers-s", "10", "--force"});
   auto replayed = mapping_client.wait_for_map("replay-ep", {0, 1});
-  ASSERT_TRUE(replayed.ok()) << replayed.failure().reason << "\n" << fresh.log_tail() << player.log_tail();
+  // The service's own lines (a flood of transport warnings can fill the plain tail).
+  auto own_lines = [&] {
+    std::string out, line;
+    std::istringstream in(fresh.child().log_tail(1 << 20));
+    while (std::getline(in, line))
+      if (line.find("mapping: ") != std::string::npos) out += line + "\n";
+    return out;
+  };
+  ASSERT_TRUE(replayed.ok()) << replayed.failure().reason << "\n" << own_lines() << player.log_tail();
   const auto prc = player.child().wait(Millis(15000));
   EXPECT_TRUE(prc.has_value() && *prc == 0) << player.log_tail();
 

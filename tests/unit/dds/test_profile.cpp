@@ -5,9 +5,12 @@
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "agdds/dds/node.hpp"
 #include "agdds/dds/profile.hpp"
 
 namespace agdds::dds {
@@ -70,6 +73,22 @@ TEST(BuiltinProfile, ParsesToLoopbackOnlyTransportsWithoutMulticast) {
   ASSERT_FALSE(builtin.initialPeersList.empty());
   for (const auto& loc : builtin.initialPeersList)
     EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(loc), "127.0.0.1");
+}
+
+// Fast DDS delivers every bounded type by data-sharing on one host unless told otherwise, and a
+// data-sharing reader that matches late loses what was written before (docs/architecture.md):
+// a camera-move request (bounded) was lost so in CI. Only `large` keeps it; what Fast DDS parsed.
+TEST(BuiltinProfile, DataSharingIsOffInEveryQosClassButLarge) {
+  Node node("profile_test");
+  for (const std::string cls : {"request", "reply", "event", "state", "status", "large"}) {
+    fdds::DataWriterQos w;
+    fdds::DataReaderQos r;
+    ASSERT_EQ(node.publisher()->get_datawriter_qos_from_profile(cls + ".writer", w), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) << cls;
+    ASSERT_EQ(node.subscriber()->get_datareader_qos_from_profile(cls + ".reader", r), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) << cls;
+    const auto expected = cls == "large" ? fdds::DataSharingKind::AUTO : fdds::DataSharingKind::OFF;
+    EXPECT_EQ(w.data_sharing().kind(), expected) << cls << ".writer";
+    EXPECT_EQ(r.data_sharing().kind(), expected) << cls << ".reader";
+  }
 }
 
 TEST(BuiltinProfile, CompiledInCopiesMatchTheFilesInDeploy) {

@@ -49,6 +49,23 @@ TEST(RequestReply, RepliesEchoIdsAndCarryTheHandlersPayload) {
   EXPECT_EQ(ids.count(r.reply->reply().request_id()), 0u) << "request id " << r.reply->reply().request_id() << " reused";
 }
 
+// The first request waits until the writer's match is Node::match_settle() old (the server may
+// not have matched the client back yet: node.hpp); once it is, a client goes on at once.
+TEST(RequestReply, AFreshClientWaitsForItsMatchToSettleOnlyOnce) {
+  Node node("rr_settle");
+  Server<Req, Rep> server(node, topics::service_command_request(), topics::service_command_reply(),
+                          [](const Req&) -> std::optional<Rep> { return Rep(); });
+  Client<Req, Rep> client(node, topics::service_command_request(), topics::service_command_reply());
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(client.wait_for_server(Millis(5000)));
+  const auto first = std::chrono::steady_clock::now() - t0;
+  EXPECT_GE(first, node.match_settle());
+  const auto t1 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(client.wait_for_server(Millis(5000)));
+  EXPECT_LT(std::chrono::steady_clock::now() - t1, node.match_settle() / 2) << "an old match does not wait again";
+  EXPECT_TRUE(client.call(named("x"), Millis(3000)).ok());
+}
+
 TEST(RequestReply, FullExecutorAnswersBusyAndStatusCountsIt) {
   Node node("rr_busy");
   StatusPublisher status(node, "rr_busy", Millis(10000));

@@ -3,6 +3,7 @@
 // profiles. A Reader either calls a callback for each sample (on a DDS thread: keep it short and
 // hand heavy work to a SerialExecutor) or queues samples for take()/wait_for().
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -16,6 +17,7 @@
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -40,7 +42,7 @@ inline bool poll_until(const std::function<bool()>& done, Millis timeout) {
 }
 
 template <class T>
-class Writer {
+class Writer : private eprosima::fastdds::dds::DataWriterListener {
  public:
   using QosTweak = std::function<void(eprosima::fastdds::dds::DataWriterQos&)>;
 
@@ -53,10 +55,14 @@ class Writer {
     if (node.publisher()->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("no DDS profile '" + profile + "' for topic " + spec.name);
     if (tweak) tweak(qos);
-    writer_ = node.publisher()->create_datawriter(node.topic(spec), qos);
+    last_match_ns_ = steady_ns();  // a match right after creation counts from here, listener or not
+    writer_ = node.publisher()->create_datawriter(node.topic(spec), qos, this);
     if (!writer_) throw std::runtime_error("cannot create writer for " + spec.name + node.refusal_hint("publishing"));
   }
-  ~Writer() { node_.publisher()->delete_datawriter(writer_); }
+  ~Writer() override {
+    writer_->set_listener(nullptr);
+    node_.publisher()->delete_datawriter(writer_);
+  }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
@@ -84,11 +90,22 @@ class Writer {
   }
   const std::string& topic_name() const { return name_; }
   eprosima::fastdds::dds::DataWriter* raw() { return writer_; }
+  /// How long ago this writer last matched a new reader (or was made, before its first match).
+  std::chrono::nanoseconds since_last_match() const { return std::chrono::nanoseconds(steady_ns() - last_match_ns_.load()); }
 
  private:
+  static int64_t steady_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
+    if (info.current_count_change > 0) last_match_ns_ = steady_ns();
+  }
+
   Node& node_;
   std::string name_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::atomic<int64_t> last_match_ns_{0};  ///< steady clock of the last new match (or the creation)
 };
 
 template <class T>

@@ -47,6 +47,7 @@ class Node {
   /// client made later on the same node (the same client_id) must never reuse an id whose reply
   /// an earlier client left in a server's history.
   uint64_t take_request_id() { return next_request_id_++; }
+  uint64_t next_request_id() const { return next_request_id_; }
   /// Where the profile came from (for the start-up log line).
   const std::string& profile_source() const { return profile_source_; }
   /// True when the profile turns DDS Security on (deploy/security/make-security.sh).

@@ -51,26 +51,20 @@ class Client {
  public:
   Client(Node& node, const TopicSpec<Req>& request_topic, const TopicSpec<Rep>& reply_topic)
       : node_(node),
+        first_id_(node.next_request_id()),
         writer_(node, request_topic),
         reader_(node, reply_topic, [this](const Rep& r) { on_reply(r); }) {}
 
   /// Waits until a server's request reader and reply writer are both matched (or `stop`, polled
-  /// every few ms, turns true), and until that match is Node::match_settle() old (node.hpp: the
-  /// server may not have matched this client back yet). Later calls find the match old and go on.
+  /// every few ms, turns true), and until the request writer's last new match is
+  /// Node::match_settle() old (node.hpp: the server may not have matched this client back yet).
+  /// A client whose server matched long ago goes on at once.
   bool wait_for_server(Millis timeout, const std::function<bool()>& stop = nullptr) {
-    auto now_ns = [] {
-      return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    };
     return poll_until(
                [&] {
                  if (stop && stop()) return true;
-                 if (writer_.matched_readers() == 0 || reader_.matched_writers() == 0) {
-                   matched_since_ns_ = 0;
-                   return false;
-                 }
-                 int64_t expected = 0;
-                 matched_since_ns_.compare_exchange_strong(expected, now_ns());
-                 return now_ns() - matched_since_ns_.load() >= std::chrono::nanoseconds(node_.match_settle()).count();
+                 if (writer_.matched_readers() == 0 || reader_.matched_writers() == 0) return false;
+                 return writer_.since_last_match() >= node_.match_settle();
                },
                timeout) &&
            !(stop && stop());
@@ -139,7 +133,9 @@ class Client {
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = pending_.find(r.reply().request_id());
       if (it == pending_.end()) {
-        spdlog::warn("dds: late or unknown reply {} on {}", r.reply().request_id(), reader_.topic_name());
+        // Below first_id_: a reply the server kept for an earlier client of this node, not late.
+        if (r.reply().request_id() >= first_id_)
+          spdlog::warn("dds: late or unknown reply {} on {}", r.reply().request_id(), reader_.topic_name());
         return;
       }
       p = it->second;
@@ -149,9 +145,9 @@ class Client {
   }
 
   Node& node_;
+  const uint64_t first_id_;  ///< the node's next request id when this client was made
   Writer<Req> writer_;
   Reader<Rep> reader_;
-  std::atomic<int64_t> matched_since_ns_{0};  ///< steady clock; 0 while no server is matched
   std::mutex mutex_;
   std::map<uint64_t, std::shared_ptr<std::promise<Rep>>> pending_;
 };
