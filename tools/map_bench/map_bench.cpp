@@ -87,7 +87,8 @@ int main(int argc, char** argv) {
   using namespace agdds;
   agdds::cli::App app{"Quality of the 3DGS map on arm_sim pile scenes: held-out PSNR, depth MAE, target IoU"};
   int seeds = 3, first_seed = 1, steps = 1000, downsample = 2, width = 320, height = 240, threads = 2;
-  double voxel = 0.005, hfov_deg = 90, split_sigma_mm = 0;
+  double voxel = 0.005, hfov_deg = 90, split_sigma_mm = 0, opacity_reset_value = 0.01;
+  int opacity_reset_at = 0;
   std::string out_dir = "out/map_bench";
   app.add_option("--seeds", seeds, "number of pile scenes")->check(agdds::cli::Range(1, 100));
   app.add_option("--first-seed", first_seed, "seed of the first scene");
@@ -102,6 +103,12 @@ int main(int argc, char** argv) {
   app.add_option("--split-sigma-mm", split_sigma_mm,
                  "densification splits (rather than clones) Gaussians larger than this sigma (mm); 0: never (the default)")
       ->check(agdds::cli::Range(0.0, 100.0));
+  app.add_option("--opacity-reset-at", opacity_reset_at,
+                 "lower every opacity to --opacity-reset-value after this many steps of each view's fit (3DGS's opacity "
+                 "reset); 0: never (the default)")
+      ->check(agdds::cli::Range(0, 100000));
+  app.add_option("--opacity-reset-value", opacity_reset_value, "the opacity of --opacity-reset-at")
+      ->check(agdds::cli::Range(0.006, 0.99))->capture_default_str();
   app.add_option("--out-dir", out_dir, "where results.json and the PNGs go");
   AGDDS_CLI_PARSE(app, argc, argv);
   std::filesystem::create_directories(out_dir);
@@ -112,6 +119,12 @@ int main(int argc, char** argv) {
   ms.trainer.thread_count = threads;
   ms.init.voxel_size_m = voxel;
   ms.trainer.split_sigma_m = split_sigma_mm / 1000;
+  ms.opacity_reset_at = opacity_reset_at;
+  ms.trainer.opacity_reset_value = opacity_reset_value;
+  if (const std::string why = ms.validate(); !why.empty()) {
+    std::fprintf(stderr, "map_bench: %s (--opacity-reset-at must be below --steps-per-view)\n", why.c_str());
+    return 2;
+  }
   msg_convert::FrameConversionSettings conv;
   conv.downsample = downsample;
 
@@ -252,6 +265,7 @@ int main(int argc, char** argv) {
               "candidate views (192 per seed)\n",
               holding_views, total_views, holding_candidates, total_candidates);
   results = {{"settings", {{"width", width}, {"height", height}, {"hfov_deg", hfov_deg}, {"downsample", downsample}, {"split_sigma_mm", split_sigma_mm}, {"steps_per_view", steps},
+                           {"opacity_reset_at", opacity_reset_at}, {"opacity_reset_value", opacity_reset_value},
                            {"first_seed", first_seed}, {"seeds", seeds}}},
              {"episodes", results},
              {"summary", summary},

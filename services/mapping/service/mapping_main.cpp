@@ -1,5 +1,7 @@
 // mapping_service: fits the 3DGS map of each episode after every new view and publishes it with
 // its Fisher diagonal H_D (method.md sections 1-2).
+#include <cstdio>
+
 #include "agdds/dds/cli.hpp"
 #include "agdds/dds/service_runtime.hpp"
 #include "agdds/dds/shutdown.hpp"
@@ -23,8 +25,16 @@ int main(int argc, char** argv) {
       ->check(agdds::cli::Range(1, 16));
   app.add_flag("!--keep-robot-pixels", config.conversion.ignore_robot,
                "train on the robot's own pixels too (by default they are ignored)");
+  app.add_option("--opacity-reset-at", s.opacity_reset_at,
+                 "lower every opacity to 0.01 after this many steps of each view's fit (3DGS's opacity reset; "
+                 "docs/mapping.md); 0: never (the default)")
+      ->check(agdds::cli::Range(0, 1000000));
   app.add_option("--export-dir", config.export_dir, "write a PNG (camera vs map per view) and a 3DGS .ply of every map version here");
   AGDDS_CLI_PARSE(app, argc, argv);
+  if (const std::string why = s.validate(); !why.empty()) {
+    std::fprintf(stderr, "mapping: %s\n", why.c_str());
+    return 2;
+  }
   agdds::dds::setup_logging("mapping", dds_options.log_level);
   try {
     agdds::dds::ServiceRuntime runtime("mapping", dds_options);

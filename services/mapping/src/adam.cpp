@@ -1,5 +1,6 @@
 #include "agdds/mapping/adam.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
@@ -123,6 +124,11 @@ void GaussianAdam::step(splat::GaussianMap& map, const splat::GaussianGradient& 
     update(gr.p + begin, gr.g + begin, *gr.s, begin, end - begin, gr.lr, b1, b2, scale, inv_sqrt_bc2, eps);
   });
   ++step_count_;
+}
+
+void GaussianAdam::zero_opacity_moments() {
+  std::fill(opacity_logits_.m.begin(), opacity_logits_.m.end(), 0.0f);
+  std::fill(opacity_logits_.v.begin(), opacity_logits_.v.end(), 0.0f);
 }
 
 void GaussianAdam::remap_rows(const std::vector<int>& source_row) {

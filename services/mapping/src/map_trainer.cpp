@@ -37,6 +37,11 @@ std::string MapTrainerSettings::validate() const {
   if (!finite_nonneg(clone_offset_sigmas)) return "clone_offset_sigmas must be finite and >= 0";
   if (!finite_nonneg(split_sigma_m)) return "split_sigma_m must be finite and >= 0";
   if (max_gaussians < 0) return "max_gaussians must be >= 0";
+  if (opacity_reset_every < 0) return "opacity_reset_every must be >= 0";
+  if (opacity_reset_every > 0 && !(opacity_reset_at >= 0 && opacity_reset_at < opacity_reset_every))
+    return "opacity_reset_at must be in [0, opacity_reset_every)";
+  if (opacity_reset_every > 0 && !(opacity_reset_value > prune_opacity && opacity_reset_value < 1.0))
+    return "opacity_reset_value must be in (prune_opacity, 1)";
   return {};
 }
 
@@ -110,9 +115,26 @@ LossTerms MapTrainer::train(int steps, const ProgressCallback& progress) {
     const int done = step_;
     ++step_;
     if (step_ % settings_.refine_every == 0) refine();
+    if (settings_.opacity_reset_every > 0 && step_ % settings_.opacity_reset_every == settings_.opacity_reset_at) {
+      reset_opacities();
+      ++opacity_resets_;
+    }
     if (progress) progress(done, last.total, map_.size());
   }
   return last;
+}
+
+int MapTrainer::reset_opacities() {
+  const double v = settings_.opacity_reset_value;
+  const float cap = static_cast<float>(std::log(v / (1.0 - v)));
+  int lowered = 0;
+  for (int i = 0; i < map_.size(); ++i)
+    if (map_.opacity_logits[i] > cap) {
+      map_.opacity_logits[i] = cap;
+      ++lowered;
+    }
+  adam_.zero_opacity_moments();
+  return lowered;
 }
 
 RefineStats MapTrainer::refine() {

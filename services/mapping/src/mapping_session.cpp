@@ -12,11 +12,22 @@ std::string MappingSettings::validate() const {
   if (progress_every < 1) return "progress_every must be >= 1";
   if (!(seed_alpha_threshold >= 0.0 && seed_alpha_threshold <= 1.0)) return "seed_alpha_threshold must be in [0, 1]";
   if (const std::string e = init.validate(); !e.empty()) return "init: " + e;
-  MapTrainerSettings t = trainer;
+  if (opacity_reset_at < 0 || (opacity_reset_at > 0 && opacity_reset_at >= steps_per_view))
+    return "opacity_reset_at must be in [0, steps_per_view)";
+  MapTrainerSettings t = trainer_settings();
   if (t.adam.scene_extent_m <= 0.0) t.adam.scene_extent_m = 1.0;  // resolved from the map later
   if (const std::string e = t.validate(); !e.empty()) return "trainer: " + e;
   if (!(fisher.color_weight >= 0.0)) return "fisher.color_weight must be >= 0";
   return {};
+}
+
+MapTrainerSettings MappingSettings::trainer_settings() const {
+  MapTrainerSettings t = trainer;
+  if (opacity_reset_at > 0) {
+    t.opacity_reset_every = steps_per_view;
+    t.opacity_reset_at = opacity_reset_at;
+  }
+  return t;
 }
 
 double scene_extent_m(const splat::GaussianMap& map) {
@@ -80,7 +91,7 @@ std::optional<MapVersion> MappingSession::train(const Progress& progress, const 
   MapVersion out;
   if (!trainer_) {
     splat::GaussianMap initial = initialize_from_rgbd(frames_, settings_.init);
-    MapTrainerSettings ts = settings_.trainer;
+    MapTrainerSettings ts = settings_.trainer_settings();
     if (ts.adam.scene_extent_m <= 0.0) ts.adam.scene_extent_m = std::max(0.05, scene_extent_m(initial));
     ts.adam.means_decay_steps = std::max(1, settings_.steps_per_view);
     trainer_.emplace(std::move(initial), ts);

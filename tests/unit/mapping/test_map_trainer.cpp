@@ -239,6 +239,56 @@ TEST(MapTrainer, LargeGaussiansAreSplitInTwoSmallerHalvesInsteadOfCloned) {
   EXPECT_THROW(MapTrainer(ground_truth(), s), std::invalid_argument);
 }
 
+// 3DGS's opacity reset: after the step whose count is opacity_reset_at modulo opacity_reset_every,
+// every opacity above the reset value is lowered to it (those below keep theirs), the opacity
+// moments are zero and the other groups' are kept; nothing happens at the other steps.
+TEST(MapTrainer, OpacityResetLowersOpacitiesAtItsStepAndZeroesTheirMoments) {
+  MapTrainerSettings s = three_chosen_settings();
+  s.opacity_reset_every = 5;
+  s.opacity_reset_at = 3;
+  s.opacity_reset_value = 0.05;
+  splat::GaussianMap map = ground_truth();
+  map.colors.setZero();
+  map.opacity_logits[0] = std::log(0.02f / 0.98f);  // already below the reset value
+  MapTrainer trainer(map, s);
+  trainer.add_frame(make_scene().train[0]);
+  trainer.train(2);
+  EXPECT_EQ(trainer.opacity_resets(), 0);
+  const std::vector<float> v_before(trainer.optimizer().opacity_logits_moments().v);
+  ASSERT_GT(*std::max_element(v_before.begin(), v_before.end()), 0.0f) << "training moved the opacities";
+  const splat::GaussianMap before_third = trainer.map();
+  trainer.train(1);  // the 3rd step: reset after it
+  EXPECT_EQ(trainer.opacity_resets(), 1);
+  const float cap = std::log(0.05f / 0.95f);
+  const splat::GaussianMap& after = trainer.map();
+  for (int i = 0; i < after.size(); ++i) EXPECT_LE(after.opacity_logits[i], cap + 1e-6f) << i;
+  EXPECT_LT(after.opacity_logits[0], cap - 0.5f) << "an opacity below the reset value is not raised";
+  for (float m : trainer.optimizer().opacity_logits_moments().m) ASSERT_EQ(m, 0.0f);
+  for (float v : trainer.optimizer().opacity_logits_moments().v) ASSERT_EQ(v, 0.0f);
+  const auto& mm = trainer.optimizer().means_moments().v;
+  EXPECT_GT(*std::max_element(mm.begin(), mm.end()), 0.0f) << "the means keep their moments";
+  EXPECT_NE(after.opacity_logits[1], before_third.opacity_logits[1]);
+  trainer.train(4);  // steps 4-7: no reset
+  EXPECT_EQ(trainer.opacity_resets(), 1);
+  trainer.train(1);  // step 8 = 3 mod 5
+  EXPECT_EQ(trainer.opacity_resets(), 2);
+
+  s.opacity_reset_at = 5;  // must be below opacity_reset_every
+  EXPECT_THROW(MapTrainer(ground_truth(), s), std::invalid_argument);
+  s.opacity_reset_at = 3;
+  s.opacity_reset_value = 0.001;  // not above prune_opacity: the reset would prune everything
+  EXPECT_THROW(MapTrainer(ground_truth(), s), std::invalid_argument);
+  // Off (the default): the same steps leave the opacities where training put them.
+  MapTrainerSettings off = three_chosen_settings();
+  MapTrainer plain(map, off);
+  plain.add_frame(make_scene().train[0]);
+  plain.train(3);
+  EXPECT_EQ(plain.opacity_resets(), 0);
+  int above = 0;
+  for (int i = 0; i < plain.map().size(); ++i) above += plain.map().opacity_logits[i] > cap;
+  EXPECT_GT(above, 0);
+}
+
 TEST(MapTrainer, InvalidUseThrows) {
   MapTrainerSettings s;
   s.refine_every = 0;

@@ -141,6 +141,32 @@ TEST(MappingSession, SettingsAreValidated) {
   EXPECT_EQ(s.validate(), "");
   s.seed_alpha_threshold = 2.0;
   EXPECT_EQ(s.validate(), "seed_alpha_threshold must be in [0, 1]");
+  s = MappingSettings{};
+  s.opacity_reset_at = s.steps_per_view;
+  EXPECT_EQ(s.validate(), "opacity_reset_at must be in [0, steps_per_view)");
+}
+
+// The opacity reset once per fit: the session's trainer resets every steps_per_view steps, at
+// opacity_reset_at of each, and the map it publishes is not the one without the reset.
+TEST(MappingSession, OpacityResetOncePerViewsFit) {
+  MappingSettings s = fast_settings(60);
+  EXPECT_EQ(s.trainer_settings().opacity_reset_every, 0);
+  s.opacity_reset_at = 20;
+  const MapTrainerSettings t = s.trainer_settings();
+  EXPECT_EQ(t.opacity_reset_every, 60);
+  EXPECT_EQ(t.opacity_reset_at, 20);
+  const Views v = make_views();
+  auto run = [&](const MappingSettings& settings) {
+    MappingSession session("ep", settings);
+    EXPECT_EQ(session.add_view(0, v.a), "");
+    EXPECT_EQ(session.add_view(1, v.b), "");
+    return *session.train();
+  };
+  const MapVersion with = run(s), without = run(fast_settings(60));
+  EXPECT_FALSE(bitwise_equal(with.map, without.map));
+  // 40 steps after the reset to 0.01 (logit -4.6) the opacities are still far below the others'.
+  const auto max_logit = [](const splat::GaussianMap& m) { return m.opacity_logits.maxCoeff(); };
+  EXPECT_LT(max_logit(with.map), max_logit(without.map));
 }
 
 TEST(DownsampleFrame, AveragesBlocksScalesIntrinsicsAndDropsDepthAcrossEdges) {

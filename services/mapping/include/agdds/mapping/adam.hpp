@@ -58,6 +58,10 @@ class GaussianAdam {
   /// state). The step count is kept. Precondition: every entry is -1 or a valid old row.
   void remap_rows(const std::vector<int>& source_row);
 
+  /// Zero first and second moments of every opacity logit (3DGS's opacity reset restarts them
+  /// with the values it lowers). The other groups and the step count are kept.
+  void zero_opacity_moments();
+
   /// Gaussians the state is sized for.
   int size() const { return static_cast<int>(log_scales_.m.size()); }
   /// Steps taken so far (t of the bias correction).
@@ -75,6 +79,7 @@ class GaussianAdam {
   };
   const Moments& means_moments() const { return means_; }
   const Moments& log_scales_moments() const { return log_scales_; }
+  const Moments& opacity_logits_moments() const { return opacity_logits_; }
 
  private:
   AdamSettings settings_;

@@ -12,7 +12,11 @@
 //     under-fitted. With split_sigma_m > 0 a chosen Gaussian larger than that (sigma) is split
 //     instead, as 3DGS splits large ones: both halves take sigma / 1.6 and sit +- clone_offset_sigmas
 //     x the old sigma along that direction (deterministic, no sampling). This is a simplified 3DGS
-//     densification (no view-space gradient, no opacity reset).
+//     densification (no view-space gradient).
+// With opacity_reset_every > 0, after every step whose 1-based count is opacity_reset_at modulo
+// opacity_reset_every, every opacity above opacity_reset_value is lowered to it and the opacity
+// moments are zeroed (3DGS's opacity reset: Gaussians the views need climb back, the rest are
+// pruned at a later refinement). Off by default.
 // Survivors keep their order and their Adam moments, clones are appended after them with zero
 // moments (GaussianAdam::remap_rows); the gradient statistics restart after each refinement.
 // Pixels a frame marks as ignored count as observing exactly what the map renders there.
@@ -46,6 +50,9 @@ struct MapTrainerSettings {
   double clone_offset_sigmas = 0.5;      ///< clone offset in units of the Gaussian's sigma, >= 0
   double split_sigma_m = 0.0;            ///< split rather than clone above this sigma (m); 0 = never
   int max_gaussians = 1000000;           ///< no duplication beyond this count, >= 0
+  int opacity_reset_every = 0;           ///< steps between opacity resets; 0 = never
+  int opacity_reset_at = 0;              ///< the reset's step count modulo opacity_reset_every, in [0, every)
+  double opacity_reset_value = 0.01;     ///< opacities are lowered to at most this, in (prune_opacity, 1)
   std::uint64_t seed = 0;                ///< frame order
 
   /// Empty string when usable, else the reason.
@@ -82,6 +89,10 @@ class MapTrainer {
   /// One refinement now (prune + duplicate as above), with the statistics gathered so far.
   RefineStats refine();
 
+  /// Lowers every opacity above opacity_reset_value to it and zeroes the opacity moments; returns
+  /// how many were lowered.
+  int reset_opacities();
+
   /// Appends `extra` Gaussians after the current ones (zero Adam moments, empty gradient
   /// statistics), e.g. for parts of a new view the map does not explain yet. Precondition
   /// (throws std::invalid_argument): extra.validate() is empty.
@@ -98,6 +109,8 @@ class MapTrainer {
   int step_count() const { return step_; }
   /// Totals over all refinements so far.
   const RefineStats& refine_totals() const { return totals_; }
+  /// Opacity resets done by train() so far.
+  int opacity_resets() const { return opacity_resets_; }
 
  private:
   int next_frame_index();
@@ -116,6 +129,7 @@ class MapTrainer {
   std::size_t order_pos_ = 0;
   int step_ = 0;
   RefineStats totals_;
+  int opacity_resets_ = 0;
 
   // Gradient statistics since the last refinement, one entry per Gaussian.
   std::vector<double> grad_norm_sum_;

@@ -30,6 +30,11 @@ struct MappingSettings {
   int steps_per_view = 1000;           ///< steps of each training run, >= 0
   int progress_every = 50;             ///< progress callback period in steps, >= 1
   double seed_alpha_threshold = 0.5;   ///< new-view pixels rendered below this alpha seed Gaussians, in [0, 1]
+  /// 3DGS's opacity reset once per fit: after this many steps of each view's fit (every
+  /// steps_per_view steps) opacities are lowered to trainer.opacity_reset_value; 0 = never (the
+  /// default: the dataset's maps and the shipped grasp model were made without it). In
+  /// [0, steps_per_view); it sets trainer.opacity_reset_every and _at.
+  int opacity_reset_at = 0;
   RgbdInitSettings init;               ///< initial map and seeded Gaussians
   /// Training settings; adam.scene_extent_m <= 0 (the default here) takes it from the initial map
   /// (scene_extent_m below), adam.means_decay_steps is set to steps_per_view.
@@ -42,6 +47,9 @@ struct MappingSettings {
 
   /// Empty string when usable, else the reason.
   std::string validate() const;
+  /// `trainer` with opacity_reset_at applied (what the session's MapTrainer gets, before the
+  /// scene extent and the means schedule are filled in).
+  MapTrainerSettings trainer_settings() const;
 };
 
 /// What one training run produced.
