@@ -59,15 +59,15 @@ class Labeller {
   json label(const Candidate& c, const std::string& blocked_reason) {
     json g = {{"source", c.source}, {"world_T_tcp", pose_json(c.grasp.world_T_tcp)}, {"opening_m", c.grasp.opening_m},
               {"width_m", c.width_m}};
-    arm_sim::GraspOutcome outcome = arm_sim::GraspOutcome::kFail;
+    const arm_sim::GraspLabel label = arm_sim::label_checked_grasp(scene_, robot_, trial_, c.grasp, blocked_reason);
+    const arm_sim::GraspOutcome outcome = label.outcome;
     std::string arm_reason;
-    if (!blocked_reason.empty()) {
+    if (!label.trial) {
       g["by"] = "precheck";
-      g["detail"] = blocked_reason;
-      arm_reason = "hand blocked: " + blocked_reason;
+      g["detail"] = label.blocked;
+      arm_reason = "hand blocked: " + label.blocked;
     } else {
-      const arm_sim::GraspTrialResult r = arm_sim::run_floating_grasp_trial(scene_, robot_, c.grasp, trial_);
-      outcome = r.outcome;
+      const arm_sim::GraspTrialResult& r = *label.trial;
       ++physics;
       g["by"] = "physics";
       g["detail"] = r.detail;

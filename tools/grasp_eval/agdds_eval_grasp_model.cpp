@@ -371,13 +371,10 @@ class Evaluator {
     // The model predicts no width: the hand opens fully, as for the dataset's random grasps.
     const arm_sim::GraspCandidate c{world_T_tcp, 2 * arm_sim::kFingerStrokeM};
     json g = {{"source", "sampled"}, {"world_T_tcp", grasp_dataset::pose_json(world_T_tcp)}, {"opening_m", c.opening_m}};
-    const std::string blocked = s.precheck->check(c);
-    if (!blocked.empty()) {
-      g["by"] = "precheck", g["outcome"] = "fail", g["detail"] = blocked;
-      return g;
-    }
-    g["by"] = "physics";
-    g["outcome"] = arm_sim::outcome_name(arm_sim::run_floating_grasp_trial(*s.scene, robot_, c, trial_options_).outcome);
+    const arm_sim::GraspLabel label = arm_sim::label_grasp(*s.scene, robot_, *s.precheck, trial_options_, c);
+    g["by"] = label.trial ? "physics" : "precheck";
+    g["outcome"] = arm_sim::outcome_name(label.outcome);
+    if (!label.trial) g["detail"] = label.blocked;
     return g;
   }
 

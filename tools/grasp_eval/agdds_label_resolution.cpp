@@ -66,13 +66,6 @@ struct LabelRun {
   std::vector<bool> copy_success;
 };
 
-/// The dataset's labelling of one candidate: the hand pre-check, then the floating trial.
-bool succeeds(const arm_sim::Scene& scene, const robot::RobotDescription& robot, const arm_sim::HandClearanceCheck& precheck,
-              const arm_sim::GraspTrialOptions& trial, const arm_sim::GraspCandidate& c) {
-  if (!precheck.check(c).empty()) return false;
-  return arm_sim::run_floating_grasp_trial(scene, robot, c, trial).outcome == arm_sim::GraspOutcome::kSuccess;
-}
-
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), f, v);
@@ -173,7 +166,8 @@ int run(int argc, char** argv) {
         p = grasp::perturb_grasp(p, o.rotation_deg * kPi / 180.0, o.translation_mm * 1e-3, rng);
       }
       // Labels without an opening (the model's own samples) were tried with the hand fully open.
-      outcome[task] = succeeds(scene, robot, precheck, trial, {p, g.value("opening_m", 2 * arm_sim::kFingerStrokeM)});
+      outcome[task] = arm_sim::label_grasp(scene, robot, precheck, trial, {p, g.value("opening_m", 2 * arm_sim::kFingerStrokeM)})
+                          .outcome == arm_sim::GraspOutcome::kSuccess;
     });
     for (std::size_t i = 0; i < chosen.size(); ++i) {
       const json& g = grasps[chosen[i]];

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #include "agdds/robot/triangle_mesh.hpp"
 
@@ -102,6 +103,16 @@ std::string HandClearanceCheck::check(const GraspCandidate& grasp) const {
     }
   }
   return "";
+}
+
+GraspLabel label_checked_grasp(const Scene& scene, const robot::RobotDescription& robot, const GraspTrialOptions& trial,
+                               const GraspCandidate& grasp, std::string blocked) {
+  GraspLabel label;
+  label.blocked = std::move(blocked);
+  if (!label.blocked.empty()) return label;
+  label.trial = run_floating_grasp_trial(scene, robot, grasp, trial);
+  label.outcome = label.trial->outcome;
+  return label;
 }
 
 }  // namespace agdds::arm_sim

@@ -74,5 +74,29 @@ TEST_F(HandPrecheck, BadInputIsRefused) {
   EXPECT_THROW(check.check({top_down({0.5, 0.0, 0.025}), 0.0}), std::invalid_argument);
 }
 
+// The dataset's rule in one place (the dataset, the evaluation and the label-resolution tool use
+// it): a blocked hand fails without a trial; a clear one gets the floating trial's outcome.
+TEST_F(HandPrecheck, LabelGraspRunsTheTrialOnlyWhenTheHandIsClear) {
+  for (SceneObject& o : scene.objects) {
+    o.model.mass_kg = 0.1;
+    compute_mass_properties(o.model.parts, o.model.mass_kg, &o.model.com_m, &o.model.inertia_com_kgm2);
+  }
+  const HandClearanceCheck check(scene, robot);
+  const GraspTrialOptions trial;
+  const GraspLabel blocked = label_grasp(scene, robot, check, trial, {top_down({0.5, 0.0, 0.025}), 0.02});
+  EXPECT_FALSE(blocked.trial.has_value());
+  EXPECT_EQ(blocked.outcome, GraspOutcome::kFail);
+  EXPECT_NE(blocked.blocked.find("inside object 0"), std::string::npos) << blocked.blocked;
+
+  const GraspCandidate clear{top_down({0.5, 0.0, 0.025}), 0.06};
+  const GraspLabel label = label_grasp(scene, robot, check, trial, clear);
+  ASSERT_TRUE(label.trial.has_value());
+  EXPECT_EQ(label.blocked, "");
+  EXPECT_EQ(label.outcome, label.trial->outcome);
+  EXPECT_EQ(label.outcome, run_floating_grasp_trial(scene, robot, clear, trial).outcome) << label.trial->detail;
+  // A reason the caller computed is trusted: no trial either.
+  EXPECT_FALSE(label_checked_grasp(scene, robot, trial, clear, "given").trial.has_value());
+}
+
 }  // namespace
 }  // namespace agdds::arm_sim

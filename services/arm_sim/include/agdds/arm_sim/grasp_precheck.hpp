@@ -5,6 +5,7 @@
 // notice (it leaves objects away from the target out of the physics). Such a candidate is a
 // failure without physics (grasp dataset labels).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,24 @@ class HandClearanceCheck {
   Pose tcp_T_hand_ = Pose::Identity();
   std::vector<robot::Obstacle> objects_;
 };
+
+/// A grasp labelled the way the grasp dataset labels it: a hand the pre-check finds blocked fails
+/// without physics; otherwise the floating trial decides.
+struct GraspLabel {
+  GraspOutcome outcome = GraspOutcome::kFail;
+  std::string blocked;                    ///< the pre-check's reason; "" when the trial ran
+  std::optional<GraspTrialResult> trial;  ///< the floating trial, when it ran
+};
+
+/// The label of `grasp`, with `blocked` = HandClearanceCheck::check(grasp) already computed by the
+/// caller (the dataset counts blocked candidates before it labels them).
+GraspLabel label_checked_grasp(const Scene& scene, const robot::RobotDescription& robot, const GraspTrialOptions& trial,
+                               const GraspCandidate& grasp, std::string blocked);
+
+/// The label of `grasp`: `precheck` first, then the floating trial with `trial`.
+inline GraspLabel label_grasp(const Scene& scene, const robot::RobotDescription& robot, const HandClearanceCheck& precheck,
+                              const GraspTrialOptions& trial, const GraspCandidate& grasp) {
+  return label_checked_grasp(scene, robot, trial, grasp, precheck.check(grasp));
+}
 
 }  // namespace agdds::arm_sim
