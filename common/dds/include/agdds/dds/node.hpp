@@ -22,11 +22,12 @@
 namespace agdds::dds {
 
 /// A writer reports a new match before the other side has matched it back (discovery is not
-/// symmetric in time), and a volatile sample written in that gap can be dropped there for good.
-/// Seen under load in CI: a client made just before its first camera move waited 120 s for a
-/// reply that never came; under DDS Security, where the other side also needs the keys, an
-/// orchestrator's scene reset never reached arm_sim. A writer whose first sample matters (a
-/// request, a command, a replay) waits until its match is Node::match_settle() old.
+/// symmetric in time), and a volatile sample written in that gap can be lost there. Seen: under
+/// DDS Security, where the other side also needs the keys, an orchestrator's scene reset never
+/// reached arm_sim; without it, a first camera move went by data-sharing, which never repairs the
+/// gap (data-sharing is off outside the `large` class now: deploy/profiles/qos.xml). A writer
+/// whose first sample matters (a request, a command, a replay) waits until its match is
+/// Node::match_settle() old.
 inline constexpr std::chrono::milliseconds kMatchSettle{500};
 inline constexpr std::chrono::milliseconds kSecureMatchSettle{1500};
 

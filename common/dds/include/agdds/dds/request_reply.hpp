@@ -124,7 +124,6 @@ class Client {
     }
   }
 
-
  private:
   void on_reply(const Rep& r) {
     if (r.reply().client_id() != node_.client_id()) return;  // someone else's reply
