@@ -13,23 +13,27 @@ foreach(name IN LISTS AGDDS_IDL_FILES)
   list(APPEND all_idl ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
 endforeach()
 
+# One fastddsgen run for every file: each run also parses (and, with -replace, regenerates) the
+# files an IDL includes, so two runs in parallel (make -j2) raced on the same included file and one
+# read it empty ("grasp.idl:1:0: mismatched input '<EOF>'", a fresh-clone CI build, 2026-12-25).
+# One JVM start instead of nine, too.
+set(generated_outputs)
 set(generated_sources)
 foreach(name IN LISTS AGDDS_IDL_FILES)
-  set(outputs ${gen_dir}/${name}.h ${gen_dir}/${name}.cxx)
+  list(APPEND generated_outputs ${gen_dir}/${name}.h ${gen_dir}/${name}.cxx)
+  list(APPEND generated_sources ${gen_dir}/${name}.cxx)
   if(NOT name STREQUAL "topics")  # constants only: no PubSubTypes are generated
-    list(APPEND outputs ${gen_dir}/${name}PubSubTypes.h ${gen_dir}/${name}PubSubTypes.cxx)
+    list(APPEND generated_outputs ${gen_dir}/${name}PubSubTypes.h ${gen_dir}/${name}PubSubTypes.cxx)
+    list(APPEND generated_sources ${gen_dir}/${name}PubSubTypes.cxx)
   endif()
-  # -cs: IDL identifiers are case-insensitive by default, which rejects `Header header;`.
-  add_custom_command(
-    OUTPUT ${outputs}
-    COMMAND ${FASTDDSGEN} -cs -replace -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR}
-            ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
-    DEPENDS ${all_idl}
-    COMMENT "fastddsgen ${name}.idl"
-    VERBATIM)
-  list(FILTER outputs INCLUDE REGEX "\\.cxx$")
-  list(APPEND generated_sources ${outputs})
 endforeach()
+# -cs: IDL identifiers are case-insensitive by default, which rejects `Header header;`.
+add_custom_command(
+  OUTPUT ${generated_outputs}
+  COMMAND ${FASTDDSGEN} -cs -replace -d ${gen_dir} -I ${CMAKE_CURRENT_SOURCE_DIR} ${all_idl}
+  DEPENDS ${all_idl}
+  COMMENT "fastddsgen ${AGDDS_IDL_FILES}"
+  VERBATIM)
 
 add_library(agdds_msgs STATIC ${generated_sources})
 # Generated code is not ours to lint; it includes its siblings by bare name.
