@@ -49,14 +49,16 @@ set +e
 rc=$?
 set -e
 
+# "captured", not "received by filter": -Q out is applied after the kernel's filter, so that count
+# includes inbound packets (DNS answers to high ports). tcpdump reads the kernel's buffer in blocks
+# about once a second: wait that long so a packet of the suite's last second is read too.
+[ ${#guards[@]} -gt 0 ] && sleep 1.5
 leaks=0
 for g in "${guards[@]}"; do
   IFS=: read -r pid ifc log <<< "$g"
   kill -INT "$pid" 2> /dev/null || true
   wait "$pid" 2> /dev/null || true
-  # "received by filter": tcpdump reads the kernel's buffer about once a second, so a packet of
-  # the last second can be matched and never printed or counted as captured.
-  n=$(grep -oE '^[0-9]+ packets? received by filter' "$log" | grep -oE '^[0-9]+' || echo "?")
+  n=$(grep -oE '^[0-9]+ packets? captured' "$log" | grep -oE '^[0-9]+' || echo "?")
   echo "== network guard on $ifc: $n DDS/multicast packets left this host during the suite"
   if [ "$n" != "0" ]; then leaks=1; grep -vE 'packets|listening|^$' "$log" | head -20; fi
 done
