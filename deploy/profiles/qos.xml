@@ -4,11 +4,14 @@
   (compiled in from this file). Each class is a pair of profiles "<class>.writer" / "<class>.reader";
   common/dds/include/agdds/dds/topics.hpp says which class each topic uses. Resource limits are set
   everywhere so that no history preallocates Fast DDS's default 5000 samples.
-  Data-sharing is off in every class but `large`: Fast DDS turns it on by itself for bounded types
-  on one host, and a volatile data-sharing reader that matches a writer after the writer matched
-  it counts what was already written as lost, with no repair (docs/architecture.md, QoS classes).
-  Seen in CI: a client's first camera move written in that gap never reached arm_sim. Through the
-  transports (shared memory, UDP) such samples are repaired.
+  Data-sharing is off in the request, reply, state and status classes: Fast DDS turns it on by
+  itself for bounded types on one host, and a volatile data-sharing reader that matches a writer
+  after the writer matched it counts what was already written as lost, with no repair
+  (docs/architecture.md, QoS classes). Seen in CI: a client's first camera move written in that
+  gap never reached arm_sim. Through the transports (shared memory, UDP) such samples are
+  repaired. Events keep Fast DDS's default: there the other gap matters (a recorder's reader that
+  matched before the writer matched it gets the samples from the pool; through the transports a
+  volatile writer never sends them: a recorder lost two echoes so in CI).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -29,11 +32,11 @@
     <data_writer profile_name="event.writer">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>64</max_samples><max_instances>1</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
-      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability><data_sharing><kind>OFF</kind></data_sharing></qos>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
     </data_writer>
     <data_reader profile_name="event.reader">
       <topic><historyQos><kind>KEEP_ALL</kind></historyQos><resourceLimitsQos><max_samples>64</max_samples><max_instances>1</max_instances><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>4</allocated_samples></resourceLimitsQos></topic>
-      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability><data_sharing><kind>OFF</kind></data_sharing></qos>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
     </data_reader>
 
     <!-- Replies: reliable and TRANSIENT_LOCAL (last 16), so a reply is not lost when the server's

@@ -175,7 +175,7 @@ TEST_F(ServiceRuntimeContract, ShutdownCommandIsAnsweredThenTheServiceExits) {
 // matches the server's request reader at once (the node knows the server), before that reader has
 // matched the writer back; a request written then must still arrive. Once in CI such a first
 // camera move got no reply in 120 s (contract_arm_sim): it went by data-sharing, which loses that
-// gap (now off outside the `large` class, BuiltinProfile.DataSharingIsOffInEveryQosClassButLarge),
+// gap (now off for requests, BuiltinProfile.DataSharingIsOffInTheRequestReplyStateAndStatusClasses),
 // and clients also wait until the match is Node::match_settle() old (node.hpp). Each round: a fresh
 // client on the test's node, which waits for the server and calls at once.
 TEST_F(ServiceRuntimeContract, TheFirstCallOfAFreshClientToARunningServerIsAnswered) {

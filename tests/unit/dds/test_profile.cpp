@@ -77,15 +77,16 @@ TEST(BuiltinProfile, ParsesToLoopbackOnlyTransportsWithoutMulticast) {
 
 // Fast DDS delivers every bounded type by data-sharing on one host unless told otherwise, and a
 // data-sharing reader that matches late loses what was written before (docs/architecture.md):
-// a camera-move request (bounded) was lost so in CI. Only `large` keeps it; what Fast DDS parsed.
-TEST(BuiltinProfile, DataSharingIsOffInEveryQosClassButLarge) {
+// a camera-move request (bounded) was lost so in CI. Events and `large` keep it (a late writer-side
+// match loses volatile samples on the transports instead); what Fast DDS parsed.
+TEST(BuiltinProfile, DataSharingIsOffInTheRequestReplyStateAndStatusClasses) {
   Node node("profile_test");
   for (const std::string cls : {"request", "reply", "event", "state", "status", "large"}) {
     fdds::DataWriterQos w;
     fdds::DataReaderQos r;
     ASSERT_EQ(node.publisher()->get_datawriter_qos_from_profile(cls + ".writer", w), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) << cls;
     ASSERT_EQ(node.subscriber()->get_datareader_qos_from_profile(cls + ".reader", r), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) << cls;
-    const auto expected = cls == "large" ? fdds::DataSharingKind::AUTO : fdds::DataSharingKind::OFF;
+    const auto expected = cls == "large" || cls == "event" ? fdds::DataSharingKind::AUTO : fdds::DataSharingKind::OFF;
     EXPECT_EQ(w.data_sharing().kind(), expected) << cls << ".writer";
     EXPECT_EQ(r.data_sharing().kind(), expected) << cls << ".reader";
   }

@@ -25,7 +25,7 @@ namespace agdds::dds {
 /// symmetric in time), and a volatile sample written in that gap can be lost there. Seen: under
 /// DDS Security, where the other side also needs the keys, an orchestrator's scene reset never
 /// reached arm_sim; without it, a first camera move went by data-sharing, which never repairs the
-/// gap (data-sharing is off outside the `large` class now: deploy/profiles/qos.xml). A writer
+/// gap (data-sharing is off for requests now: deploy/profiles/qos.xml). A writer
 /// whose first sample matters (a request, a command, a replay) waits until its match is
 /// Node::match_settle() old.
 inline constexpr std::chrono::milliseconds kMatchSettle{500};
